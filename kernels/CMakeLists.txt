@@ -1,0 +1,10 @@
+file(GLOB BDFLAT_KERNELS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(bdflat_kernels STATIC ${BDFLAT_KERNELS_SOURCES})
+add_library(bdflat::kernels ALIAS bdflat_kernels)
+target_include_directories(bdflat_kernels PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bdflat_kernels PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
+  PRIVATE bdflat_warnings)
+if(BDFLAT_OPENMP)
+  target_link_libraries(bdflat_kernels PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(bdflat_kernels PUBLIC BDFLAT_HAVE_OPENMP=1)
+endif()

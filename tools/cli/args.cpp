@@ -1,0 +1,78 @@
+#include "args.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace bdflat::cli {
+
+std::optional<std::string> Args::get(const std::string& name) const {
+  auto it = values.find(name);
+  if (it == values.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<double> Args::get_double(const std::string& name, std::string* error) const {
+  auto v = get(name);
+  if (!v) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(v->c_str(), &end);
+  if (v->empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) {
+    *error = "option " + name + ": '" + *v + "' is not a finite number";
+    return std::nullopt;
+  }
+  return x;
+}
+
+std::optional<long> Args::get_int(const std::string& name, std::string* error) const {
+  auto v = get(name);
+  if (!v) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const long x = std::strtol(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0' || errno != 0) {
+    *error = "option " + name + ": '" + *v + "' is not an integer";
+    return std::nullopt;
+  }
+  return x;
+}
+
+bool parse_args(const std::vector<std::string>& argv, const ArgSpec& spec, Args* out,
+                std::string* error) {
+  for (size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.size() < 2 || a[0] != '-' || a == "--") {
+      out->positional.push_back(a);
+      continue;
+    }
+    std::string key = a;
+    std::optional<std::string> inline_value;
+    if (auto eq = a.find('='); eq != std::string::npos && a.rfind("--", 0) == 0) {
+      key = a.substr(0, eq);
+      inline_value = a.substr(eq + 1);
+    }
+    if (spec.flags.count(key) != 0) {
+      if (inline_value) {
+        *error = "option " + key + " takes no value";
+        return false;
+      }
+      out->flags.insert(key);
+    } else if (spec.options.count(key) != 0) {
+      if (inline_value) {
+        out->values[key] = *inline_value;
+      } else if (i + 1 < argv.size()) {
+        out->values[key] = argv[++i];
+      } else {
+        *error = "option " + key + " needs a value";
+        return false;
+      }
+    } else {
+      *error = "unknown option " + key + " (see --help)";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace bdflat::cli

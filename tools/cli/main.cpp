@@ -1,0 +1,54 @@
+// `bdflat <subcommand> ...`: dispatch to the registered subcommands. The only
+// catch site for exceptions (std::bad_alloc, I/O) in the project.
+#include <cstdio>
+#include <exception>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "command.h"
+
+namespace bdflat::cli {
+std::map<std::string, Command>& command_registry() {
+  static std::map<std::string, Command> registry;
+  return registry;
+}
+}  // namespace bdflat::cli
+
+namespace {
+void print_usage() {
+  std::fprintf(stderr, "usage: bdflat <command> [options]   (bdflat <command> --help)\n\n");
+  for (const auto& [name, cmd] : bdflat::cli::command_registry()) {
+    std::fprintf(stderr, "  %-8s %s\n", name.c_str(), cmd.summary.c_str());
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage();
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_usage();
+    return 0;
+  }
+  auto& registry = bdflat::cli::command_registry();
+  auto it = registry.find(name);
+  if (it == registry.end()) {
+    std::fprintf(stderr, "bdflat: unknown command '%s'\n\n", name.c_str());
+    print_usage();
+    return 2;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    return it->second.run(args);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "bdflat %s: out of memory\n", name.c_str());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bdflat %s: %s\n", name.c_str(), e.what());
+    return 3;
+  }
+}

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# README command 2: install what is missing, build (Release), run every test.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$ROOT/tools/setup.sh"
+BUILD_DIR="${BDFLAT_BUILD_DIR:-$ROOT/build}"
+cd "$BUILD_DIR"
+ctest --output-on-failure -j "${BDFLAT_JOBS:-$(nproc)}" "$@"
