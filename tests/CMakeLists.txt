@@ -40,3 +40,7 @@ if(BDFLAT_BUILD_TOOLS)
     doctest_discover_tests(bdflat_tests_cli TEST_PREFIX "cli:" PROPERTIES LABELS cli)
   endif()
 endif()
+
+# Repository checks that are tests too.
+add_test(NAME repo:layering COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layering.sh)
+set_tests_properties(repo:layering PROPERTIES LABELS repo)

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Layers point down only: tools -> src -> ipm -> kernels (DESIGN.md §2).
+# Fails (exit 1) listing every #include that points up or sideways into a
+# module that is not a declared dependency.
+set -uo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+bad=0
+core_modules="mesh|io|metric|curvature|variants|scp|cetm|layout|pipeline"
+
+check() {  # check <folder> <regex of forbidden include prefixes> <why>
+  local hits
+  hits=$(grep -rnE "#include \"($2)/" "$1" --include='*.h' --include='*.cpp' 2>/dev/null || true)
+  if [[ -n "$hits" ]]; then
+    echo "layering violation ($3):"
+    echo "$hits"
+    bad=1
+  fi
+}
+
+check kernels "ipm|$core_modules" "kernels may include only Eigen, CHOLMOD, OpenMP"
+check ipm "$core_modules" "ipm knows cones, not meshes"
+# Within src/: the dependency edges of src/CMakeLists.txt.
+check src/mesh "io|metric|curvature|variants|scp|cetm|layout|pipeline" "mesh -> kernels"
+check src/metric "mesh|io|curvature|variants|scp|cetm|layout|pipeline|ipm" "metric -> kernels"
+check src/io "metric|curvature|variants|scp|cetm|layout|pipeline|ipm" "io -> mesh"
+check src/curvature "io|variants|scp|cetm|layout|pipeline|ipm" "curvature -> mesh, metric"
+check src/cetm "io|variants|scp|layout|pipeline|ipm" "cetm -> curvature, kernels"
+check src/layout "io|curvature|variants|scp|cetm|pipeline|ipm" "layout -> mesh, metric"
+check src/variants "io|scp|cetm|layout|pipeline" "variants -> curvature, ipm"
+check src/scp "io|pipeline" "scp -> variants, cetm, layout"
+if ((bad)); then exit 1; fi
+echo "layering ok"
