@@ -23,7 +23,9 @@ bool same_structure(const SparseMatrix& a, const SparseMatrix& b) {
          std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
 }
 
-Status fail(const std::string& what) { return make_error(ErrorCode::kInvalidArgument, what); }
+::bdflat::Status fail(const std::string& what) {
+  return make_error(ErrorCode::kInvalidArgument, what);
+}
 
 }  // namespace
 
@@ -31,7 +33,7 @@ int32_t ConeDims::total_rows() const {
   return nonneg + std::accumulate(soc.begin(), soc.end(), int32_t{0});
 }
 
-Status Problem::validate() const {
+::bdflat::Status Problem::validate() const {
   const auto n = static_cast<Eigen::Index>(q.size());
   if (P.rows() != n || P.cols() != n) return fail("P must be n x n with n = size(q)");
   if (G.cols() != n) return fail("G must have n = size(q) columns");
@@ -61,8 +63,8 @@ Status Problem::validate() const {
 
 bool Problem::same_pattern(const Problem& other) const {
   return q.size() == other.q.size() && cones.nonneg == other.cones.nonneg &&
-         cones.soc == other.cones.soc && same_structure(P, other.P) &&
-         same_structure(A, other.A) && same_structure(G, other.G);
+         cones.soc == other.cones.soc && same_structure(P, other.P) && same_structure(A, other.A) &&
+         same_structure(G, other.G);
 }
 
 }  // namespace bdflat::ipm

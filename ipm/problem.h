@@ -7,11 +7,10 @@
 // triangle only (may have no nonzeros). No mesh knowledge here.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cstdint>
+#include <vector>
 
 #include "kernels/expected.h"
 
@@ -21,24 +20,25 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int32_t>;
 using Vector = Eigen::VectorXd;
 
 struct ConeDims {
-  int32_t nonneg = 0;         // l: number of nonnegative-orthant rows
-  std::vector<int32_t> soc;   // dimension of each second-order cone (each >= 2)
+  int32_t nonneg = 0;        // l: number of nonnegative-orthant rows
+  std::vector<int32_t> soc;  // dimension of each second-order cone (each >= 2)
 
   [[nodiscard]] int32_t total_rows() const;  // l + sum(soc)
 };
 
 struct Problem {
-  SparseMatrix P;  // n x n, upper triangle, PSD
-  Vector q;        // n
-  SparseMatrix A;  // p x n (p may be 0)
-  Vector b;        // p
-  SparseMatrix G;  // m x n
-  Vector h;        // m
-  ConeDims cones;  // sum of dims == m
+  SparseMatrix P;               // n x n, upper triangle, PSD
+  Vector q;                     // n
+  SparseMatrix A;               // p x n (p may be 0)
+  Vector b;                     // p
+  SparseMatrix G;               // m x n
+  Vector h;                     // m
+  ConeDims cones;               // sum of dims == m
+  double objective_offset = 0;  // constant added to the objective (CBF OBJBCOORD)
 
   [[nodiscard]] int32_t num_variables() const { return static_cast<int32_t>(q.size()); }
   // Dimensions agree, values finite, cone sizes valid. Names the first problem.
-  [[nodiscard]] Status validate() const;
+  [[nodiscard]] ::bdflat::Status validate() const;
   // True when P, A, G have exactly the same sparsity structure as `other`
   // (the condition for reusing a solver's symbolic analysis).
   [[nodiscard]] bool same_pattern(const Problem& other) const;

@@ -14,17 +14,25 @@
 namespace bdflat::mesh {
 
 struct TopologyOptions {
-  bool check_geometry = true;             // reject NaN/Inf coordinates and zero-area faces
-  double relative_area_tolerance = 1e-14; // zero-area: area < tol * (bbox diagonal)^2
+  bool check_geometry = true;              // reject NaN/Inf coordinates and zero-area faces
+  double relative_area_tolerance = 1e-14;  // zero-area: area < tol * (bbox diagonal)^2
 
   [[nodiscard]] Status validate() const;
 };
 
+// Where a validation error is (so readers can map it back to a file line).
+struct TopologyIssue {
+  Index face = kInvalid;    // the face to blame (the later one when two faces clash)
+  Index vertex = kInvalid;  // the vertex to blame when no face is (NaN, non-manifold vertex)
+};
+
 // Validates `mesh` and builds its topology. Errors (ErrorCode::kInvalidMesh) name the
-// offending face / vertex / edge. Non-fatal findings (unreferenced vertices) are
-// appended to *warnings when it is not null.
-Expected<Topology> build_topology(const Mesh& mesh, const TopologyOptions& options,
-                                  std::vector<std::string>* warnings = nullptr);
+// offending face / vertex / edge; *issue (if not null) gets their indices. Non-fatal
+// findings (unreferenced vertices) are appended to *warnings when it is not null.
+Expected<Topology> build_topology(const Mesh& mesh,
+                                  const TopologyOptions& options,
+                                  std::vector<std::string>* warnings = nullptr,
+                                  TopologyIssue* issue = nullptr);
 Expected<Topology> build_topology(const Mesh& mesh, std::vector<std::string>* warnings = nullptr);
 
 // Rotation around a vertex. For an outgoing halfedge h (tail v) of a ccw face:

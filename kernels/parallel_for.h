@@ -1,0 +1,96 @@
+// parallel_for / parallel_sum: OpenMP loops whose results do not depend on the thread
+// count. Loops below kSerialThreshold run serially. Reductions split [0, n) into fixed
+// chunks of kReductionChunk (independent of threads), sum each chunk serially, then add
+// the chunk sums in chunk order, so the floating-point result is bit-identical at any
+// number of threads.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#ifdef BDFLAT_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace bdflat::kernels {
+
+inline constexpr int64_t kSerialThreshold = 4096;  // below this many items: no threads
+inline constexpr int64_t kReductionChunk = 2048;   // fixed chunk of deterministic reductions
+
+// Calls f(i) for i in [0, n). f must only write to data owned by index i.
+template <class F>
+void parallel_for(int64_t n, F&& f, int64_t serial_threshold = kSerialThreshold) {
+#ifdef BDFLAT_HAVE_OPENMP
+  if (n >= serial_threshold && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+#endif
+  (void)serial_threshold;
+  for (int64_t i = 0; i < n; ++i) f(i);
+}
+
+// Returns sum_i f(i), summed in a fixed order (see the file comment).
+template <class F>
+double parallel_sum(int64_t n, F&& f) {
+  const int64_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
+  std::vector<double> partial(static_cast<size_t>(std::max<int64_t>(chunks, 0)), 0.0);
+  parallel_for(
+      chunks,
+      [&](int64_t c) {
+        const int64_t lo = c * kReductionChunk, hi = std::min(n, lo + kReductionChunk);
+        double acc = 0.0;
+        for (int64_t i = lo; i < hi; ++i) acc += f(i);
+        partial[static_cast<size_t>(c)] = acc;
+      },
+      2);
+  double total = 0.0;
+  for (double p : partial) total += p;
+  return total;
+}
+
+// Returns max_i f(i) (init if n == 0); max is order independent, chunked for threads.
+template <class F>
+double parallel_max(int64_t n, double init, F&& f) {
+  const int64_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
+  std::vector<double> partial(static_cast<size_t>(std::max<int64_t>(chunks, 0)), init);
+  parallel_for(
+      chunks,
+      [&](int64_t c) {
+        const int64_t lo = c * kReductionChunk, hi = std::min(n, lo + kReductionChunk);
+        double acc = init;
+        for (int64_t i = lo; i < hi; ++i) acc = std::max(acc, f(i));
+        partial[static_cast<size_t>(c)] = acc;
+      },
+      2);
+  double total = init;
+  for (double p : partial) total = std::max(total, p);
+  return total;
+}
+
+// Sets the OpenMP thread count for the lifetime of the object (0 = leave unchanged).
+class ScopedNumThreads {
+ public:
+  explicit ScopedNumThreads(int32_t threads) {
+#ifdef BDFLAT_HAVE_OPENMP
+    previous_ = omp_get_max_threads();
+    if (threads > 0) omp_set_num_threads(threads);
+#else
+    (void)threads;
+#endif
+  }
+  ~ScopedNumThreads() {
+#ifdef BDFLAT_HAVE_OPENMP
+    omp_set_num_threads(previous_);
+#endif
+  }
+  ScopedNumThreads(const ScopedNumThreads&) = delete;
+  ScopedNumThreads& operator=(const ScopedNumThreads&) = delete;
+
+ private:
+  int previous_ = 1;
+};
+
+}  // namespace bdflat::kernels

@@ -1,0 +1,346 @@
+// Cone file reader (io/cones.h). Steps: tokenize non-comment lines, recognize the
+// layout, collect the given value per vertex (range / duplicate / number checks with
+// the line), convert curvature to angle, fill defaults (interior 2pi, boundary free),
+// then Gauss-Bonnet per component (optionally renormalized over the cones).
+#include "io/cones.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "io/text_scan.h"
+#include "mesh/topology.h"
+
+namespace bdflat::io {
+namespace {
+
+using detail::quote;
+using mesh::Index;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kFlatTolerance = 1e-9;
+
+struct Record {
+  size_t line;
+  std::vector<std::string_view> tokens;
+};
+
+Error cone_error(const std::string& source, size_t line, const std::string& what) {
+  return detail::error_at(ErrorCode::kInvalidCones, source, line, what);
+}
+
+Expected<ConeFormat> detect_format(const std::vector<Record>& recs,
+                                   const std::string& source,
+                                   Index nv,
+                                   ConeFormat requested) {
+  if (requested != ConeFormat::kAuto) return requested;
+  bool all_one = true, all_two = true;
+  for (const Record& r : recs) {
+    all_one &= r.tokens.size() == 1;
+    all_two &= r.tokens.size() == 2;
+    if (r.tokens.size() > 2) {
+      return cone_error(
+          source, r.line,
+          "cannot recognize the cone file format: " + std::to_string(r.tokens.size()) +
+              " columns (expected 1 for Th_hat or 2 for 'index value')");
+    }
+  }
+  if (all_two && !recs.empty()) return ConeFormat::kSparse;
+  if (all_one && recs.size() == static_cast<size_t>(nv)) return ConeFormat::kThHat;
+  if (all_one) {
+    return cone_error(source, recs.empty() ? 0 : recs.back().line,
+                      "Th_hat file has " + std::to_string(recs.size()) +
+                          " values but the mesh has " + std::to_string(nv) +
+                          " vertices (one line per vertex expected)");
+  }
+  return cone_error(source, recs.front().line,
+                    "cannot recognize the cone file format: lines have 1 and 2 columns mixed");
+}
+
+Status parse_value(
+    const Record& r, std::string_view tok, const std::string& source, Index v, double* out) {
+  if (!detail::parse_double(tok, out)) {
+    return cone_error(source, r.line,
+                      "vertex " + std::to_string(v) + ": non-numeric value " + quote(tok));
+  }
+  if (!std::isfinite(*out))
+    return cone_error(source, r.line, "vertex " + std::to_string(v) + ": value is NaN/Inf");
+  return ok();
+}
+
+// Fills given[v] (NaN = not in the file) and given_line[v].
+Status collect(const std::vector<Record>& recs,
+               ConeFormat fmt,
+               const std::string& source,
+               Index nv,
+               bool one_based,
+               std::vector<double>* given,
+               std::vector<size_t>* given_line) {
+  given->assign(static_cast<size_t>(nv), kNaN);
+  given_line->assign(static_cast<size_t>(nv), 0);
+  if (fmt == ConeFormat::kThHat) {
+    if (recs.size() != static_cast<size_t>(nv)) {
+      return cone_error(source, recs.empty() ? 0 : recs.back().line,
+                        "Th_hat file has " + std::to_string(recs.size()) +
+                            " values but the mesh has " + std::to_string(nv) + " vertices");
+    }
+    for (Index v = 0; v < nv; ++v) {
+      const Record& r = recs[static_cast<size_t>(v)];
+      if (r.tokens.size() != 1)
+        return cone_error(source, r.line, "Th_hat line must hold exactly one value");
+      if (auto s = parse_value(r, r.tokens[0], source, v, &(*given)[static_cast<size_t>(v)]); !s)
+        return s;
+      (*given_line)[static_cast<size_t>(v)] = r.line;
+    }
+    return ok();
+  }
+  for (const Record& r : recs) {
+    if (r.tokens.size() != 2) {
+      return cone_error(
+          source, r.line,
+          "expected '<vertex index> <value>', got " + std::to_string(r.tokens.size()) + " columns");
+    }
+    int64_t raw = 0;
+    if (!detail::parse_int(r.tokens[0], &raw)) {
+      return cone_error(source, r.line,
+                        "missing or non-numeric vertex index " + quote(r.tokens[0]));
+    }
+    const int64_t v = one_based ? raw - 1 : raw;
+    if (v < 0 || v >= nv) {
+      return cone_error(source, r.line,
+                        "vertex index " + std::to_string(raw) + " out of range (" +
+                            (one_based ? "1-based, [1, " + std::to_string(nv) + "]"
+                                       : "0-based, [0, " + std::to_string(nv) + ")") +
+                            "; the mesh has " + std::to_string(nv) + " vertices)");
+    }
+    const auto sv = static_cast<size_t>(v);
+    if ((*given_line)[sv] != 0) {
+      return cone_error(source, r.line,
+                        "vertex " + std::to_string(raw) + " given twice (first on line " +
+                            std::to_string((*given_line)[sv]) + ")");
+    }
+    if (auto s = parse_value(r, r.tokens[1], source, static_cast<Index>(raw), &(*given)[sv]); !s)
+      return s;
+    (*given_line)[sv] = r.line;
+  }
+  return ok();
+}
+
+// Neumaier-compensated sum, so Gauss-Bonnet holds to ~1e-14 on 1e5 vertices.
+struct Sum {
+  double s = 0, c = 0;
+  void add(double x) {
+    const double t = s + x;
+    c += std::fabs(s) >= std::fabs(x) ? (s - t) + x : (x - t) + s;
+    s = t;
+  }
+  [[nodiscard]] double value() const { return s + c; }
+};
+
+double flat_angle(const mesh::Topology& topo, size_t v) {
+  return topo.vertex_on_boundary[v] != 0 ? M_PI : 2.0 * M_PI;
+}
+
+void cone_stats(const mesh::Topology& topo, ConeTargets* out) {
+  out->num_prescribed = out->num_cones = 0;
+  out->min_cone_angle = out->max_cone_angle = kNaN;
+  for (size_t v = 0; v < out->theta_hat.size(); ++v) {
+    if (out->prescribed[v] == 0) continue;
+    ++out->num_prescribed;
+    const double th = out->theta_hat[v];
+    if (std::fabs(th - flat_angle(topo, v)) <= kFlatTolerance) continue;
+    ++out->num_cones;
+    out->min_cone_angle = std::isnan(out->min_cone_angle) ? th : std::min(out->min_cone_angle, th);
+    out->max_cone_angle = std::isnan(out->max_cone_angle) ? th : std::max(out->max_cone_angle, th);
+  }
+}
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+// Renormalization: theta_v += r_c / n_c on the n_c cones of component c, which removes
+// the residual r_c exactly (each K_hat drops by r_c / n_c).
+Status renormalize(const mesh::Topology& topo,
+                   const ConeReadOptions& opt,
+                   const std::string& source,
+                   std::vector<double>* res,
+                   ConeTargets* out) {
+  const std::vector<Index> comp = mesh::vertex_components(topo);
+  for (size_t c = 0; c < res->size(); ++c) {
+    const double r = (*res)[c];
+    if (std::isnan(r) || r == 0) continue;
+    if (std::fabs(r) > opt.renormalize_limit) {
+      return make_error(ErrorCode::kInvalidCones,
+                        source + ": Gauss-Bonnet residual " + fmt("%.3e", r) + " on component " +
+                            std::to_string(c) + " is too large to renormalize (limit " +
+                            fmt("%.1e", opt.renormalize_limit) + ")");
+    }
+    std::vector<size_t> cones;
+    for (size_t v = 0; v < comp.size(); ++v) {
+      if (comp[v] == static_cast<Index>(c) && out->prescribed[v] != 0 &&
+          std::fabs(out->theta_hat[v] - flat_angle(topo, v)) > kFlatTolerance) {
+        cones.push_back(v);
+      }
+    }
+    if (cones.empty()) continue;  // nothing to spread over; the tolerance check decides
+    for (size_t v : cones) out->theta_hat[v] += r / static_cast<double>(cones.size());
+    out->renormalized_by = std::max(out->renormalized_by, std::fabs(r));
+  }
+  *res = gauss_bonnet_residuals(topo, out->theta_hat);
+  return ok();
+}
+
+Status finish_gauss_bonnet(const mesh::Topology& topo,
+                           const ConeReadOptions& opt,
+                           const std::string& source,
+                           ConeTargets* out) {
+  std::vector<double> res = gauss_bonnet_residuals(topo, out->theta_hat);
+  if (opt.renormalize) {
+    if (auto s = renormalize(topo, opt, source, &res, out); !s) return s;
+  }
+  out->gauss_bonnet_checked = true;
+  out->gauss_bonnet_residual = 0;
+  for (size_t c = 0; c < res.size(); ++c) {
+    if (std::isnan(res[c])) {
+      out->gauss_bonnet_checked = false;
+      out->warnings.push_back(source + ": Gauss-Bonnet cannot be checked exactly on component " +
+                              std::to_string(c) +
+                              ": some of its boundary vertices are free (not prescribed)");
+      continue;
+    }
+    if (std::fabs(res[c]) > opt.gauss_bonnet_tolerance) {
+      const double chi = topo.component_euler[c];
+      return make_error(
+          ErrorCode::kInvalidCones,
+          source + ": Gauss-Bonnet violated on component " + std::to_string(c) +
+              ": sum of target curvatures = " + fmt("%.17g", res[c] + 2 * M_PI * chi) +
+              ", 2*pi*chi = " + fmt("%.17g", 2 * M_PI * chi) +
+              " (chi = " + std::to_string(int(chi)) + "), residual " + fmt("%.3e", res[c]) +
+              " exceeds the tolerance " + fmt("%.1e", opt.gauss_bonnet_tolerance) +
+              (opt.renormalize ? ""
+                               : " (a print-rounding residual can be renormalized: "
+                                 "ConeReadOptions::renormalize, --cones-renormalize)"));
+    }
+    out->gauss_bonnet_residual = std::max(out->gauss_bonnet_residual, std::fabs(res[c]));
+  }
+  out->component_residual = std::move(res);
+  cone_stats(topo, out);
+  return ok();
+}
+
+}  // namespace
+
+const char* to_string(ConeFormat format) noexcept {
+  switch (format) {
+    case ConeFormat::kAuto:
+      return "auto";
+    case ConeFormat::kThHat:
+      return "th_hat";
+    case ConeFormat::kSparse:
+      return "sparse";
+  }
+  return "?";
+}
+
+Status ConeReadOptions::validate() const {
+  if (!(gauss_bonnet_tolerance >= 0) || !std::isfinite(gauss_bonnet_tolerance)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "gauss_bonnet_tolerance must be finite and >= 0");
+  }
+  if (!(renormalize_limit >= 0) || !std::isfinite(renormalize_limit)) {
+    return make_error(ErrorCode::kInvalidArgument, "renormalize_limit must be finite and >= 0");
+  }
+  return ok();
+}
+
+std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topo,
+                                           const std::vector<double>& theta_hat) {
+  const auto nc = static_cast<size_t>(topo.num_components);
+  std::vector<Sum> sums(nc);
+  std::vector<uint8_t> free_bdry(nc, 0);
+  const std::vector<Index> comp = mesh::vertex_components(topo);
+  for (size_t v = 0; v < comp.size(); ++v) {
+    if (comp[v] == mesh::kInvalid) continue;
+    const auto c = static_cast<size_t>(comp[v]);
+    if (std::isnan(theta_hat[v])) {
+      if (topo.vertex_on_boundary[v] != 0) free_bdry[c] = 1;
+      continue;  // a free interior vertex never happens for read_cones output
+    }
+    sums[c].add(flat_angle(topo, v) - theta_hat[v]);  // K_hat(v) [CLW16 Eq. 4]
+  }
+  std::vector<double> res(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    sums[c].add(-2.0 * M_PI * topo.component_euler[c]);
+    res[c] = free_bdry[c] != 0 ? kNaN : sums[c].value();
+  }
+  return res;
+}
+
+Expected<ConeTargets> parse_cones(std::string_view text,
+                                  const std::string& source,
+                                  const mesh::Topology& topo,
+                                  const ConeReadOptions& opt) {
+  if (auto s = opt.validate(); !s) return s.error();
+  std::vector<Record> recs;
+  detail::LineCursor cursor(text);
+  std::string_view line;
+  std::vector<std::string_view> tok;
+  while (cursor.next(&line)) {
+    detail::split_tokens(line, &tok);
+    if (!tok.empty()) recs.push_back({cursor.line_number(), tok});
+  }
+  if (recs.empty()) return make_error(ErrorCode::kInvalidCones, source + ": empty cone file");
+  const Index nv = topo.num_vertices;
+  auto fmt = detect_format(recs, source, nv, opt.format);
+  if (!fmt) return fmt.error();
+  std::vector<double> given;
+  std::vector<size_t> given_line;
+  if (auto s = collect(recs, *fmt, source, nv, opt.one_based, &given, &given_line); !s)
+    return s.error();
+
+  ConeTargets out;
+  out.format = *fmt;
+  out.theta_hat.assign(static_cast<size_t>(nv), kNaN);
+  out.prescribed.assign(static_cast<size_t>(nv), 0);
+  size_t unreferenced_given = 0;
+  for (size_t v = 0; v < static_cast<size_t>(nv); ++v) {
+    if (topo.vertex_referenced[v] == 0) {
+      unreferenced_given += (given_line[v] != 0 && *fmt == ConeFormat::kSparse) ? 1 : 0;
+      continue;
+    }
+    double th = given[v];
+    if (std::isnan(th)) {
+      if (topo.vertex_on_boundary[v] != 0) continue;  // free boundary vertex
+      th = 2.0 * M_PI;                                // unlisted interior: flat
+    } else if (opt.values_are_curvature) {
+      th = flat_angle(topo, v) - th;  // theta = 2pi - K (interior), pi - K (boundary)
+    }
+    if (!(th > 0)) {
+      return cone_error(source, given_line[v],
+                        "vertex " + std::to_string(opt.one_based ? v + 1 : v) + ": target angle " +
+                            std::to_string(th) + " must be positive");
+    }
+    out.theta_hat[v] = th;
+    out.prescribed[v] = 1;
+  }
+  if (unreferenced_given != 0) {
+    out.warnings.push_back(source + ": " + std::to_string(unreferenced_given) +
+                           " listed vertices are not referenced by any face (ignored)");
+  }
+  if (auto s = finish_gauss_bonnet(topo, opt, source, &out); !s) return s.error();
+  return out;
+}
+
+Expected<ConeTargets> read_cones(const std::string& path,
+                                 const mesh::Topology& topology,
+                                 const ConeReadOptions& options) {
+  auto text = detail::read_file(path);
+  if (!text) return text.error();
+  return parse_cones(*text, path, topology, options);
+}
+
+}  // namespace bdflat::io

@@ -1,0 +1,72 @@
+// Cone prescriptions: per-vertex target angle sums theta-hat [CLW16 §7, Eq. 4:
+// K = 2pi - sum(alpha) interior, pi - sum(alpha) boundary]. Reads (a) `Th_hat` files
+// (one theta per vertex, file order) and (b) sparse `index value` lists, optionally
+// 1-based and/or giving curvature K instead of theta; checks discrete Gauss-Bonnet
+// sum_int (2pi - theta) + sum_bdry (pi - theta) = 2pi chi per component.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kernels/expected.h"
+#include "mesh/mesh.h"
+
+namespace bdflat::io {
+
+enum class ConeFormat {
+  kAuto,    // one number per line and as many lines as vertices: Th_hat; two columns: sparse
+  kThHat,   // one value per vertex, in vertex order
+  kSparse,  // `<vertex index> <value>` per line
+};
+const char* to_string(ConeFormat format) noexcept;
+
+struct ConeReadOptions {
+  ConeFormat format = ConeFormat::kAuto;  // file layout
+  bool one_based = false;                 // sparse indices count from 1 (OBJ numbering)
+  bool values_are_curvature = false;     // values are K (2pi - theta interior, pi - theta boundary)
+  bool renormalize = false;              // spread a small Gauss-Bonnet residual over the cones
+  double renormalize_limit = 1e-4;       // residuals above this (radians) are errors even so
+  double gauss_bonnet_tolerance = 1e-6;  // max |residual| per component (radians)
+
+  [[nodiscard]] Status validate() const;
+};
+
+struct ConeTargets {
+  // Per vertex: target angle sum (radians). Quiet NaN where the vertex is free (a
+  // boundary vertex the file does not give, or an unreferenced vertex).
+  std::vector<double> theta_hat;
+  std::vector<uint8_t> prescribed;        // 1 where theta_hat is a constraint (== !isnan)
+  ConeFormat format = ConeFormat::kAuto;  // the layout actually read
+  mesh::Index num_prescribed = 0;
+  // Cones: prescribed vertices whose target differs from the flat value (2pi interior,
+  // pi boundary) by more than 1e-9.
+  mesh::Index num_cones = 0;
+  double min_cone_angle = 0;  // over cones; NaN if there are none
+  double max_cone_angle = 0;
+  // Per component sum(K_hat) - 2pi chi, after renormalization; NaN where some boundary
+  // vertex is free (Gauss-Bonnet cannot be checked exactly there).
+  std::vector<double> component_residual;
+  bool gauss_bonnet_checked = false;  // true iff every component could be checked
+  double gauss_bonnet_residual = 0;   // max |component_residual| over checked components
+  double renormalized_by = 0;         // max |residual| removed by renormalization (0 if none)
+  std::vector<std::string> warnings;
+};
+
+// Errors: kIo (unreadable), kInvalidCones ("path:line: what", naming the vertex).
+Expected<ConeTargets> read_cones(const std::string& path,
+                                 const mesh::Topology& topology,
+                                 const ConeReadOptions& options = ConeReadOptions{});
+Expected<ConeTargets> parse_cones(std::string_view text,
+                                  const std::string& source,
+                                  const mesh::Topology& topology,
+                                  const ConeReadOptions& options = ConeReadOptions{});
+
+// Gauss-Bonnet residuals of per-vertex targets (NaN = free) on `topology`: per
+// component sum_int (2pi - theta) + sum_bdry (pi - theta) - 2pi chi, NaN if a boundary
+// vertex of the component is free. Unreferenced vertices are ignored.
+std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topology,
+                                           const std::vector<double>& theta_hat);
+
+}  // namespace bdflat::io

@@ -1,0 +1,54 @@
+// Internal helpers of the mesh/cone readers: whole-file reading, a line cursor that
+// counts lines, whitespace tokenization, strict number parsing (the whole token must
+// be a number; std::from_chars, so locale independent), and "file:line: what" errors.
+// We parse OBJ/OFF/PLY ourselves (no third-party reader) because every error must
+// name the file and the line (or byte offset) where it happened.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kernels/expected.h"
+
+namespace bdflat::io::detail {
+
+// The whole file as bytes; ErrorCode::kIo naming the path if it cannot be read.
+Expected<std::string> read_file(const std::string& path);
+
+class LineCursor {
+ public:
+  explicit LineCursor(std::string_view text) : text_(text) {}
+  // Next line without its terminator ("\n" or "\r\n"); false at end of text.
+  bool next(std::string_view* line);
+  // 1-based number of the line last returned by next().
+  [[nodiscard]] size_t line_number() const { return line_; }
+  // Byte offset of the first byte not yet returned.
+  [[nodiscard]] size_t offset() const { return pos_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  size_t line_ = 0;
+};
+
+// Whitespace-separated tokens of `line`, up to a '#' comment; clears *out first.
+void split_tokens(std::string_view line, std::vector<std::string_view>* out);
+
+// Whole-token parses; accept a leading '+'. parse_double accepts "nan"/"inf" (callers
+// check finiteness to give a precise message).
+bool parse_double(std::string_view token, double* out);
+bool parse_int(std::string_view token, int64_t* out);
+
+// Appends a hint when the error is on a last line that lacks its line break.
+Error note_truncation(Error error, std::string_view text, const LineCursor& cursor);
+
+Error error_at(ErrorCode code, const std::string& source, size_t line, const std::string& what);
+// "<source>: N polygon faces (up to K vertices) were fan-triangulated".
+std::string polygon_warning(const std::string& source, size_t count, size_t max_vertices);
+// Shortens a token for messages ("'abc'", cut at 32 characters).
+std::string quote(std::string_view token);
+
+}  // namespace bdflat::io::detail

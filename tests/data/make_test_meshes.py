@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""Writes the small hand-made test meshes of tests/data (run once; outputs are committed).
+
+tetrahedron.obj, octahedron.off, grid_disk.obj (4x4 quads), torus.obj (6x4),
+cube_grid.{obj,off,ply} + cube_grid_le.ply / cube_grid_be.ply (binary, with extra
+properties and an extra element to exercise skipping) and cube_grid_Th_hat (eight
+3pi/2 corner cones), and the malformed inputs in bad/. Written by the bdflat team.
+"""
+import math
+import struct
+
+TWO_PI = "%.17g" % (2 * math.pi)
+
+
+def write_obj(path, verts, faces, header="", extra=""):
+    with open(path, "w") as f:
+        if header:
+            f.write(header)
+        for v in verts:
+            f.write("v %.17g %.17g %.17g\n" % tuple(v))
+        f.write(extra)
+        for t in faces:
+            f.write("f %d %d %d\n" % (t[0] + 1, t[1] + 1, t[2] + 1))
+
+
+def cube_grid(n):
+    verts, index, faces = [], {}, []
+
+    def vid(p):
+        key = tuple(round(c * n) for c in p)
+        if key not in index:
+            index[key] = len(verts)
+            verts.append(p)
+        return index[key]
+
+    for axis in range(3):
+        for s in (-1.0, 1.0):
+            u_ax, v_ax = (axis + 1) % 3, (axis + 2) % 3
+            if s < 0:
+                u_ax, v_ax = v_ax, u_ax  # keep (u x v) = s * e_axis: outward ccw
+            ids = {}
+            for i in range(n + 1):
+                for j in range(n + 1):
+                    p = [0.0, 0.0, 0.0]
+                    p[axis] = s
+                    p[u_ax] = -1.0 + 2.0 * i / n
+                    p[v_ax] = -1.0 + 2.0 * j / n
+                    ids[i, j] = vid(p)
+            for i in range(n):
+                for j in range(n):
+                    a, b, c, d = ids[i, j], ids[i + 1, j], ids[i + 1, j + 1], ids[i, j + 1]
+                    faces += [(a, b, c), (a, c, d)]
+    return verts, faces
+
+
+def torus(n, m):
+    verts, faces = [], []
+    for j in range(m):
+        for i in range(n):
+            u, v = 2 * math.pi * i / n, 2 * math.pi * j / m
+            r = 2 + math.cos(v)
+            verts.append((r * math.cos(u), r * math.sin(u), math.sin(v)))
+    vid = lambda i, j: (j % m) * n + (i % n)
+    for j in range(m):
+        for i in range(n):
+            faces += [(vid(i, j), vid(i + 1, j), vid(i + 1, j + 1)), (vid(i, j), vid(i + 1, j + 1), vid(i, j + 1))]
+    return verts, faces
+
+
+def grid(nx, ny):
+    verts = [(i / nx, j / ny, 0.0) for j in range(ny + 1) for i in range(nx + 1)]
+    vid = lambda i, j: j * (nx + 1) + i
+    faces = []
+    for j in range(ny):
+        for i in range(nx):
+            faces += [(vid(i, j), vid(i + 1, j), vid(i + 1, j + 1)), (vid(i, j), vid(i + 1, j + 1), vid(i, j + 1))]
+    return verts, faces
+
+
+def write_off(path, verts, faces):
+    with open(path, "w") as f:
+        f.write("OFF\n# written by make_test_meshes.py\n%d %d 0\n" % (len(verts), len(faces)))
+        for v in verts:
+            f.write("%.17g %.17g %.17g\n" % tuple(v))
+        for t in faces:
+            f.write("3 %d %d %d\n" % t)
+
+
+def ply_header(fmt, nv, nf):
+    return ("ply\nformat %s 1.0\ncomment written by make_test_meshes.py\n"
+            "element vertex %d\nproperty double x\nproperty float nx\nproperty double y\n"
+            "property list uchar int extra_list\nproperty double z\nproperty uchar red\n"
+            "element face %d\nproperty uchar flags\nproperty list uchar uint vertex_indices\n"
+            "property float quality\nelement edge 2\nproperty int vertex1\nproperty int vertex2\n"
+            "end_header\n" % (fmt, nv, nf))
+
+
+def write_ply_binary(path, verts, faces, endian):
+    e = "<" if endian == "little" else ">"
+    with open(path, "wb") as f:
+        f.write(ply_header("binary_%s_endian" % endian, len(verts), len(faces)).encode())
+        for k, v in enumerate(verts):
+            # x, nx, y, extra_list (k % 3 ints), z, red
+            f.write(struct.pack(e + "dfdB", v[0], 0.5, v[1], k % 3))
+            f.write(struct.pack(e + "%di" % (k % 3), *range(k % 3)))
+            f.write(struct.pack(e + "dB", v[2], 200))
+        for t in faces:
+            f.write(struct.pack(e + "BB3If", 7, 3, t[0], t[1], t[2], 0.25))
+        f.write(struct.pack(e + "4i", 0, 1, 1, 2))
+
+
+def write_ply_ascii(path, verts, faces):
+    with open(path, "w") as f:
+        f.write(ply_header("ascii", len(verts), len(faces)))
+        for k, v in enumerate(verts):
+            f.write("%.17g 0.5 %.17g %d %s %.17g 200\n" % (v[0], v[1], k % 3, " ".join(str(i) for i in range(k % 3)), v[2]))
+        for t in faces:
+            f.write("7 3 %d %d %d 0.25\n" % t)
+        f.write("0 1\n1 2\n")
+
+
+TET_V = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+TET_F = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
+
+
+def main():
+    write_obj("tetrahedron.obj", TET_V, TET_F, "# tetrahedron, chi = 2\n")
+    oct_v = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+    oct_f = [(0, 2, 4), (2, 1, 4), (1, 3, 4), (3, 0, 4), (2, 0, 5), (1, 2, 5), (3, 1, 5), (0, 3, 5)]
+    write_off("octahedron.off", oct_v, oct_f)
+    gv, gf = grid(4, 4)
+    write_obj("grid_disk.obj", gv, gf, "# 5x5 vertex grid disk\n", "vn 0 0 1\ns off\ng grid\n")
+    tv, tf = torus(6, 4)
+    write_obj("torus.obj", tv, tf, "# 6x4 torus, genus 1\n")
+    cv, cf = cube_grid(3)
+    write_obj("cube_grid.obj", cv, cf, "# cube, each side a 3x3 grid; 56 vertices, 108 faces\n")
+    write_off("cube_grid.off", cv, cf)
+    write_ply_ascii("cube_grid.ply", cv, cf)
+    write_ply_binary("cube_grid_le.ply", cv, cf, "little")
+    write_ply_binary("cube_grid_be.ply", cv, cf, "big")
+    with open("cube_grid_Th_hat", "w") as f:
+        for v in cv:
+            corner = all(abs(abs(c) - 1) < 1e-12 for c in v)
+            f.write("%.17g\n" % (1.5 * math.pi if corner else 2 * math.pi))
+    # malformed inputs
+    write_obj("bad/polygon_face.obj", TET_V, [], "# a quad face\n", "f 1 2 3 4\n")
+    write_obj("bad/nonmanifold_edge.obj", TET_V + [(1, 1, 1)], TET_F + [(0, 1, 4)])
+    write_obj("bad/nonmanifold_vertex.obj", [(0, 0, 0), (1, 0, 0), (1, 1, 0), (-1, 0, 0), (-1, -1, 0)],
+              [(0, 1, 2), (0, 3, 4)], "# bowtie: two triangles sharing only vertex 1\n")
+    write_obj("bad/inconsistent_orientation.obj", TET_V, TET_F[:3] + [(2, 1, 3)])
+    mv, mf = [], []
+    n = 6
+    for i in range(n):
+        u = 2 * math.pi * i / n
+        for s in (-0.3, 0.3):
+            r = 1 + s * math.cos(u / 2)
+            mv.append((r * math.cos(u), r * math.sin(u), s * math.sin(u / 2)))
+    for i in range(n):
+        a, b, c, d = 2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3
+        if i == n - 1:
+            c, d = 1, 0
+        mf += [(a, b, d), (a, d, c)]
+    write_obj("bad/moebius.obj", mv, mf, "# Moebius band (non-orientable)\n")
+    write_obj("bad/zero_area.obj", [(0, 0, 0), (1, 0, 0), (0, 1, 0), (2, 0, 0)], [(0, 1, 2), (0, 3, 1)])
+    write_obj("bad/repeated_triangle.obj", gv, gf + [gf[5][1:] + gf[5][:1]])
+    with open("bad/nan_coordinate.obj", "w") as f:
+        f.write("v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n")
+    write_obj("bad/index_out_of_range.obj", TET_V, TET_F[:3] + [(1, 2, 9)])
+    with open("bad/empty.obj", "w") as f:
+        f.write("# nothing here\n")
+    text = open("cube_grid.obj").read()
+    with open("bad/truncated.obj", "w") as f:
+        f.write(text[: text.rindex("\nf ") + 7])
+    text = open("cube_grid.off").read()
+    with open("bad/truncated.off", "w") as f:
+        f.write(text[: text.index("\n", len(text) // 2) + 1])  # ends at a line break
+    data = open("cube_grid_le.ply", "rb").read()
+    with open("bad/truncated.ply", "wb") as f:
+        f.write(data[: len(data) - 200])
+    with open("bad/polygon_face.ply", "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n")
+    with open("bad/non_numeric.off", "w") as f:
+        f.write("OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n")
+    # cone files for tetrahedron.obj (4 vertices, chi = 2: sum of defects must be 4 pi)
+    with open("bad/cones_gauss_bonnet.txt", "w") as f:
+        f.write("# defects sum to 2 pi, not 4 pi\n0 %.17g\n1 %.17g\n" % (math.pi, math.pi))
+    with open("bad/cones_missing_vertex.txt", "w") as f:
+        f.write("# vertex 7 does not exist in tetrahedron.obj\n0 %.17g\n7 %.17g\n" % (math.pi, math.pi))
+    with open("bad/cones_non_numeric.txt", "w") as f:
+        f.write("0 %.17g\n1 pi\n" % math.pi)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,225 @@
+// Cone files: Th_hat and sparse layouts, 0/1-based, curvature input, free boundary
+// vertices, Gauss-Bonnet residual (checked against hand sums), renormalization of
+// the 6-digit movingcones kitten, and one test per malformed case.
+#include "io/cones.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "io/read_mesh.h"
+
+namespace bdflat::io {
+namespace {
+
+const std::string kData = BDFLAT_TEST_DATA_DIR;
+
+mesh::Topology topo_of(const std::string& file) {
+  auto m = load_mesh(kData + "/" + file);
+  REQUIRE_MESSAGE(m.has_value(), (m ? "" : m.error().message));
+  return m->topology;
+}
+
+ConeTargets parse_ok(const std::string& text,
+                     const mesh::Topology& t,
+                     const ConeReadOptions& o = {}) {
+  auto c = parse_cones(text, "mem.cones", t, o);
+  REQUIRE_MESSAGE(c.has_value(), (c ? "" : c.error().message));
+  return std::move(c).value();
+}
+
+std::string parse_err(const std::string& text,
+                      const mesh::Topology& t,
+                      const ConeReadOptions& o = {}) {
+  auto c = parse_cones(text, "mem.cones", t, o);
+  REQUIRE_FALSE(c.has_value());
+  CHECK(c.error().code == ErrorCode::kInvalidCones);
+  return c.error().message;
+}
+
+bool contains(const std::string& s, const std::string& sub) {
+  return s.find(sub) != std::string::npos;
+}
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+TEST_CASE("io.cones.th_hat_cube_grid") {
+  const mesh::Topology t = topo_of("cube_grid.obj");
+  auto c = read_cones(kData + "/cube_grid_Th_hat", t);
+  REQUIRE_MESSAGE(c.has_value(), (c ? "" : c.error().message));
+  CHECK(c->format == ConeFormat::kThHat);
+  CHECK(c->num_prescribed == 56);
+  CHECK(c->num_cones == 8);
+  CHECK(c->min_cone_angle == doctest::Approx(1.5 * M_PI));
+  CHECK(c->max_cone_angle == doctest::Approx(1.5 * M_PI));
+  CHECK(c->gauss_bonnet_checked);
+  CHECK(c->gauss_bonnet_residual < 1e-12);
+}
+
+TEST_CASE("io.cones.shipped_th_hat_files") {
+  for (const char* name : {"cube", "torus2"}) {
+    INFO(name);
+    const mesh::Topology t = topo_of(std::string(name) + ".obj");
+    auto c = read_cones(kData + "/" + name + "_Th_hat", t);
+    REQUIRE_MESSAGE(c.has_value(), (c ? "" : c.error().message));
+    CHECK(c->gauss_bonnet_residual < 1e-12);
+    CHECK(c->num_cones == (std::string(name) == "cube" ? 8 : 0));
+  }
+}
+
+TEST_CASE("io.cones.sparse_tetrahedron") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  // theta = pi at every vertex: sum K = 4 pi = 2 pi chi.
+  const std::string pi = num(M_PI);
+  const ConeTargets a =
+      parse_ok("# all four\n0 " + pi + "\n1 " + pi + "\n2 " + pi + "\n3 " + pi + "\n", t);
+  CHECK(a.format == ConeFormat::kSparse);
+  CHECK(a.num_cones == 4);
+  CHECK(a.gauss_bonnet_residual < 1e-14);
+  // Same, 1-based curvature K = pi.
+  ConeReadOptions o;
+  o.one_based = true;
+  o.values_are_curvature = true;
+  const ConeTargets b =
+      parse_ok("1 " + pi + "\n2 " + pi + "\n3 " + pi + "\n4 " + pi + "  # last\n", t, o);
+  CHECK(b.theta_hat == a.theta_hat);
+  // An interior vertex not listed is flat (2 pi).
+  const ConeTargets d =
+      parse_ok("0 " + num(0.5 * M_PI) + "\n1 " + num(0.5 * M_PI) + "\n2 " + pi + "\n", t,
+               ConeReadOptions{ConeFormat::kSparse, false, false, false, 1e-4, 1e-6});
+  CHECK(d.theta_hat[3] == 2 * M_PI);
+  CHECK(d.prescribed[3] == 1);
+  CHECK(d.num_cones == 3);
+}
+
+TEST_CASE("io.cones.boundary_free_and_prescribed") {
+  const mesh::Topology t = topo_of("grid_disk.obj");  // 5x5 vertices, vertex 0 a corner
+  // Sparse: boundary vertices not listed are free: Gauss-Bonnet not checkable.
+  const ConeTargets a = parse_ok("12 " + num(1.5 * M_PI) + "\n", t);
+  CHECK(std::isnan(a.theta_hat[0]));
+  CHECK(a.prescribed[0] == 0);
+  CHECK(a.prescribed[12] == 1);
+  CHECK_FALSE(a.gauss_bonnet_checked);
+  CHECK(std::isnan(a.component_residual[0]));
+  CHECK(a.warnings.size() == 1);
+  // Th_hat: straight boundary pi, corners pi/2: sum K = 4 * pi/2 = 2 pi chi (chi = 1).
+  std::string th;
+  for (mesh::Index v = 0; v < 25; ++v) {
+    const int i = v % 5, j = v / 5;
+    const bool corner = (i == 0 || i == 4) && (j == 0 || j == 4);
+    const bool bdry = i == 0 || i == 4 || j == 0 || j == 4;
+    th += num(corner ? 0.5 * M_PI : bdry ? M_PI : 2 * M_PI) + "\n";
+  }
+  const ConeTargets b = parse_ok(th, t);
+  CHECK(b.gauss_bonnet_checked);
+  CHECK(b.gauss_bonnet_residual < 1e-14);
+  CHECK(b.num_cones == 4);  // the corners; straight boundary vertices are not cones
+  // Boundary curvature: theta = pi - K.
+  ConeReadOptions o;
+  o.values_are_curvature = true;
+  const ConeTargets c = parse_ok("0 " + num(0.5 * M_PI) + "\n", t, o);
+  CHECK(c.theta_hat[0] == doctest::Approx(0.5 * M_PI));
+}
+
+TEST_CASE("io.cones.gauss_bonnet_residual_matches_hand_sum") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  const std::string text = "0 3\n1 3\n2 3\n3 3\n";
+  ConeReadOptions o;
+  o.gauss_bonnet_tolerance = 100;
+  const ConeTargets c = parse_ok(text, t, o);
+  CHECK(c.component_residual[0] == doctest::Approx(4 * (2 * M_PI - 3) - 4 * M_PI).epsilon(1e-15));
+  const std::string e = parse_err(text, t);
+  CHECK(contains(e, "mem.cones: Gauss-Bonnet violated on component 0"));
+  CHECK(contains(e, "residual 5.664e-01"));
+}
+
+TEST_CASE("io.cones.renormalize") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  const std::string pi6 = "3.14159";  // 6 digits, like movingcones
+  const std::string text = "0 " + pi6 + "\n1 " + pi6 + "\n2 " + pi6 + "\n3 " + pi6 + "\n";
+  ConeReadOptions o;
+  o.values_are_curvature = true;
+  CHECK(contains(parse_err(text, t, o), "can be renormalized"));
+  o.renormalize = true;
+  const ConeTargets c = parse_ok(text, t, o);
+  CHECK(c.gauss_bonnet_residual < 1e-14);
+  CHECK(c.renormalized_by == doctest::Approx(4 * (M_PI - 3.14159)).epsilon(1e-6));
+  for (double th : c.theta_hat) CHECK(th == doctest::Approx(M_PI).epsilon(1e-14));
+  o.renormalize_limit = 1e-7;
+  CHECK(contains(parse_err(text, t, o), "too large to renormalize"));
+}
+
+TEST_CASE("io.cones.errors") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  CHECK(
+      contains(parse_err("0 1\n0 1\n", t), "mem.cones:2: vertex 0 given twice (first on line 1)"));
+  CHECK(contains(parse_err("x 1\n", t), "mem.cones:1: missing or non-numeric vertex index 'x'"));
+  CHECK(contains(parse_err("0 -1\n", t),
+                 "mem.cones:1: vertex 0: target angle -1.000000 must be positive"));
+  CHECK(contains(parse_err("0 0\n", t), "must be positive"));
+  CHECK(contains(parse_err("0 nan\n", t), "value is NaN/Inf"));
+  CHECK(
+      contains(parse_err("1\n2\n3\n", t), "Th_hat file has 3 values but the mesh has 4 vertices"));
+  CHECK(contains(parse_err("1 2 3\n", t),
+                 "mem.cones:1: cannot recognize the cone file format: 3 columns"));
+  CHECK(contains(parse_err("# only comments\n", t), "empty cone file"));
+  ConeReadOptions one;
+  one.one_based = true;
+  CHECK(contains(parse_err("0 3\n", t, one), "vertex index 0 out of range (1-based, [1, 4]"));
+  ConeReadOptions th;
+  th.format = ConeFormat::kThHat;
+  CHECK(contains(parse_err("0 1\n1 1\n2 1\n3 1\n", t, th),
+                 "mem.cones:1: Th_hat line must hold exactly one value"));
+}
+
+TEST_CASE("io.cones.bad_files") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  struct Case {
+    const char* file;
+    const char* expect;
+  };
+  for (const Case& c :
+       {Case{"cones_gauss_bonnet.txt", "Gauss-Bonnet violated on component 0"},
+        Case{"cones_missing_vertex.txt", "cones_missing_vertex.txt:3: vertex index 7 out of range"},
+        Case{"cones_non_numeric.txt",
+             "cones_non_numeric.txt:2: vertex 1: non-numeric value 'pi'"}}) {
+    auto r = read_cones(kData + "/bad/" + c.file, t);
+    REQUIRE_FALSE(r.has_value());
+    CHECK_MESSAGE(contains(r.error().message, c.expect), r.error().message);
+  }
+  auto missing = read_cones(kData + "/bad/nope.txt", t);
+  REQUIRE_FALSE(missing.has_value());
+  CHECK(missing.error().code == ErrorCode::kIo);
+}
+
+TEST_CASE("io.cones.movingcones_kitten") {
+  const std::string dir = std::string(BDFLAT_SHARED_DATA_DIR) + "/movingcones";
+  if (!std::filesystem::exists(dir + "/kitten-cones.txt")) {
+    MESSAGE("skipped: shared data not found at " << dir);
+    return;
+  }
+  auto m = load_mesh(dir + "/kitten.obj");
+  REQUIRE(m.has_value());
+  ConeReadOptions o;
+  o.one_based = true;
+  o.values_are_curvature = true;
+  auto raw = read_cones(dir + "/kitten-cones.txt", m->topology, o);
+  REQUIRE_FALSE(raw.has_value());  // 6-digit print rounding: residual ~6e-6
+  CHECK(contains(raw.error().message, "Gauss-Bonnet violated"));
+  o.renormalize = true;
+  auto c = read_cones(dir + "/kitten-cones.txt", m->topology, o);
+  REQUIRE_MESSAGE(c.has_value(), (c ? "" : c.error().message));
+  CHECK(c->num_cones == 16);
+  CHECK(c->gauss_bonnet_residual < 1e-12);
+  CHECK(c->renormalized_by > 1e-7);
+  CHECK(c->renormalized_by < 1e-4);
+}
+
+}  // namespace
+}  // namespace bdflat::io

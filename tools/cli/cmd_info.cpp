@@ -1,0 +1,242 @@
+// `bdflat info MESH [--cones FILE ...]`: validate a mesh (and a cone prescription) and
+// print its statistics: counts, components, boundary loops, genus, Euler characteristic,
+// minimum 3D corner angle; with cones their count, angle range and Gauss-Bonnet residual
+// [CLW16 Eq. 4]. Exit codes: 0 valid, 1 invalid or unreadable input (one line on stderr,
+// "bdflat info: <file>:<line>: <what>"), 2 usage errors.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "args.h"
+#include "command.h"
+#include "io/cones.h"
+#include "io/read_mesh.h"
+#include "kernels/blas_info.h"
+
+#ifndef BDFLAT_VERSION
+#define BDFLAT_VERSION "unknown"
+#endif
+
+namespace bdflat::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: bdflat info MESH [--cones FILE] [--cones-one-based] [--cones-curvature]\n"
+    "                        [--cones-format auto|th_hat|sparse] [--cones-renormalize]\n"
+    "                        [--cones-tolerance X] [--triangulate] [--json] [--version] [--help]\n"
+    "  Validates MESH (.obj, .off, .ply: manifold, oriented, no degenerate triangles) and\n"
+    "  prints vertices, edges, faces, components, boundary loops, genus, Euler\n"
+    "  characteristic and the minimum corner angle.\n"
+    "  --cones FILE          cone prescription: Th_hat (one angle per vertex) or sparse\n"
+    "                        '<vertex> <angle>' lines (radians); prints count, angle range and\n"
+    "                        the Gauss-Bonnet residual\n"
+    "  --cones-one-based     sparse vertex indices start at 1\n"
+    "  --cones-curvature     values are curvatures K (2pi - angle interior, pi - angle boundary)\n"
+    "  --cones-format F      auto (default), th_hat or sparse\n"
+    "  --cones-renormalize   spread a small (print-rounding) Gauss-Bonnet residual over the cones\n"
+    "  --cones-tolerance X   Gauss-Bonnet tolerance in radians (default 1e-6)\n"
+    "  --triangulate         fan-triangulate polygon faces (default: a polygon is an error)\n"
+    "  --json                print one JSON object instead of text\n"
+    "  --version             print the bdflat version and the loaded BLAS\n"
+    "  Exit code: 0 valid input, 1 invalid or unreadable input, 2 usage error.\n";
+
+int usage_error(const std::string& msg) {
+  std::fprintf(stderr, "bdflat info: %s\n%s", msg.c_str(), kUsage);
+  return 2;
+}
+
+int input_error(const std::string& msg) {
+  std::string one_line = msg;
+  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+  std::fprintf(stderr, "bdflat info: %s\n", one_line.c_str());
+  return 1;
+}
+
+int print_version() {
+  const kernels::BlasInfo blas = kernels::loaded_blas();
+  std::printf("bdflat %s\nBLAS: %s (%s)%s%s\n", BDFLAT_VERSION, blas.vendor.c_str(),
+              blas.library_path.empty() ? "path unknown" : blas.library_path.c_str(),
+              blas.config.empty() ? "" : ", ", blas.config.c_str());
+  return 0;
+}
+
+// Smallest interior angle of any triangle, in degrees: atan2(|u x w|, u . w) per corner.
+double min_corner_angle_deg(const mesh::Mesh& m) {
+  double best = 180.0;
+  for (const mesh::Tri& t : m.faces) {
+    for (size_t k = 0; k < 3; ++k) {
+      const mesh::Vec3& p = m.positions[static_cast<size_t>(t[k])];
+      const mesh::Vec3& a = m.positions[static_cast<size_t>(t[(k + 1) % 3])];
+      const mesh::Vec3& b = m.positions[static_cast<size_t>(t[(k + 2) % 3])];
+      const double u[3] = {a[0] - p[0], a[1] - p[1], a[2] - p[2]};
+      const double w[3] = {b[0] - p[0], b[1] - p[1], b[2] - p[2]};
+      const double cx = u[1] * w[2] - u[2] * w[1], cy = u[2] * w[0] - u[0] * w[2],
+                   cz = u[0] * w[1] - u[1] * w[0];
+      const double ang = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz),
+                                    u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+      best = std::min(best, ang * 180.0 / M_PI);
+    }
+  }
+  return best;
+}
+
+bool cone_options(const Args& args, io::ConeReadOptions* o, std::string* error) {
+  o->one_based = args.has("--cones-one-based");
+  o->values_are_curvature = args.has("--cones-curvature");
+  o->renormalize = args.has("--cones-renormalize");
+  if (auto f = args.get("--cones-format")) {
+    if (*f == "auto") {
+      o->format = io::ConeFormat::kAuto;
+    } else if (*f == "th_hat") {
+      o->format = io::ConeFormat::kThHat;
+    } else if (*f == "sparse") {
+      o->format = io::ConeFormat::kSparse;
+    } else {
+      return *error = "option --cones-format: '" + *f + "' is not auto, th_hat or sparse", false;
+    }
+  }
+  if (auto tol = args.get_double("--cones-tolerance", error)) {
+    o->gauss_bonnet_tolerance = *tol;
+  } else if (!error->empty()) {
+    return false;
+  }
+  if (auto v = o->validate(); !v) return *error = v.error().message, false;
+  return true;
+}
+
+nlohmann::json mesh_json(const io::LoadedMesh& lm) {
+  const mesh::Topology& t = lm.topology;
+  mesh::Index unref = 0;
+  for (uint8_t r : t.vertex_referenced) unref += r == 0 ? 1 : 0;
+  nlohmann::json comps = nlohmann::json::array();
+  for (mesh::Index c = 0; c < t.num_components; ++c) {
+    const auto sc = static_cast<size_t>(c);
+    comps.push_back({{"euler_characteristic", t.component_euler[sc]},
+                     {"genus", t.component_genus[sc]},
+                     {"boundary_loops", t.component_boundary_loops[sc]}});
+  }
+  return {{"mesh", lm.mesh.source},
+          {"vertices", t.num_vertices},
+          {"unreferenced_vertices", unref},
+          {"edges", t.num_edges},
+          {"faces", t.num_faces},
+          {"components", t.num_components},
+          {"boundary_loops", t.boundary_loops.size()},
+          {"genus", t.genus()},
+          {"euler_characteristic", t.euler_characteristic()},
+          {"min_corner_angle_deg", min_corner_angle_deg(lm.mesh)},
+          {"component_stats", comps},
+          {"warnings", lm.mesh.warnings}};
+}
+
+nlohmann::json cones_json(const std::string& file, const io::ConeTargets& c) {
+  auto num_or_null = [](double x) {
+    return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x);
+  };
+  return {{"file", file},
+          {"format", io::to_string(c.format)},
+          {"prescribed", c.num_prescribed},
+          {"count", c.num_cones},
+          {"min_angle", num_or_null(c.min_cone_angle)},
+          {"max_angle", num_or_null(c.max_cone_angle)},
+          {"gauss_bonnet_checked", c.gauss_bonnet_checked},
+          {"gauss_bonnet_residual", c.gauss_bonnet_residual},
+          {"renormalized_by", c.renormalized_by},
+          {"warnings", c.warnings}};
+}
+
+void print_text(const nlohmann::json& j) {
+  std::printf("mesh                  %s\n", j["mesh"].get<std::string>().c_str());
+  std::printf("vertices              %d", j["vertices"].get<int>());
+  if (j["unreferenced_vertices"].get<int>() > 0)
+    std::printf(" (%d unreferenced)", j["unreferenced_vertices"].get<int>());
+  std::printf("\nedges                 %d\nfaces                 %d\ncomponents            %d\n",
+              j["edges"].get<int>(), j["faces"].get<int>(), j["components"].get<int>());
+  std::printf("boundary loops        %d\ngenus                 %d\neuler characteristic  %d\n",
+              j["boundary_loops"].get<int>(), j["genus"].get<int>(),
+              j["euler_characteristic"].get<int>());
+  std::printf("min corner angle      %.6g deg\n", j["min_corner_angle_deg"].get<double>());
+  if (j["components"].get<int>() > 1) {
+    int c = 0;
+    for (const auto& s : j["component_stats"]) {
+      std::printf("  component %d: chi %d, genus %d, boundary loops %d\n", c++,
+                  s["euler_characteristic"].get<int>(), s["genus"].get<int>(),
+                  s["boundary_loops"].get<int>());
+    }
+  }
+  if (j.contains("cones")) {
+    const auto& c = j["cones"];
+    std::printf("cones file            %s (%s)\n", c["file"].get<std::string>().c_str(),
+                c["format"].get<std::string>().c_str());
+    std::printf("prescribed vertices   %d\ncones                 %d\n", c["prescribed"].get<int>(),
+                c["count"].get<int>());
+    if (!c["min_angle"].is_null()) {
+      std::printf("min cone angle        %.17g (%.6g pi)\nmax cone angle        %.17g (%.6g pi)\n",
+                  c["min_angle"].get<double>(), c["min_angle"].get<double>() / M_PI,
+                  c["max_angle"].get<double>(), c["max_angle"].get<double>() / M_PI);
+    }
+    if (c["gauss_bonnet_checked"].get<bool>()) {
+      std::printf("gauss-bonnet residual %.3e\n", c["gauss_bonnet_residual"].get<double>());
+    } else {
+      std::printf("gauss-bonnet residual not checkable (free boundary vertices)\n");
+    }
+    if (c["renormalized_by"].get<double>() > 0) {
+      std::printf("renormalized by       %.3e\n", c["renormalized_by"].get<double>());
+    }
+    for (const auto& w : c["warnings"]) std::printf("warning: %s\n", w.get<std::string>().c_str());
+  }
+  for (const auto& w : j["warnings"]) std::printf("warning: %s\n", w.get<std::string>().c_str());
+}
+
+int run_info(const std::vector<std::string>& argv) {
+  ArgSpec spec;
+  spec.flags = {"--json",
+                "--version",
+                "--help",
+                "-h",
+                "--cones-one-based",
+                "--cones-curvature",
+                "--cones-renormalize",
+                "--triangulate"};
+  spec.options = {"--cones", "--cones-format", "--cones-tolerance"};
+  Args args;
+  std::string error;
+  if (!parse_args(argv, spec, &args, &error)) return usage_error(error);
+  if (args.has("--help") || args.has("-h")) return std::printf("%s", kUsage), 0;
+  if (args.has("--version")) return print_version();
+  if (args.positional.size() != 1) return usage_error("expected exactly one MESH argument");
+  io::ConeReadOptions copt;
+  if (!cone_options(args, &copt, &error)) return usage_error(error);
+  const std::string cone_opts[] = {"--cones-one-based", "--cones-curvature", "--cones-renormalize",
+                                   "--cones-format", "--cones-tolerance"};
+  for (const auto& o : cone_opts) {
+    if (args.has(o) && !args.has("--cones")) return usage_error(o + " needs --cones FILE");
+  }
+
+  io::ReadOptions ropt;
+  ropt.triangulate_polygons = args.has("--triangulate");
+  auto lm = io::load_mesh(args.positional[0], ropt);
+  if (!lm) return input_error(lm.error().message);
+  nlohmann::json j = mesh_json(*lm);
+  if (auto file = args.get("--cones")) {
+    auto cones = io::read_cones(*file, lm->topology, copt);
+    if (!cones) return input_error(cones.error().message);
+    j["cones"] = cones_json(*file, *cones);
+  }
+  if (args.has("--json")) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    print_text(j);
+  }
+  return 0;
+}
+
+const RegisterCommand kRegister("info",
+                                Command{"validate a mesh (and cones) and print its statistics",
+                                        run_info});
+
+}  // namespace
+}  // namespace bdflat::cli
