@@ -7,27 +7,17 @@
 #include <cstdlib>
 #include <string_view>
 
-extern "C" {
-// Declared weak so that the symbol resolves only if some loaded library has it.
-void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*,
-            const double*, const int*, const double*, const int*, const double*, double*,
-            const int*);
-}
-
 namespace bdflat::kernels {
 namespace {
 
 int find_blas(dl_phdr_info* info, size_t /*size*/, void* data) {
   auto* out = static_cast<std::string*>(data);
-  const std::string_view name = info->dlpi_name ? info->dlpi_name : "";
+  const std::string_view name = info->dlpi_name != nullptr ? info->dlpi_name : "";
   if (name.find("libblas") != std::string_view::npos ||
       name.find("libopenblas") != std::string_view::npos) {
     char resolved[PATH_MAX];
-    if (realpath(info->dlpi_name, resolved) != nullptr) {
-      *out = resolved;
-    } else {
-      *out = std::string(name);
-    }
+    *out = realpath(info->dlpi_name, resolved) != nullptr ? std::string(resolved)
+                                                          : std::string(name);
     return 1;
   }
   return 0;
@@ -37,18 +27,28 @@ int find_blas(dl_phdr_info* info, size_t /*size*/, void* data) {
 
 BlasInfo loaded_blas() {
   BlasInfo info;
-  // Touch dgemm so the BLAS dependency of CHOLMOD is certainly loaded.
-  (void)&dgemm_;
+  // CHOLMOD resolves BLAS through the generic soname libblas.so.3 (Debian's
+  // alternatives pick the implementation). Use the copy already mapped into the
+  // process if there is one, else map that same soname so we report exactly the
+  // library CHOLMOD will get.
+  void* handle = dlopen("libblas.so.3", RTLD_LAZY | RTLD_NOLOAD);
+  if (handle == nullptr) handle = dlopen("libblas.so.3", RTLD_LAZY | RTLD_LOCAL);
   dl_iterate_phdr(find_blas, &info.library_path);
   using ConfigFn = char* (*)();
-  auto config = reinterpret_cast<ConfigFn>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+  ConfigFn config = nullptr;
+  if (handle != nullptr) {
+    config = reinterpret_cast<ConfigFn>(dlsym(handle, "openblas_get_config"));
+  }
+  if (config == nullptr) {
+    config = reinterpret_cast<ConfigFn>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+  }
   if (config != nullptr) {
     info.vendor = "OpenBLAS";
     info.config = config();
   } else if (info.library_path.find("/blas/") != std::string::npos) {
     info.vendor = "reference";
   } else {
-    info.vendor = info.library_path.empty() ? "unknown" : "unknown";
+    info.vendor = "unknown";
   }
   return info;
 }

@@ -156,9 +156,11 @@ TEST_CASE("io.read_mesh.bad_files") {
   const Case cases[] = {
       {"polygon_face.obj", "polygon_face.obj:6: polygon face with 4 vertices"},
       {"polygon_face.ply", "face 0: polygon face with 4 vertices"},
-      {"nonmanifold_edge.obj", "nonmanifold_edge.obj:10: non-manifold edge (0, 1): shared by 3 faces"},
+      {"nonmanifold_edge.obj",
+       "nonmanifold_edge.obj:10: non-manifold edge (0, 1): shared by 3 faces"},
       {"nonmanifold_vertex.obj", "nonmanifold_vertex.obj:2: non-manifold vertex 0"},
-      {"inconsistent_orientation.obj", "inconsistent_orientation.obj:8: inconsistent orientation: edge (1, 2)"},
+      {"inconsistent_orientation.obj",
+       "inconsistent_orientation.obj:8: inconsistent orientation: edge (1, 2)"},
       {"moebius.obj", "moebius.obj:25: inconsistent orientation"},
       {"zero_area.obj", "zero_area.obj:6: face 1 (vertices 0, 3, 1) has zero area"},
       {"repeated_triangle.obj", "repeated_triangle.obj:58: duplicate triangle: face 5"},
@@ -180,11 +182,14 @@ TEST_CASE("io.read_mesh.bad_files") {
 
 TEST_CASE("io.read_mesh.topology_errors_name_the_line_in_every_text_format") {
   // The same non-manifold edge in OBJ, OFF and ASCII PLY: the line of the third face.
-  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
-                          "f 1 2 3\nf 2 1 4\n# comment\nf 1 2 5\n";
-  const std::string off = "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n\n3 0 1 4\n";
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+      "f 1 2 3\nf 2 1 4\n# comment\nf 1 2 5\n";
+  const std::string off =
+      "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n\n3 0 1 4\n";
   const std::string ply =
-      "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+      "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
       "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
