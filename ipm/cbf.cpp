@@ -1,0 +1,599 @@
+// CBF v3 reader/writer (see cbf.h for the mapping). The reader parses the text into
+// raw CBF items (cones, coordinates) with line numbers, then maps all cones onto
+// ipm::Problem rows through one selection matrix S:  G = S·A_ext, h = -S·b_ext, where
+// A_ext stacks the constraint rows and the identity rows of the variables.
+#include "ipm/cbf.h"
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <set>
+#include <vector>
+
+namespace bdflat::ipm {
+namespace {
+
+enum class ConeKind { kFree, kNonneg, kNonpos, kZero, kQuad, kRotQuad };
+
+struct ConeSpec {
+  ConeKind kind = ConeKind::kFree;
+  int64_t dim = 0;
+  int64_t first_row = 0;  // first extended row (constraint i, or m + j for variable j)
+};
+
+struct RawCbf {
+  int32_t version = 0;
+  bool have_sense = false;
+  bool maximize = false;
+  int64_t n = -1;  // -1: VAR not seen
+  int64_t m = 0;
+  bool have_con = false;
+  std::vector<ConeSpec> var_cones, con_cones;
+  std::vector<std::pair<int64_t, double>> obja, bcoord;
+  double objb = 0;
+  std::vector<Eigen::Triplet<double, int32_t>> acoord;
+};
+
+// Line cursor over the text: skips blank lines and '#' comments, splits tokens.
+class Lines {
+ public:
+  Lines(std::string_view text, std::string name) : text_(text), name_(std::move(name)) {}
+
+  bool next(std::vector<std::string_view>* tokens) {
+    while (pos_ < text_.size()) {
+      size_t end = text_.find('\n', pos_);
+      if (end == std::string_view::npos) end = text_.size();
+      std::string_view line = text_.substr(pos_, end - pos_);
+      pos_ = end + 1;
+      ++line_no_;
+      tokens->clear();
+      size_t i = 0;
+      while (i < line.size()) {
+        while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+        size_t j = i;
+        while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+        if (j > i) tokens->push_back(line.substr(i, j - i));
+        i = j;
+      }
+      if (tokens->empty() || (*tokens)[0][0] == '#') continue;
+      return true;
+    }
+    return false;
+  }
+  [[nodiscard]] int64_t line() const { return line_no_; }
+  [[nodiscard]] Error error(const std::string& msg) const {
+    return make_error(ErrorCode::kParse, name_ + ":" + std::to_string(line_no_) + ": " + msg);
+  }
+  [[nodiscard]] Error eof_error(const std::string& what, int64_t start) const {
+    return make_error(ErrorCode::kParse, name_ + ":" + std::to_string(line_no_) +
+                                             ": unexpected end of file in " + what +
+                                             " (started at line " + std::to_string(start) + ")");
+  }
+
+ private:
+  std::string_view text_;
+  std::string name_;
+  size_t pos_ = 0;
+  int64_t line_no_ = 0;
+};
+
+bool parse_int(std::string_view s, int64_t* out) {
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return ec == std::errc() && p == s.data() + s.size();
+}
+
+bool parse_double(std::string_view s, double* out) {
+  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(*out);
+}
+
+bool parse_cone_name(std::string_view s, ConeKind* kind) {
+  if (s == "F")
+    *kind = ConeKind::kFree;
+  else if (s == "L+")
+    *kind = ConeKind::kNonneg;
+  else if (s == "L-")
+    *kind = ConeKind::kNonpos;
+  else if (s == "L=")
+    *kind = ConeKind::kZero;
+  else if (s == "Q")
+    *kind = ConeKind::kQuad;
+  else if (s == "QR")
+    *kind = ConeKind::kRotQuad;
+  else
+    return false;
+  return true;
+}
+
+constexpr int64_t kMaxIndex = 2000000000;  // int32 storage of the Problem
+
+// Reads one line of exactly `count` tokens (after the keyword line).
+::bdflat::Status expect_tokens(Lines& in,
+                               std::vector<std::string_view>* tok,
+                               size_t count,
+                               const std::string& what,
+                               int64_t start) {
+  if (!in.next(tok)) return in.eof_error(what, start);
+  if (tok->size() != count) {
+    return in.error(what + ": expected " + std::to_string(count) + " fields, found " +
+                    std::to_string(tok->size()));
+  }
+  return ok();
+}
+
+// "VAR"/"CON": header "total k", then k lines "CONE dim" summing to total.
+::bdflat::Status read_cones(Lines& in,
+                            const std::string& kw,
+                            int64_t* total,
+                            std::vector<ConeSpec>* cones) {
+  const int64_t start = in.line();
+  std::vector<std::string_view> tok;
+  if (::bdflat::Status s = expect_tokens(in, &tok, 2, kw + " header", start); !s) return s;
+  int64_t k = 0;
+  if (!parse_int(tok[0], total) || !parse_int(tok[1], &k) || *total < 0 || k < 0 ||
+      *total > kMaxIndex || k > *total) {
+    return in.error(kw + " header: expected two nonnegative integers 'count cones'");
+  }
+  int64_t sum = 0;
+  for (int64_t c = 0; c < k; ++c) {
+    if (::bdflat::Status s = expect_tokens(in, &tok, 2, kw + " cone", start); !s) return s;
+    ConeSpec spec;
+    if (!parse_cone_name(tok[0], &spec.kind)) {
+      return in.error(kw + ": bad cone name '" + std::string(tok[0]) +
+                      "' (supported: F L+ L- L= Q QR)");
+    }
+    if (!parse_int(tok[1], &spec.dim) || spec.dim < 1 || spec.dim > kMaxIndex) {
+      return in.error(kw + ": bad cone dimension '" + std::string(tok[1]) + "'");
+    }
+    if (spec.kind == ConeKind::kRotQuad && spec.dim < 2) {
+      return in.error(kw + ": QR cone needs dimension >= 2");
+    }
+    spec.first_row = sum;
+    sum += spec.dim;
+    if (sum > *total) {
+      return in.error(kw + ": cone dimensions exceed the declared total " + std::to_string(*total));
+    }
+    cones->push_back(spec);
+  }
+  if (sum != *total) {
+    return in.error(kw + ": cone dimensions sum to " + std::to_string(sum) + " but header says " +
+                    std::to_string(*total));
+  }
+  return ok();
+}
+
+// "OBJACOORD"/"BCOORD": count, then lines "index value" with index < bound.
+::bdflat::Status read_vector(Lines& in,
+                             const std::string& kw,
+                             int64_t bound,
+                             std::vector<std::pair<int64_t, double>>* out) {
+  const int64_t start = in.line();
+  std::vector<std::string_view> tok;
+  if (::bdflat::Status s = expect_tokens(in, &tok, 1, kw + " count", start); !s) return s;
+  int64_t count = 0;
+  if (!parse_int(tok[0], &count) || count < 0) return in.error(kw + ": bad entry count");
+  out->reserve(static_cast<size_t>(std::min<int64_t>(count, 1 << 24)));
+  for (int64_t c = 0; c < count; ++c) {
+    if (::bdflat::Status s = expect_tokens(in, &tok, 2, kw, start); !s) return s;
+    int64_t i = 0;
+    double v = 0;
+    if (!parse_int(tok[0], &i) || i < 0 || i >= bound) {
+      return in.error(kw + ": index '" + std::string(tok[0]) + "' not in [0, " +
+                      std::to_string(bound) + ")");
+    }
+    if (!parse_double(tok[1], &v)) {
+      return in.error(kw + ": bad number '" + std::string(tok[1]) + "'");
+    }
+    out->emplace_back(i, v);
+  }
+  return ok();
+}
+
+::bdflat::Status read_acoord(Lines& in, RawCbf* raw) {
+  const int64_t start = in.line();
+  std::vector<std::string_view> tok;
+  if (::bdflat::Status s = expect_tokens(in, &tok, 1, "ACOORD count", start); !s) return s;
+  int64_t count = 0;
+  if (!parse_int(tok[0], &count) || count < 0) return in.error("ACOORD: bad entry count");
+  raw->acoord.reserve(static_cast<size_t>(std::min<int64_t>(count, 1 << 26)));
+  for (int64_t c = 0; c < count; ++c) {
+    if (::bdflat::Status s = expect_tokens(in, &tok, 3, "ACOORD", start); !s) return s;
+    int64_t i = 0, j = 0;
+    double v = 0;
+    if (!parse_int(tok[0], &i) || i < 0 || i >= raw->m) {
+      return in.error("ACOORD: row '" + std::string(tok[0]) + "' not in [0, " +
+                      std::to_string(raw->m) + ")");
+    }
+    if (!parse_int(tok[1], &j) || j < 0 || j >= raw->n) {
+      return in.error("ACOORD: column '" + std::string(tok[1]) + "' not in [0, " +
+                      std::to_string(raw->n) + ")");
+    }
+    if (!parse_double(tok[2], &v))
+      return in.error("ACOORD: bad number '" + std::string(tok[2]) + "'");
+    raw->acoord.emplace_back(static_cast<int32_t>(i), static_cast<int32_t>(j), v);
+  }
+  return ok();
+}
+
+// One keyword item; `tok` holds the keyword line.
+::bdflat::Status read_item(Lines& in, std::string_view kw, RawCbf* raw) {
+  std::vector<std::string_view> tok;
+  const int64_t start = in.line();
+  const std::string k(kw);
+  if (kw == "VER") {
+    if (::bdflat::Status s = expect_tokens(in, &tok, 1, "VER", start); !s) return s;
+    int64_t v = 0;
+    if (!parse_int(tok[0], &v) || v < 1 || v > 3) {
+      return in.error("VER: unsupported version '" + std::string(tok[0]) + "' (1-3 accepted)");
+    }
+    raw->version = static_cast<int32_t>(v);
+  } else if (kw == "OBJSENSE") {
+    if (::bdflat::Status s = expect_tokens(in, &tok, 1, "OBJSENSE", start); !s) return s;
+    if (tok[0] != "MIN" && tok[0] != "MAX") {
+      return in.error("OBJSENSE: expected MIN or MAX, found '" + std::string(tok[0]) + "'");
+    }
+    raw->have_sense = true;
+    raw->maximize = tok[0] == "MAX";
+  } else if (kw == "VAR") {
+    return read_cones(in, k, &raw->n, &raw->var_cones);
+  } else if (kw == "CON") {
+    raw->have_con = true;
+    return read_cones(in, k, &raw->m, &raw->con_cones);
+  } else if (kw == "OBJACOORD" || kw == "ACOORD") {
+    if (raw->n < 0) return in.error(k + " before VAR");
+    if (kw == "ACOORD" && !raw->have_con) return in.error("ACOORD before CON");
+    return kw == "ACOORD" ? read_acoord(in, raw) : read_vector(in, k, raw->n, &raw->obja);
+  } else if (kw == "BCOORD") {
+    if (!raw->have_con) return in.error("BCOORD before CON");
+    return read_vector(in, k, raw->m, &raw->bcoord);
+  } else if (kw == "OBJBCOORD") {
+    if (::bdflat::Status s = expect_tokens(in, &tok, 1, "OBJBCOORD", start); !s) return s;
+    if (!parse_double(tok[0], &raw->objb)) {
+      return in.error("OBJBCOORD: bad number '" + std::string(tok[0]) + "'");
+    }
+  } else {
+    static const std::set<std::string_view> kUnsupported = {
+        "INT",    "PSDVAR", "PSDCON", "OBJFCOORD", "FCOORD",
+        "HCOORD", "DCOORD", "CHANGE", "POWCONES",  "POW*CONES"};
+    if (kUnsupported.count(kw) != 0) return in.error("unsupported CBF keyword '" + k + "'");
+    return in.error("unknown keyword '" + k + "'");
+  }
+  return ok();
+}
+
+::bdflat::Status parse_raw(std::string_view text, const std::string& name, RawCbf* raw) {
+  Lines in(text, name);
+  std::set<std::string> seen;
+  std::vector<std::string_view> tok;
+  while (in.next(&tok)) {
+    if (tok.size() != 1) {
+      return in.error("expected a keyword alone on its line, found " + std::to_string(tok.size()) +
+                      " fields (more entries than the declared count?)");
+    }
+    const std::string kw(tok[0]);
+    if (seen.empty() && kw != "VER") return in.error("the file must start with VER");
+    if (!seen.insert(kw).second) return in.error("duplicate keyword '" + kw + "'");
+    if (::bdflat::Status s = read_item(in, tok[0], raw); !s) return s;
+  }
+  const std::string where = name + ":" + std::to_string(in.line()) + ": ";
+  if (seen.empty()) return make_error(ErrorCode::kParse, where + "empty file (no VER)");
+  if (!raw->have_sense) return make_error(ErrorCode::kParse, where + "missing OBJSENSE");
+  if (raw->n < 0) return make_error(ErrorCode::kParse, where + "missing VAR");
+  if (raw->m + 2 * raw->n > kMaxIndex) {
+    return make_error(ErrorCode::kParse, where + "problem too large for 32-bit indices");
+  }
+  return ok();
+}
+
+// Selection matrices S (G rows) and E (A rows) over the extended rows, see file header.
+struct Selection {
+  SparseMatrix S, E;
+  int32_t nonneg = 0, rotated = 0;
+  std::vector<int32_t> soc;
+};
+
+Selection select_rows(const std::vector<ConeSpec>& cones, int64_t ext_rows) {
+  using Trip = Eigen::Triplet<double, int32_t>;
+  std::vector<Trip> sel_g, sel_a;
+  int32_t row_g = 0, row_a = 0, nonneg = 0, rotated = 0;
+  std::vector<int32_t> soc;
+  auto g = [&](int64_t src, double coef) {
+    sel_g.emplace_back(row_g, static_cast<int32_t>(src), coef);
+  };
+  for (const ConeSpec& c : cones) {  // pass 1: orthant rows and equalities
+    for (int64_t r = 0; r < c.dim; ++r) {
+      const int64_t src = c.first_row + r;
+      if (c.kind == ConeKind::kNonneg || c.kind == ConeKind::kNonpos) {
+        g(src, c.kind == ConeKind::kNonneg ? -1.0 : 1.0);
+        ++row_g;
+        ++nonneg;
+      } else if (c.kind == ConeKind::kZero) {
+        sel_a.emplace_back(row_a++, static_cast<int32_t>(src), 1.0);
+      }
+    }
+  }
+  const double r2 = std::sqrt(0.5);
+  for (const ConeSpec& c : cones) {  // pass 2: SOC blocks in order
+    if (c.kind != ConeKind::kQuad && c.kind != ConeKind::kRotQuad) continue;
+    int64_t r = 0;
+    if (c.kind == ConeKind::kRotQuad) {  // ((p+q)/√2, (p-q)/√2) from rows (p, q), negated
+      g(c.first_row, -r2), g(c.first_row + 1, -r2), ++row_g;
+      g(c.first_row, -r2), g(c.first_row + 1, r2), ++row_g;
+      r = 2;
+      ++rotated;
+    }
+    for (; r < c.dim; ++r) g(c.first_row + r, -1.0), ++row_g;
+    soc.push_back(static_cast<int32_t>(c.dim));
+  }
+  Selection out;
+  out.S.resize(row_g, ext_rows);
+  out.E.resize(row_a, ext_rows);
+  out.S.setFromTriplets(sel_g.begin(), sel_g.end());
+  out.E.setFromTriplets(sel_a.begin(), sel_a.end());
+  out.nonneg = nonneg, out.rotated = rotated, out.soc = std::move(soc);
+  return out;
+}
+
+// Maps the raw cones onto Problem rows (see file header).
+Problem build_problem(const RawCbf& raw, CbfInfo* info) {
+  const int64_t m = raw.m, n = raw.n;
+  std::vector<Eigen::Triplet<double, int32_t>> ext = raw.acoord;
+  Vector bext = Vector::Zero(m + n);
+  for (const auto& [i, v] : raw.bcoord) bext[i] += v;
+  std::vector<ConeSpec> cones;  // variable cones (rows shifted by m), then constraint cones
+  for (ConeSpec c : raw.var_cones) {
+    c.first_row += m;
+    cones.push_back(c);
+    if (c.kind == ConeKind::kFree) continue;
+    for (int64_t r = 0; r < c.dim; ++r) {
+      ext.emplace_back(static_cast<int32_t>(c.first_row + r),
+                       static_cast<int32_t>(c.first_row + r - m), 1.0);
+    }
+  }
+  cones.insert(cones.end(), raw.con_cones.begin(), raw.con_cones.end());
+  SparseMatrix Aext(m + n, n);
+  Aext.setFromTriplets(ext.begin(), ext.end());
+
+  const Selection sel = select_rows(cones, m + n);
+
+  Problem p;
+  p.P.resize(n, n);
+  p.q = Vector::Zero(n);
+  for (const auto& [j, v] : raw.obja) p.q[j] += v;
+  p.objective_offset = raw.objb;
+  if (raw.maximize) p.q = -p.q, p.objective_offset = -p.objective_offset;
+  p.G = sel.S * Aext;
+  p.h = -(sel.S * bext);
+  p.A = sel.E * Aext;
+  p.b = -(sel.E * bext);
+  p.G.makeCompressed();
+  p.A.makeCompressed();
+  p.cones.nonneg = sel.nonneg;
+  p.cones.soc = sel.soc;
+  if (info != nullptr) {
+    info->version = raw.version;
+    info->maximize = raw.maximize;
+    info->num_variables = n;
+    info->num_constraints = m;
+    info->num_rotated = sel.rotated;
+  }
+  return p;
+}
+
+void put(std::string* out, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+void put(std::string* out, const char* fmt, ...) {
+  char buf[128];
+  va_list ap;
+  va_start(ap, fmt);
+  const int len = std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  out->append(buf, static_cast<size_t>(std::max(len, 0)));
+}
+
+// F (n x r) with P = F F' for the PSD matrix P (upper triangle stored); see cbf.h.
+Expected<SparseMatrix> psd_factor(const SparseMatrix& P_upper) {
+  const auto n = static_cast<int32_t>(P_upper.cols());
+  SparseMatrix full = P_upper.selfadjointView<Eigen::Upper>();
+  std::vector<int32_t> index(static_cast<size_t>(n), -1), active;
+  double scale = 0;
+  for (int32_t j = 0; j < n; ++j) {
+    const double d = full.coeff(j, j);
+    if (d < 0)
+      return make_error(ErrorCode::kInvalidArgument,
+                        "P is not PSD: P(" + std::to_string(j) + "," + std::to_string(j) + ") < 0");
+    if (d > 0)
+      index[static_cast<size_t>(j)] = static_cast<int32_t>(active.size()), active.push_back(j);
+    scale = std::max(scale, d);
+  }
+  std::vector<Eigen::Triplet<double, int32_t>> sub_t;
+  for (int32_t j = 0; j < n; ++j) {
+    for (SparseMatrix::InnerIterator it(full, j); it; ++it) {
+      if (it.value() == 0) continue;
+      const int32_t a = index[static_cast<size_t>(it.row())], b = index[static_cast<size_t>(j)];
+      if (a < 0 || b < 0)
+        return make_error(
+            ErrorCode::kInvalidArgument,
+            "P is not PSD: zero diagonal with a nonzero in column " + std::to_string(j));
+      sub_t.emplace_back(a, b, it.value());
+    }
+  }
+  const auto k = static_cast<int32_t>(active.size());
+  SparseMatrix sub(k, k), F_sub;
+  sub.setFromTriplets(sub_t.begin(), sub_t.end());
+  Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int32_t>> llt(sub);
+  if (llt.info() == Eigen::Success) {
+    SparseMatrix L = llt.matrixL();
+    F_sub = llt.permutationPinv() * L;
+  } else if (k <= 4000) {  // singular PSD: pivoted dense LDL', zero pivots dropped
+    const Eigen::MatrixXd sub_dense(sub);
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(sub_dense);
+    const Vector D = ldlt.vectorD();
+    if (ldlt.info() != Eigen::Success || D.minCoeff() < -1e-12 * scale) {
+      return make_error(ErrorCode::kInvalidArgument, "P is not PSD (negative pivot in LDL')");
+    }
+    Eigen::MatrixXd L = ldlt.matrixL();
+    L = ldlt.transpositionsP().transpose() * L;
+    std::vector<Eigen::Triplet<double, int32_t>> ft;
+    int32_t col = 0;
+    for (int32_t c = 0; c < k; ++c) {
+      if (D[c] <= 1e-14 * scale) continue;
+      for (int32_t r = 0; r < k; ++r) {
+        if (L(r, c) != 0) ft.emplace_back(r, col, L(r, c) * std::sqrt(D[c]));
+      }
+      ++col;
+    }
+    F_sub.resize(k, col);
+    F_sub.setFromTriplets(ft.begin(), ft.end());
+  } else {
+    return make_error(
+        ErrorCode::kInvalidArgument,
+        "P is singular or not PSD (sparse Cholesky failed, too large for the dense fallback)");
+  }
+  const SparseMatrix residual = SparseMatrix(F_sub * SparseMatrix(F_sub.transpose())) - sub;
+  double err = 0;
+  for (int32_t k2 = 0; k2 < residual.nonZeros(); ++k2)
+    err = std::max(err, std::abs(residual.valuePtr()[k2]));
+  if (err > 1e-9 * std::max(1.0, scale)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "P is not PSD (factor residual " + std::to_string(err) + ")");
+  }
+  std::vector<Eigen::Triplet<double, int32_t>> ft;
+  for (int32_t c = 0; c < F_sub.outerSize(); ++c) {
+    for (SparseMatrix::InnerIterator it(F_sub, c); it; ++it)
+      ft.emplace_back(active[static_cast<size_t>(it.row())], c, it.value());
+  }
+  SparseMatrix F(n, F_sub.cols());
+  F.setFromTriplets(ft.begin(), ft.end());
+  return F;
+}
+
+// Appends "i [j] value\n"; std::to_chars(general, 17) is specified as printf("%.17g"),
+// several times faster than vsnprintf on the 3M-line files of the benchmarks.
+void put_entry(std::string* out, int64_t i, int64_t j, double v) {
+  char buf[96];
+  char* p = std::to_chars(buf, buf + 24, i).ptr;
+  *p++ = ' ';
+  if (j >= 0) {
+    p = std::to_chars(p, p + 24, j).ptr;
+    *p++ = ' ';
+  }
+  p = std::to_chars(p, buf + sizeof buf - 1, v, std::chars_format::general, 17).ptr;
+  *p++ = '\n';
+  out->append(buf, static_cast<size_t>(p - buf));
+}
+
+void put_matrix(std::string* out, const SparseMatrix& M, int64_t row0, double sign) {
+  for (int32_t j = 0; j < M.outerSize(); ++j) {
+    for (SparseMatrix::InnerIterator it(M, j); it; ++it) {
+      put_entry(out, row0 + it.row(), j, sign * it.value());
+    }
+  }
+}
+
+int64_t count_nonzero(const Vector& v) { return (v.array() != 0).count(); }
+
+}  // namespace
+
+Expected<std::string> format_cbf(const Problem& problem) {
+  if (::bdflat::Status s = problem.validate(); !s) return s.error();
+  const Problem& p = problem;
+  const int64_t n = p.num_variables(), m = p.G.rows(), ne = p.A.rows();
+  const bool epi = p.P.nonZeros() > 0 && SparseMatrix(p.P).norm() > 0;
+  SparseMatrix F;
+  if (epi) {
+    auto f = psd_factor(p.P);
+    if (!f) return f.error();
+    F = std::move(*f);
+  }
+  const int64_t nv = n + (epi ? 1 : 0), r = epi ? F.cols() + 2 : 0;
+  const int64_t ncones =
+      (p.cones.nonneg > 0) + static_cast<int64_t>(p.cones.soc.size()) + (ne > 0) + (epi ? 1 : 0);
+  std::string out;
+  out.reserve(static_cast<size_t>(40 * (p.G.nonZeros() + p.A.nonZeros() + m + 100)));
+  put(&out, "# written by bdflat ipm::write_cbf\nVER\n3\n\nOBJSENSE\nMIN\n\n");
+  put(&out, "VAR\n%lld 1\nF %lld\n\n", static_cast<long long>(nv), static_cast<long long>(nv));
+  if (ncones > 0) {
+    put(&out, "CON\n%lld %lld\n", static_cast<long long>(m + ne + r),
+        static_cast<long long>(ncones));
+    if (p.cones.nonneg > 0) put(&out, "L+ %d\n", p.cones.nonneg);
+    for (int32_t d : p.cones.soc) put(&out, "Q %d\n", d);
+    if (ne > 0) put(&out, "L= %lld\n", static_cast<long long>(ne));
+    if (epi) put(&out, "QR %lld\n", static_cast<long long>(r));
+    out += '\n';
+  }
+  put(&out, "OBJACOORD\n%lld\n", static_cast<long long>(count_nonzero(p.q) + (epi ? 1 : 0)));
+  for (int64_t j = 0; j < n; ++j) {
+    if (p.q[j] != 0) put_entry(&out, j, -1, p.q[j]);
+  }
+  if (epi) put(&out, "%lld 1\n", static_cast<long long>(n));
+  if (p.objective_offset != 0) put(&out, "\nOBJBCOORD\n%.17g\n", p.objective_offset);
+  const int64_t na = p.G.nonZeros() + p.A.nonZeros() + (epi ? F.nonZeros() + 1 : 0);
+  if (na > 0) {
+    put(&out, "\nACOORD\n%lld\n", static_cast<long long>(na));
+    put_matrix(&out, p.G, 0, -1.0);  // CBF: A_cbf x + b_cbf ∈ K  with A_cbf = -G, b_cbf = h
+    put_matrix(&out, p.A, m, 1.0);   // A x - b = 0  (L=)
+    if (epi) {
+      put(&out, "%lld %lld 1\n", static_cast<long long>(m + ne), static_cast<long long>(n));
+      put_matrix(&out, SparseMatrix(F.transpose()), m + ne + 2, 1.0);  // z = F'x
+    }
+  }
+  const int64_t nb = count_nonzero(p.h) + count_nonzero(p.b) + (epi ? 1 : 0);
+  if (nb > 0) {
+    put(&out, "\nBCOORD\n%lld\n", static_cast<long long>(nb));
+    for (int64_t i = 0; i < m; ++i) {
+      if (p.h[i] != 0) put_entry(&out, i, -1, p.h[i]);
+    }
+    for (int64_t i = 0; i < ne; ++i) {
+      if (p.b[i] != 0) put_entry(&out, m + i, -1, -p.b[i]);
+    }
+    if (epi) put(&out, "%lld 1\n", static_cast<long long>(m + ne + 1));  // QR second entry = 1
+  }
+  return out;
+}
+
+::bdflat::Status write_cbf(const Problem& problem, const std::string& path) {
+  auto text = format_cbf(problem);
+  if (!text) return text.error();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return make_error(ErrorCode::kIo, path + ": cannot open for writing");
+  const size_t written = std::fwrite(text->data(), 1, text->size(), f);
+  const bool closed = std::fclose(f) == 0;
+  if (written != text->size() || !closed)
+    return make_error(ErrorCode::kIo, path + ": write failed");
+  return ok();
+}
+
+Expected<Problem> parse_cbf(std::string_view text, const std::string& source_name, CbfInfo* info) {
+  RawCbf raw;
+  if (::bdflat::Status s = parse_raw(text, source_name, &raw); !s) return s.error();
+  for (auto* list : {&raw.var_cones, &raw.con_cones}) {
+    for (ConeSpec& c : *list) {  // Q^1 = {p >= 0}: treat as L+ (same set)
+      if (c.kind == ConeKind::kQuad && c.dim == 1) c.kind = ConeKind::kNonneg;
+    }
+  }
+  Problem p = build_problem(raw, info);
+  if (::bdflat::Status s = p.validate(); !s) {
+    return make_error(ErrorCode::kParse, source_name + ": " + s.error().message);
+  }
+  return p;
+}
+
+Expected<Problem> read_cbf(const std::string& path, CbfInfo* info) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return make_error(ErrorCode::kIo, path + ": cannot open for reading");
+  std::string text;
+  char buf[1 << 16];
+  size_t got = 0;
+  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) return make_error(ErrorCode::kIo, path + ": read error");
+  return parse_cbf(text, path, info);
+}
+
+}  // namespace bdflat::ipm

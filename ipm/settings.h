@@ -1,0 +1,62 @@
+// ipm::Settings: every knob of the interior-point solver, with defaults (Clarabel/ECOS
+// values, see notes/socp-solvers.md §1). validate() names the first bad field.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+#include "kernels/expected.h"
+#include "kernels/spd_factorization.h"
+
+namespace bdflat::ipm {
+
+struct Settings {
+  // --- termination (full accuracy) ---
+  double tol_gap_abs = 1e-8;     // |pcost - dcost| <= tol_gap_abs, or
+  double tol_gap_rel = 1e-8;     // |pcost - dcost| <= tol_gap_rel * max(1, min(|pcost|,|dcost|))
+  double tol_feas = 1e-8;        // primal/dual residuals relative to max(1, data + iterate norms)
+  double tol_infeas_abs = 1e-8;  // certificate residual bound (absolute)
+  double tol_infeas_rel = 1e-8;  // certificate residual bound relative to |h'z + b'y| or |q'x|
+  double tol_ktratio = 1e-6;     // kappa/tau below this for an optimality exit
+  // --- reduced accuracy (kAlmostSolved when progress stops) ---
+  double reduced_tol_gap_abs = 5e-5;     // as tol_gap_abs
+  double reduced_tol_gap_rel = 5e-5;     // as tol_gap_rel
+  double reduced_tol_feas = 1e-4;        // as tol_feas
+  double reduced_tol_infeas_abs = 5e-5;  // as tol_infeas_abs
+  double reduced_tol_infeas_rel = 5e-5;  // as tol_infeas_rel
+  double reduced_tol_ktratio = 1e-4;     // as tol_ktratio
+  // --- iteration control ---
+  int32_t max_iter = 100;                                         // IPM iteration cap
+  double time_limit_s = std::numeric_limits<double>::infinity();  // wall-clock cap (s)
+  double max_step_fraction = 0.99;  // step = fraction * step to the cone boundary
+  double min_step = 1e-8;           // alpha below this for 3 iterations -> insufficient progress
+  int32_t verbosity = 0;            // 0 silent, 1 one line per iteration to stdout
+  int32_t num_threads = 0;          // OpenMP threads for assembly/cones; 0 = runtime default
+  // --- KKT linear algebra ---
+  double static_reg = 1e-8;  // delta = static_reg + static_reg_proportional * max diag(H)
+  double static_reg_proportional =
+      1e-16;  //   added to the x diagonal (and -static_reg on the y diagonal)
+  double dynamic_shift_initial =
+      1e-13;  // first extra shift after kNotPositiveDefinite, times max(1, max diag(H))
+  double dynamic_shift_growth = 100.0;  // beta *= growth on each further failure
+  int32_t max_factor_retries = 6;       // refactorizations with larger shift before kNumericalError
+  int32_t refine_max_iter = 10;         // iterative refinement steps on the unreduced KKT residual
+  bool refine_affine = true;       // refine the predictor direction too (false saves ~1 solve per
+                                   //   iteration; one seeded random test then ends kAlmostSolved)
+  double refine_reltol = 1e-13;    // stop when ||res|| <= reltol * ||rhs|| (+ abstol)
+  double refine_abstol = 1e-12;    // absolute part of the refinement stopping test
+  double refine_stop_ratio = 5.0;  // stop when the residual falls by less than this factor
+  kernels::Ordering ordering = kernels::Ordering::kMetis;  // CHOLMOD fill-reducing ordering
+  bool dense_columns = true;          // keep dense columns out of the factor (bordered solve)
+  int32_t dense_column_min_nnz = 40;  // a column of G is dense if nnz > max(this,
+  double dense_column_factor = 10.0;  //   factor * nnz(G)/n)
+  int32_t max_dense_columns = 32;     // at most this many columns are treated as dense
+  // --- data scaling ---
+  int32_t equilibrate_passes = 10;  // Ruiz passes on [P A' G'; A; G] (0 = off)
+  double equilibrate_min = 1e-4;    // clip of each scaling factor from below
+  double equilibrate_max = 1e4;     // clip of each scaling factor from above
+
+  [[nodiscard]] ::bdflat::Status validate() const;
+};
+
+}  // namespace bdflat::ipm

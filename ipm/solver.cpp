@@ -1,0 +1,162 @@
+// ipm::Solver: the predictor-corrector loop on the homogeneous embedding; see solver.h.
+// Newton system for a right-hand side d = (d_x, d_y, d_z, d_tau, d_s, d_kappa):
+//   K [x2; y2; z2] = [-d_x; -d_y; -d_z + W (lambda \ d_s)],  K [x1; y1; z1] = [-q; b; h],
+//   dtau = (-d_tau + d_kappa/tau - (q + 2Px/tau)'x2 - b'y2 - h'z2)
+//          / ((q + 2Px/tau)'x1 + b'y1 + h'z1 - x'Px/tau^2 - kappa/tau)
+//   (the denominator equals -(||x1 - x/tau||_P^2 + ||W z1||^2 + kappa/tau) < 0 for exact solves),
+//   (dx, dy, dz) = v2 + dtau v1,  ds = -W (lambda \ d_s + W dz),  dkappa = -(d_kappa + kappa
+//   dtau)/tau.
+// Affine: d = (r, lambda o lambda, tau kappa); combined: d = ((1 - sigma) r,
+//   lambda o lambda + (W^{-1} ds_a) o (W dz_a) - sigma mu e, tau kappa + dtau_a dkappa_a - sigma
+//   mu),
+// sigma = (1 - alpha_aff)^3 [Mehrotra; ECOS; Clarabel].
+#include "ipm/solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "ipm/solver_impl.h"
+#include "kernels/parallel_for.h"
+#include "kernels/timer.h"
+
+namespace bdflat::ipm {
+
+::bdflat::Status Solver::Impl::prepare(const Problem& p) {
+  kernels::Timer timer;
+  const bool reuse = pattern.has_value() && p.same_pattern(*pattern);
+  if (!reuse) {
+    K = ConeSet(p.cones);
+    if (auto st = kkt.setup(p, K, settings, *timings); !st) return st;
+    total_analyses += timings->analyses;
+    pattern = p;
+  }
+  sp.eq = equilibrate(p, K, settings.equilibrate_passes, settings.equilibrate_min,
+                      settings.equilibrate_max, sp.data);
+  const SparseMatrix Pt = sp.data.P.transpose();
+  sp.Pfull = sp.data.P + Pt;
+  for (Eigen::Index j = 0; j < sp.Pfull.outerSize(); ++j) {
+    for (SparseMatrix::InnerIterator e(sp.Pfull, j); e; ++e) {
+      if (e.row() == j) e.valueRef() *= 0.5;
+    }
+  }
+  auto nrm = [](const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; };
+  sp.norm_q = nrm(p.q);
+  sp.norm_h = nrm(p.h);
+  sp.norm_b = nrm(p.b);
+  kkt.load_values(sp.data);
+  timings->setup_s += timer.seconds() - (reuse ? 0.0 : timings->analyze_s);
+  return ::bdflat::ok();
+}
+
+bool Solver::Impl::factor_kkt(const NtScaling& scaling, int32_t& retries) {
+  return kkt.factor(scaling, *timings, retries) == kernels::FactorStatus::kOk;
+}
+
+// ECOS/CVXOPT initialization with W = I: x, s from K [x; y; -s] = [0; b; h],
+// y, z from K [x; y; z] = [-q; 0; 0], both shifted into int K.
+bool Solver::Impl::initialize() {
+  const int32_t n = sp.data.num_variables(), m = K.rows();
+  const auto p = static_cast<int32_t>(sp.data.A.rows());
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(m);
+  K.add_identity(e, 1.0);
+  if (!W.compute(K, e, e)) return false;
+  int32_t retries = 0;
+  if (!factor_kkt(W, retries)) return false;
+  Eigen::VectorXd xs, ys, zs, xd, yd, zd;
+  kkt.solve(Eigen::VectorXd::Zero(n), sp.data.b, sp.data.h, xs, ys, zs, *timings);
+  kkt.solve(-sp.data.q, Eigen::VectorXd::Zero(p), Eigen::VectorXd::Zero(m), xd, yd, zd, *timings);
+  it.x = xs;
+  it.s = -zs;
+  it.y = yd;
+  it.z = zd;
+  for (Eigen::VectorXd* v : {&it.s, &it.z}) {
+    const double a = -K.min_margin(*v);
+    if (m > 0 && a >= 0.0) K.add_identity(*v, 1.0 + a);
+  }
+  it.tau = 1.0;
+  it.kappa = 1.0;
+  return it.x.allFinite() && it.s.allFinite() && it.z.allFinite() && it.y.allFinite();
+}
+
+bool Solver::Impl::scale_cones() {
+  kernels::ScopedTimer st(&timings->cones_s);
+  return W.compute(K, it.s, it.z);
+}
+
+void Solver::Impl::solve_constant() {
+  kkt.solve(-sp.data.q, sp.data.b, sp.data.h, x1, y1, z1, *timings);
+  const Eigen::VectorXd dxt = x1 - it.x / it.tau;
+  Eigen::VectorXd wz;
+  W.apply_w(K, z1, wz);
+  const double stable = -(dxt.dot(sp.Pfull * dxt) + wz.squaredNorm() + it.kappa / it.tau);
+  // The direct form keeps the linearized tau row exact even when the K solves carry
+  // small errors (the stable form above assumes exact solves); it equals `stable` in
+  // exact arithmetic and is used unless rounding made it non-negative.
+  const double tau = it.tau;
+  const double direct = (sp.data.q + 2.0 / tau * r.Px).dot(x1) + sp.data.b.dot(y1) +
+                        sp.data.h.dot(z1) - r.xPx / (tau * tau) - it.kappa / tau;
+  den = direct < 0.0 ? direct : stable;
+}
+
+void Solver::Impl::direction(double one_minus_sigma,
+                             const Eigen::VectorXd& ds_rhs,
+                             double dkappa_rhs,
+                             int32_t max_refine,
+                             Dir& d) {
+  Eigen::VectorXd t, wt;
+  {
+    kernels::ScopedTimer st(&timings->cones_s);
+    K.inverse_product(W.lambda, ds_rhs, t);
+    W.apply_w(K, t, wt);
+  }
+  const double g = one_minus_sigma;
+  const Eigen::VectorXd rz = -g * r.rz + wt;
+  Eigen::VectorXd x2, y2, z2;
+  d.refine = kkt.solve(-g * r.rx, -g * r.ry, rz, x2, y2, z2, *timings, max_refine);
+  const double tau = it.tau;
+  const double num = -g * r.rtau + dkappa_rhs / tau - (sp.data.q + 2.0 / tau * r.Px).dot(x2) -
+                     sp.data.b.dot(y2) - sp.data.h.dot(z2);
+  d.tau = num / den;
+  d.x = x2 + d.tau * x1;
+  d.y = y2 + d.tau * y1;
+  d.z = z2 + d.tau * z1;
+  d.kappa = -(dkappa_rhs + it.kappa * d.tau) / tau;
+  Eigen::VectorXd wdz;
+  kernels::ScopedTimer st(&timings->cones_s);
+  W.apply_w(K, d.z, wdz);
+  wdz += t;
+  W.apply_w(K, wdz, d.s);
+  d.s = -d.s;
+}
+
+double Solver::Impl::step_length(const Dir& d, double fraction) const {
+  kernels::ScopedTimer st(&timings->cones_s);
+  double a = std::numeric_limits<double>::infinity();
+  if (d.tau < 0.0) a = std::min(a, -it.tau / d.tau);
+  if (d.kappa < 0.0) a = std::min(a, -it.kappa / d.kappa);
+  a = K.max_step(it.s, d.s, a);
+  a = K.max_step(it.z, d.z, a);
+  return std::min(1.0, fraction * a);
+}
+
+void Solver::Impl::take_step(const Dir& d, double alpha) {
+  it.x += alpha * d.x;
+  it.y += alpha * d.y;
+  it.z += alpha * d.z;
+  it.s += alpha * d.s;
+  it.tau += alpha * d.tau;
+  it.kappa += alpha * d.kappa;
+}
+
+Solver::Solver(Settings settings) : impl_(std::make_unique<Impl>()) { impl_->settings = settings; }
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+const Settings& Solver::settings() const noexcept { return impl_->settings; }
+int32_t Solver::num_analyses() const noexcept { return impl_->total_analyses; }
+
+}  // namespace bdflat::ipm

@@ -1,0 +1,48 @@
+// ipm::Solver: primal-dual interior-point method for
+//   min 1/2 x'Px + q'x  s.t.  Gx + s = h, s in K (R+^l x Q^n1 x ...), Ax = b
+// on the homogeneous embedding with quadratic objective (tau, kappa; Goulart & Chen 2024,
+// reducing to the CVXOPT/ECOS conelp embedding when P = 0), NT scaling, Mehrotra
+// predictor-corrector. The KKT system is reduced to SPD normal equations factored by
+// CHOLMOD; the symbolic analysis is kept and reused by the next solve() of a problem
+// with the same pattern (Problem::same_pattern). Dense columns of G (e.g. a shared
+// epigraph t) and the rows of A are eliminated through a dense k x k Schur complement
+// (k = dense columns + rows of A): equality constraints are meant to be few (<= ~100s).
+// Thread count: settings.num_threads for our OpenMP loops; CHOLMOD uses the BLAS threads.
+// On a loaded machine run with OMP_WAIT_POLICY=passive (OpenMP spinning next to
+// OpenBLAS's threads costs up to 20x; measured).
+#pragma once
+
+#include <memory>
+
+#include "ipm/problem.h"
+#include "ipm/result.h"
+#include "ipm/settings.h"
+#include "kernels/expected.h"
+
+namespace bdflat::ipm {
+
+class Solver {
+ public:
+  explicit Solver(Settings settings = {});
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  // Solves `problem`. Errors (Expected) only for invalid settings/problem or a failed
+  // setup (e.g. CHOLMOD out of memory during analysis); solver outcomes, including
+  // infeasibility and numerical trouble, are in Result::status.
+  // The analysis is reused when problem.same_pattern(previous problem).
+  Expected<Result> solve(const Problem& problem);
+
+  [[nodiscard]] const Settings& settings() const noexcept;
+  // Symbolic analyses done so far by this object (for reuse checks).
+  [[nodiscard]] int32_t num_analyses() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bdflat::ipm

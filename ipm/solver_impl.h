@@ -1,0 +1,74 @@
+// Internal to ipm/: Solver::Impl, the state and named steps of the IPM (solver.cpp)
+// driven by Solver::solve (solver_loop.cpp).
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "ipm/iterate.h"
+#include "ipm/kkt_system.h"
+#include "ipm/solver.h"
+
+namespace bdflat::ipm {
+
+using detail::Iterate;
+using detail::Metrics;
+using detail::Residuals;
+using detail::ScaledProblem;
+
+// Bookkeeping of the main loop: outcome so far, best iterate, step statistics.
+struct LoopState {
+  Status status = Status::kMaxIterations;
+  std::string message;
+  Iterate best;
+  Metrics best_m;
+  double best_merit = std::numeric_limits<double>::infinity();
+  int32_t k = 0, small_steps = 0, since_best = 0, refine = 0, retries = 0;
+  double alpha = 0.0, sigma = 0.0;
+};
+
+struct Solver::Impl {
+  Settings settings;
+  std::optional<Problem> pattern;  // problem whose pattern the KKT analysis belongs to
+  ConeSet K;
+  KktSystem kkt;
+  int32_t total_analyses = 0;
+
+  // Per-solve state.
+  ScaledProblem sp;
+  Iterate it;
+  Residuals r;
+  NtScaling W;
+  Eigen::VectorXd x1, y1, z1;  // K v1 = [-q; b; h]
+  double den = 0.0;            // dtau denominator
+  Timings* timings = nullptr;
+
+  ::bdflat::Status prepare(const Problem& p);
+  bool factor_kkt(const NtScaling& scaling, int32_t& retries);
+  bool initialize();
+  bool scale_cones();
+  void solve_constant();
+  struct Dir {
+    Eigen::VectorXd x, y, z, s;
+    double tau = 0, kappa = 0;
+    int32_t refine = 0;
+  };
+  // max_refine: refinement steps for this direction (< 0: settings.refine_max_iter).
+  void direction(double one_minus_sigma,
+                 const Eigen::VectorXd& ds_rhs,
+                 double dkappa_rhs,
+                 int32_t max_refine,
+                 Dir& d);
+  double step_length(const Dir& d, double fraction) const;
+  void take_step(const Dir& d, double alpha);
+  // One Mehrotra predictor-corrector iteration from the current iterate (whose metrics
+  // are mt); false (with st.status/message set) on numerical failure.
+  bool predictor_corrector(const Metrics& mt, LoopState& st);
+  // The stopping predicates, in order; true (with st.status/message set) to stop.
+  bool check_termination(const Metrics& mt, double elapsed, LoopState& st) const;
+  // Restores the best iterate if not converged, applies the reduced tolerances, fills res.
+  void finalize(const Problem& problem, LoopState& st, Result& res);
+};
+
+}  // namespace bdflat::ipm

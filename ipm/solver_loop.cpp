@@ -1,0 +1,209 @@
+// Solver::solve: the algorithm box. Each iteration: residuals and stopping predicates,
+// NT scaling, KKT factorization, constant (tau) solve, affine step, sigma =
+// (1 - alpha_aff)^3, combined Mehrotra step, step to 0.99 of the boundary. The best
+// iterate (smallest max(pres, dres, gap_rel)) is kept and returned when the loop stops
+// without converging; it may still meet the reduced tolerances (kAlmostSolved).
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "ipm/solver_impl.h"
+#include "kernels/parallel_for.h"
+#include "kernels/timer.h"
+
+namespace bdflat::ipm {
+namespace {
+
+constexpr int32_t kMaxStall = 10;  // iterations without a better iterate (merit) -> stop
+
+std::string describe(const char* what, const Metrics& mt) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "%s: pcost %.10g, dcost %.10g, gap %.2e (rel %.2e), pres %.2e, dres %.2e", what,
+                mt.pcost, mt.dcost, mt.gap, mt.gap_rel, mt.pres, mt.dres);
+  return buf;
+}
+
+std::string describe_certificate(const char* what, double residual) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%s: normalized certificate residual %.2e", what, residual);
+  return buf;
+}
+
+void print_header(const Problem& p, int32_t socs, const Result& res) {
+  std::printf("ipm: n %d, m %d, p %d, cones %d, dense columns %d, nnz(L) %.3g\n", p.num_variables(),
+              static_cast<int>(p.G.rows()), static_cast<int>(p.A.rows()), socs,
+              res.num_dense_columns, res.factor_nonzeros);
+  std::printf(
+      "it   pcost            dcost            gap       pres      dres      mu        "
+      "sigma  alpha  k/t      ref\n");
+}
+
+void print_iteration(const IterationInfo& i) {
+  std::printf("%3d  %+.8e  %+.8e  %.2e  %.2e  %.2e  %.2e  %.3f  %.3f  %.1e  %d\n", i.iter, i.pcost,
+              i.dcost, i.gap, i.pres, i.dres, i.mu, i.sigma, i.alpha, i.kappa / i.tau,
+              i.refine_steps);
+}
+
+bool finite(const Iterate& it) {
+  return it.x.allFinite() && it.y.allFinite() && it.z.allFinite() && it.s.allFinite() &&
+         std::isfinite(it.tau) && std::isfinite(it.kappa) && it.tau > 0.0;
+}
+
+bool stop(LoopState& st, Status status, std::string message) {
+  st.status = status;
+  st.message = std::move(message);
+  return true;
+}
+
+}  // namespace
+
+bool Solver::Impl::check_termination(const Metrics& mt, double elapsed, LoopState& st) const {
+  const Settings& set = settings;
+  if (detail::is_solved(mt, set, false)) return stop(st, Status::kSolved, describe("solved", mt));
+  if (detail::is_primal_infeasible(mt, set, false)) {
+    return stop(st, Status::kPrimalInfeasible, describe_certificate("primal infeasible", mt.pinf));
+  }
+  if (detail::is_dual_infeasible(mt, set, false)) {
+    return stop(st, Status::kDualInfeasible, describe_certificate("dual infeasible", mt.dinf));
+  }
+  if (st.k >= set.max_iter) {
+    return stop(st, Status::kMaxIterations, "reached max_iter = " + std::to_string(set.max_iter));
+  }
+  if (elapsed > set.time_limit_s) {
+    return stop(st, Status::kMaxTime, "reached time_limit_s = " + std::to_string(set.time_limit_s));
+  }
+  if (st.small_steps >= 3) {
+    return stop(st, Status::kInsufficientProgress,
+                "insufficient progress: step length below min_step for 3 iterations");
+  }
+  if (st.since_best >= kMaxStall && it.kappa <= it.tau) {  // not heading to a certificate
+    return stop(
+        st, Status::kInsufficientProgress,
+        "insufficient progress: no better iterate in " + std::to_string(kMaxStall) + " iterations");
+  }
+  return false;
+}
+
+bool Solver::Impl::predictor_corrector(const Metrics& mt, LoopState& st) {
+  if (!scale_cones()) {
+    return !stop(st, Status::kNumericalError, "numerical error: iterate left the cone interior");
+  }
+  if (!factor_kkt(W, st.retries)) {
+    return !stop(st, Status::kNumericalError,
+                 "numerical error: KKT factorization failed after " + std::to_string(st.retries) +
+                     " retries");
+  }
+  solve_constant();
+  // Affine (predictor) direction: d_s = lambda o lambda, d_kappa = tau kappa.
+  Eigen::VectorXd ll, ws, wz, corr;
+  K.product(W.lambda, W.lambda, ll);
+  Dir aff, dir;
+  direction(1.0, ll, it.tau * it.kappa, settings.refine_affine ? -1 : 0, aff);
+  st.sigma = std::pow(1.0 - step_length(aff, 1.0), 3);
+  // Combined (corrector) direction with the Mehrotra second-order term.
+  W.apply_winv(K, aff.s, ws);
+  W.apply_w(K, aff.z, wz);
+  K.product(ws, wz, corr);
+  Eigen::VectorXd ds = ll + corr;
+  K.add_identity(ds, -st.sigma * mt.mu);
+  const double dk = it.tau * it.kappa + aff.tau * aff.kappa - st.sigma * mt.mu;
+  direction(1.0 - st.sigma, ds, dk, -1, dir);
+  st.alpha = step_length(dir, settings.max_step_fraction);
+  st.refine = dir.refine;
+  st.small_steps = st.alpha < settings.min_step ? st.small_steps + 1 : 0;
+  take_step(dir, st.alpha);
+  return true;
+}
+
+void Solver::Impl::finalize(const Problem& problem, LoopState& st, Result& res) {
+  const bool converged = st.status == Status::kSolved || st.status == Status::kPrimalInfeasible ||
+                         st.status == Status::kDualInfeasible;
+  Metrics fm = st.best_m;
+  if (converged) {
+    fm = detail::compute_metrics(sp, K, it, r);
+  } else if (std::isfinite(st.best_merit)) {
+    it = st.best;
+    if (detail::is_solved(st.best_m, settings, true)) {
+      st.message = std::string(to_string(st.status)) +
+                   "; best iterate meets reduced tolerances: " + describe("almost solved", fm);
+      st.status = Status::kAlmostSolved;
+    }
+  } else {  // never had a usable iterate: return zeros, not NaN
+    const auto n = problem.num_variables();
+    it = Iterate{Eigen::VectorXd::Zero(n),
+                 Eigen::VectorXd::Zero(problem.A.rows()),
+                 Eigen::VectorXd::Zero(K.rows()),
+                 Eigen::VectorXd::Zero(K.rows()),
+                 1.0,
+                 1.0};
+    fm = Metrics{};
+  }
+  detail::write_solution(sp, it, st.status, res);
+  res.status = st.status;
+  res.pcost = fm.pcost;
+  res.dcost = fm.dcost;
+  res.gap = fm.gap;
+  res.pres = fm.pres;
+  res.dres = fm.dres;
+  res.iterations = st.k;
+  res.message = st.message;
+}
+
+Expected<Result> Solver::solve(const Problem& problem) {
+  Impl& S = *impl_;
+  if (auto v = S.settings.validate(); !v) return v.error();
+  if (auto v = problem.validate(); !v) return v.error();
+  if (!problem.P.isCompressed() || !problem.A.isCompressed() || !problem.G.isCompressed()) {
+    Problem compressed = problem;  // the KKT maps index the compressed value arrays
+    compressed.P.makeCompressed();
+    compressed.A.makeCompressed();
+    compressed.G.makeCompressed();
+    return solve(compressed);
+  }
+  kernels::Timer total;
+  kernels::ScopedNumThreads threads(S.settings.num_threads);
+  Result res;
+  S.timings = &res.timings;
+  if (auto v = S.prepare(problem); !v) return v.error();
+  res.timings.total_analyses = S.total_analyses;
+  res.num_dense_columns = S.kkt.num_dense_columns();
+  res.factor_nonzeros = S.kkt.factor_nonzeros();
+  if (S.settings.verbosity > 0) print_header(problem, S.K.num_soc(), res);
+  LoopState st;
+  const bool started = S.initialize();
+  if (!started) {
+    stop(st, Status::kNumericalError,
+         "numerical error: the initial KKT system could not be factored");
+  }
+  for (; started; ++st.k) {
+    detail::compute_residuals(S.sp, S.it, S.r);
+    const Metrics mt = detail::compute_metrics(S.sp, S.K, S.it, S.r);
+    res.history.push_back({st.k, mt.pcost, mt.dcost, mt.gap, mt.pres, mt.dres, mt.mu, st.sigma,
+                           st.alpha, S.it.tau, S.it.kappa, st.refine, st.retries});
+    if (S.settings.verbosity > 0) print_iteration(res.history.back());
+    if (!finite(S.it) || !std::isfinite(mt.mu)) {
+      stop(st, Status::kNumericalError, "numerical error: non-finite iterate");
+      break;
+    }
+    if (mt.merit() < st.best_merit) {
+      st.best_merit = mt.merit();
+      st.best = S.it;
+      st.best_m = mt;
+      st.since_best = 0;
+    } else {
+      ++st.since_best;
+    }
+    if (S.check_termination(mt, total.seconds(), st)) break;
+    if (!S.predictor_corrector(mt, st)) break;
+  }
+  S.finalize(problem, st, res);
+  res.timings.total_s = total.seconds();
+  if (S.settings.verbosity > 0) {
+    std::printf("ipm: %s (%.3f s)\n", res.message.c_str(), res.timings.total_s);
+  }
+  return res;
+}
+
+}  // namespace bdflat::ipm

@@ -1,0 +1,85 @@
+// ipm::Solver on the V1-shaped synthetic SOCP (bench/synthetic_socp.h: per-triangle Q^3
+// cones, the shared t and u as dense columns, the inf-norm curvature rows) at a small
+// size, checked by independent KKT conditions; and a dense column combined with
+// equality constraints (both go through the bordered Schur complement).
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "bench/synthetic_socp.h"
+#include "ipm/solver.h"
+#include "ipm_test_util.h"
+
+namespace bdflat::ipm {
+namespace {
+
+TEST_CASE("ipm.synthetic.v1_shape_kkt") {
+  bench::SyntheticSettings ss;
+  ss.triangles = 800;
+  const Problem p = bench::make_synthetic_socp(ss);
+  Solver solver;
+  auto r = solver.solve(p);
+  REQUIRE(r.has_value());
+  REQUIRE(r->status == Status::kSolved);
+  CHECK(r->num_dense_columns == 2);  // t and u
+  CHECK(r->iterations <= 40);
+  const auto k = test::check_kkt(p, *r);
+  const double scale = 1.0 + r->x.lpNorm<Eigen::Infinity>() + r->z.lpNorm<Eigen::Infinity>();
+  CHECK(k.pres <= 1e-7 * scale);
+  CHECK(k.dres <= 1e-7 * scale);
+  CHECK(k.cone_s <= 1e-12);
+  CHECK(k.cone_z <= 1e-12);
+  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
+  // Same answer without the dense-column border.
+  Settings plain;
+  plain.dense_columns = false;
+  Solver other(plain);
+  auto r2 = other.solve(p);
+  REQUIRE(r2.has_value());
+  CHECK(r2->status == Status::kSolved);
+  CHECK(r2->pcost == doctest::Approx(r->pcost).epsilon(1e-7));
+}
+
+TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
+  // min t + q'x  s.t. (t + 2, x_i - x_{i+1} - d_i, x_i) in Q^3 for all i,  sum x = 1, x_0 = x_5.
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const int c = 120, n = c + 1, t = c;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(3 * c, n), A = Eigen::MatrixXd::Zero(2, n);
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(3 * c), q = Eigen::VectorXd::Zero(n), b(2);
+  for (int i = 0; i < c; ++i) {
+    G(3 * i, t) = -1.0;
+    h[3 * i] = 2.0;
+    G(3 * i + 1, i) = -1.0;
+    G(3 * i + 1, (i + 1) % c) = 1.0;
+    h[3 * i + 1] = -U(rng);
+    G(3 * i + 2, i) = -1.0;
+    q[i] = 0.3 * U(rng) / c;
+  }
+  q[t] = 1.0;
+  A.row(0).head(c).setOnes();
+  A(1, 0) = 1.0;
+  A(1, 5) = -1.0;
+  b << 1.0, 0.0;
+  const Problem p =
+      test::make_problem(Eigen::MatrixXd(), q, G, h, ConeDims{0, std::vector<int>(c, 3)}, A, b);
+  Solver solver;
+  auto r = solver.solve(p);
+  REQUIRE(r.has_value());
+  REQUIRE(r->status == Status::kSolved);
+  CHECK(r->num_dense_columns == 1);
+  const auto k = test::check_kkt(p, *r);
+  CHECK(k.eqres <= 1e-8);
+  CHECK(k.pres <= 1e-7);
+  CHECK(k.dres <= 1e-7);
+  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
+  Settings plain;
+  plain.dense_columns = false;
+  Solver other(plain);
+  auto r2 = other.solve(p);
+  REQUIRE(r2.has_value());
+  CHECK(r2->pcost == doctest::Approx(r->pcost).epsilon(1e-7));
+}
+
+}  // namespace
+}  // namespace bdflat::ipm
