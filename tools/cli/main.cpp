@@ -1,6 +1,7 @@
 // `bdflat <subcommand> ...`: dispatch to the registered subcommands. The only
 // catch site for exceptions (std::bad_alloc, I/O) in the project.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <string>
@@ -25,6 +26,10 @@ void print_usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP threads that spin-wait between parallel regions fight OpenBLAS's own
+  // threads inside CHOLMOD (measured up to 20x slower on a loaded 2-core machine).
+  // Passive waiting unless the user chose otherwise; read at OpenMP start-up.
+  setenv("OMP_WAIT_POLICY", "passive", /*overwrite=*/0);
   if (argc < 2) {
     print_usage();
     return 2;
