@@ -1,0 +1,77 @@
+// Reader of the per-face bounds file (format in face_bounds_file.h).
+#include "pipeline/face_bounds_file.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace bdflat::pipeline {
+namespace {
+
+// "-" → none (returns true, *has = false); a finite number > 0 → *value.
+bool parse_bound(const std::string& tok, double* value, bool* has) {
+  if (tok == "-") {
+    *has = false;
+    return true;
+  }
+  char* end = nullptr;
+  errno = 0;
+  *value = std::strtod(tok.c_str(), &end);
+  *has = true;
+  return end != tok.c_str() && *end == '\0' && errno == 0 && std::isfinite(*value) && *value > 0;
+}
+
+}  // namespace
+
+Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view text,
+                                                              const std::string& source,
+                                                              int num_faces) {
+  std::vector<variants::FaceBounds> out(static_cast<size_t>(num_faces));
+  std::istringstream in{std::string(text)};
+  std::string line;
+  int lineno = 0;
+  auto fail = [&](const std::string& what) {
+    return make_error(ErrorCode::kParse, source + ":" + std::to_string(lineno) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (auto c = line.find('#'); c != std::string::npos) line.resize(c);
+    std::istringstream ls(line);
+    std::vector<std::string> tok;
+    for (std::string t; ls >> t;) tok.push_back(t);
+    if (tok.empty()) continue;
+    if (tok.size() != 4) return fail("expected 'face max_sigma min_sigma max_k' ('-' = none)");
+    char* end = nullptr;
+    const long f = std::strtol(tok[0].c_str(), &end, 10);
+    if (*end != '\0' || f < 0 || f >= num_faces) {
+      return fail("face index '" + tok[0] + "' not in [0, " + std::to_string(num_faces) + ")");
+    }
+    double v[3] = {0, 0, 0};
+    bool has[3] = {false, false, false};
+    for (int k = 0; k < 3; ++k) {
+      if (!parse_bound(tok[static_cast<size_t>(k + 1)], &v[k], &has[k])) {
+        return fail("bound '" + tok[static_cast<size_t>(k + 1)] + "' is not '-' or a number > 0");
+      }
+    }
+    if (has[2] && v[2] <= 1.0) return fail("max K must be > 1");
+    variants::FaceBounds& b = out[static_cast<size_t>(f)];
+    if (has[0]) b.max_sigma_a_sq = v[0] * v[0];
+    if (has[1]) b.min_sigma_b_sq = v[1] * v[1];
+    if (has[2]) b.max_k_sq = v[2] * v[2];
+    if (auto st = b.validate(); !st) return fail(st.error().message);
+  }
+  return out;
+}
+
+Expected<std::vector<variants::FaceBounds>> read_face_bounds(const std::string& path,
+                                                             int num_faces) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return make_error(ErrorCode::kIo, path + ": cannot open bounds file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_face_bounds(ss.str(), path, num_faces);
+}
+
+}  // namespace bdflat::pipeline

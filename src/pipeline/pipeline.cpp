@@ -1,0 +1,167 @@
+// parametrize(): stage orchestration (see pipeline.h). Each stage is one call into its
+// module; this file only wires inputs to outputs, times the stages and decides the status.
+#include "pipeline/pipeline.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "curvature/curvature.h"
+#include "kernels/parallel_for.h"
+#include "kernels/timer.h"
+#include "variants/problem_builder.h"
+
+namespace bdflat::pipeline {
+
+const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::kFlat:
+      return "flat";
+    case Status::kNotFlat:
+      return "not_flat";
+    case Status::kError:
+      return "error";
+  }
+  return "?";
+}
+
+bdflat::Status Settings::validate() const {
+  if (num_threads < 0) return make_error(ErrorCode::kInvalidArgument, "num_threads must be >= 0");
+  if (auto st = scp.validate(); !st) return st;
+  if (auto st = cut.validate(); !st) return st;
+  if (auto st = layout.validate(); !st) return st;
+  if (auto st = bounds.global.validate(); !st) {
+    return make_error(ErrorCode::kInvalidArgument, "bounds: " + st.error().message);
+  }
+  return ok();
+}
+
+namespace {
+
+// V_c and K0 from the per-vertex targets: K0 = flat − Θ (2π − Θ interior, π − Θ boundary).
+void curvature_targets(const mesh::Topology& topo,
+                       const std::vector<double>& theta,
+                       variants::BuilderInput* in,
+                       int32_t* num_cones) {
+  const Eigen::VectorXd flat = curvature::flat_angle_sums(topo);
+  in->target_curvature = Eigen::VectorXd::Zero(topo.num_vertices);
+  in->constrained.assign(static_cast<size_t>(topo.num_vertices), 0);
+  *num_cones = 0;
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    const auto vs = static_cast<size_t>(v);
+    if (std::isnan(theta[vs]) || !topo.vertex_referenced[vs]) continue;
+    in->constrained[vs] = 1;
+    in->target_curvature[v] = flat[v] - theta[vs];
+    if (std::abs(in->target_curvature[v]) > 1e-9) ++*num_cones;
+  }
+}
+
+bdflat::Status reference_input(const mesh::Mesh& mesh,
+                               const mesh::Topology& topo,
+                               const Settings& s,
+                               variants::BuilderInput* in) {
+  if (s.scp.builder.variant != variants::Variant::kV5) return ok();
+  const bool own = !s.reference_uvs.empty();
+  const auto& uvs = own ? s.reference_uvs : mesh.uvs;
+  const auto& fuv = own ? s.reference_face_uvs : mesh.face_uvs;
+  if (uvs.empty() || fuv.size() != static_cast<size_t>(topo.num_faces)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "variant v5 needs a reference map: UVs for every face (input `vt` or "
+                      "--reference)");
+  }
+  auto ref = reference_coords(topo, in->e0, uvs, fuv);
+  if (!ref) return ref.error();
+  in->reference = std::move(*ref);
+  return ok();
+}
+
+void decide_status(Report* r) {
+  const layout::LayoutReport& lr = r->layout.report;
+  if (r->scp.status == scp::Status::kError) {
+    r->status = Status::kError;
+    r->message = "SCP failed: " + r->scp.message;
+  } else if (r->scp.status == scp::Status::kNotFlat) {
+    r->status = Status::kNotFlat;
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.3g", r->worst_angle_error);
+    r->message = r->scp.message + "; curvature error " + buf + " rad; layout: " + lr.message;
+  } else if (lr.status != layout::LayoutStatus::kValid || r->flips > 0) {
+    r->status = Status::kError;
+    r->message = std::string("flat metric but the layout check failed: ") +
+                 layout::to_string(lr.status) + ": " + lr.message;
+  } else {
+    r->status = Status::kFlat;
+    r->message = r->scp.message + "; " + std::to_string(r->scp.iterations) + " SCP iterations" +
+                 (r->scp.cetm_accepted ? " + CETM" : "");
+  }
+}
+
+}  // namespace
+
+Expected<Report> parametrize(const mesh::Mesh& mesh,
+                             const mesh::Topology& topo,
+                             const std::vector<double>& theta_hat,
+                             const Settings& settings,
+                             const scp::ProgressCallback& progress) {
+  kernels::Timer total;
+  if (auto st = settings.validate(); !st) return st.error();
+  if (theta_hat.size() != static_cast<size_t>(topo.num_vertices)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "targets: " + std::to_string(theta_hat.size()) + " values for " +
+                          std::to_string(topo.num_vertices) + " vertices");
+  }
+  kernels::ScopedNumThreads threads(settings.num_threads);
+  Report r;
+  r.settings = settings;
+  r.settings.scp.ipm.num_threads = settings.num_threads;
+  variants::BuilderInput in;
+  in.topology = &topo;
+  auto e0 = curvature::squared_lengths_from_positions(topo, mesh.positions);
+  if (!e0) return e0.error();
+  in.e0 = std::move(*e0);
+  curvature_targets(topo, theta_hat, &in, &r.num_cones);
+  r.num_constrained = 0;
+  for (uint8_t c : in.constrained) r.num_constrained += c;
+  auto bounds =
+      variants::effective_bounds(settings.scp.builder.variant, settings.bounds, topo.num_faces);
+  if (!bounds) return bounds.error();
+  in.bounds = std::move(*bounds);
+  if (auto st = reference_input(mesh, topo, settings, &in); !st) return st.error();
+  const Eigen::VectorXd e_input = in.e0;
+  std::vector<uint8_t> is_cone(static_cast<size_t>(topo.num_vertices), 0);
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    const auto vs = static_cast<size_t>(v);
+    is_cone[vs] = in.constrained[vs] && std::abs(in.target_curvature[v]) > 1e-9;
+  }
+  {  // Stage 1: SCP + CETM.
+    kernels::ScopedTimer t(&r.timings.scp_s);
+    auto sum = scp::minimize(std::move(in), r.settings.scp, progress);
+    if (!sum) return sum.error();
+    r.scp = std::move(*sum);
+  }
+  r.timings.cetm_s = r.scp.cetm_seconds;
+  r.worst_angle_error = r.scp.final_curvature_error;
+  {  // Stage 2: cut graph through the cones.
+    kernels::ScopedTimer t(&r.timings.cut_s);
+    auto cut = layout::compute_cut_graph(topo, is_cone, settings.cut);
+    if (!cut) return cut.error();
+    r.cut = std::move(*cut);
+  }
+  {  // Stage 3: layout from the final squared lengths, with its checks.
+    kernels::ScopedTimer t(&r.timings.layout_s);
+    const std::vector<double> ell(r.scp.e.data(), r.scp.e.data() + r.scp.e.size());
+    auto lay = layout::layout_from_lengths(topo, r.cut.cut_mesh, ell, settings.layout);
+    if (!lay) return lay.error();
+    r.layout = std::move(*lay);
+    r.flips = r.layout.report.num_flipped + r.layout.report.num_degenerate;
+  }
+  {  // Stage 4: distortion statistics of the final metric.
+    kernels::ScopedTimer t(&r.timings.stats_s);
+    r.distortion = distortion_stats(topo, e_input, r.scp.e);
+  }
+  decide_status(&r);
+  r.timings.total_s = total.seconds();
+  return r;
+}
+
+}  // namespace bdflat::pipeline

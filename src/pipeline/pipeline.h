@@ -1,0 +1,102 @@
+// parametrize(): the bdflat product [CLW16 §6-§8] as stage orchestration only:
+//   targets → SCP (+ CETM) [§7, §8.2] → cut graph through the cones → layout [§4.1] →
+//   checks → distortion statistics.
+// Components: the whole mesh is one SOCP (the subproblem separates over components except
+// the shared scalars t, y, u, so V1 minimizes the max over ALL components and λ is global);
+// cut graph and layout treat every component on its own.
+// Honest failure: a non-flat metric is still laid out (status kNotFlat), never as success.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "kernels/expected.h"
+#include "layout/cut_graph.h"
+#include "layout/layout.h"
+#include "mesh/mesh.h"
+#include "scp/scp.h"
+#include "variants/variant.h"
+
+namespace bdflat::pipeline {
+
+enum class Status {
+  kFlat,     // flat metric, laid out, every check passed
+  kNotFlat,  // SCP stopped before flatness; the bounded-distortion metric reached is laid out
+  kError,    // a stage failed (solver failure, or a flat metric whose layout fails a check)
+};
+const char* to_string(Status s) noexcept;  // "flat", "not_flat", "error"
+
+struct Settings {
+  scp::Settings scp;           // SCP / variant / IPM / CETM settings
+  variants::BoundSpec bounds;  // user bounds on top of the variant's defaults (tighter wins)
+  layout::CutSettings cut;     // cut graph
+  // Layout and its checks, squared lengths reproduced to 1e-5 relative: BFS placement
+  // accumulates a few 1e-6 on sliver-rich meshes of ~5k faces (penner-closed-myles/block).
+  layout::Settings layout{.tol_length_rel = 1e-5};
+  std::vector<mesh::Vec2> reference_uvs;      // V5: reference map UVs (e.g. the input `vt`)
+  std::vector<mesh::Tri> reference_face_uvs;  // V5: per face the UV index of each corner
+  int32_t num_threads = 0;  // OpenMP threads (0 = runtime default); results do not depend on it
+
+  [[nodiscard]] bdflat::Status validate() const;
+};
+
+// Area-weighted (3D area) mean and max of a per-face distortion measure.
+struct Stat {
+  double max = 0;
+  double mean = 0;
+};
+
+struct DistortionStats {
+  Stat sqrt_tau;     // √τ = max(σa, 1/σb)
+  Stat sigma_a;      // σa
+  Stat inv_sigma_b;  // 1/σb
+  Stat k;            // small dilatation (σa − σb)/(σa + σb)
+};
+
+struct StageTimings {
+  double scp_s = 0;     // SCP incl. CETM
+  double cetm_s = 0;    // CETM part of scp_s
+  double cut_s = 0;     // cut graph
+  double layout_s = 0;  // layout + its checks
+  double stats_s = 0;   // distortion statistics
+  double total_s = 0;
+};
+
+struct Report {
+  Status status = Status::kError;
+  std::string message;           // what happened, with the numbers
+  scp::Summary scp;              // per-iteration history, final metric (scp.e)
+  layout::CutGraph cut;          // cut edges and the cut mesh (vt per cut vertex)
+  layout::Layout layout;         // UVs per cut vertex and the layout checks
+  DistortionStats distortion;    // of the final metric vs. the input metric
+  int32_t flips = 0;             // flipped + degenerate UV triangles
+  double worst_angle_error = 0;  // max over constrained vertices |K(e) − K0| (rad)
+  int32_t num_constrained = 0;   // vertices with a curvature target
+  int32_t num_cones = 0;         // constrained vertices whose target is not flat
+  StageTimings timings;
+  Settings settings;  // the effective settings
+};
+
+// theta_hat: per vertex the target angle sum (radians), NaN = free (no curvature row).
+// Errors (Expected): invalid settings or input sizes, invalid bounds, a failed stage setup.
+[[nodiscard]] Expected<Report> parametrize(const mesh::Mesh& mesh,
+                                           const mesh::Topology& topo,
+                                           const std::vector<double>& theta_hat,
+                                           const Settings& settings,
+                                           const scp::ProgressCallback& progress = {});
+
+// Per-face (A0, η0) of a reference UV map [CLW16 §6.2.3, Eq. 10], the UVs first scaled so
+// that their total area equals the 3D area. Errors name the first bad face.
+[[nodiscard]] Expected<std::vector<metric::MetricCoords>> reference_coords(
+    const mesh::Topology& topo,
+    const Eigen::VectorXd& e0,
+    const std::vector<mesh::Vec2>& uvs,
+    const std::vector<mesh::Tri>& face_uvs);
+
+// Distortion statistics of metric e against e0 (both valid metrics).
+[[nodiscard]] DistortionStats distortion_stats(const mesh::Topology& topo,
+                                               const Eigen::VectorXd& e0,
+                                               const Eigen::VectorXd& e);
+
+}  // namespace bdflat::pipeline

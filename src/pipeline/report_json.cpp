@@ -1,0 +1,110 @@
+// JSON serialization of the pipeline report (see report_json.h).
+#include "pipeline/report_json.h"
+
+#include <cmath>
+
+namespace bdflat::pipeline {
+namespace {
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+nlohmann::json bound_json(const variants::FaceBounds& b) {
+  return {{"max_sigma", b.has_sigma_a() ? num(std::sqrt(b.max_sigma_a_sq)) : nlohmann::json()},
+          {"min_sigma", b.has_sigma_b() ? num(std::sqrt(b.min_sigma_b_sq)) : nlohmann::json()},
+          {"max_k", b.has_k() ? num(std::sqrt(b.max_k_sq)) : nlohmann::json()}};
+}
+
+nlohmann::json stat_json(const Stat& s) { return {{"max", num(s.max)}, {"mean", num(s.mean)}}; }
+
+}  // namespace
+
+nlohmann::json settings_json(const Settings& s) {
+  const scp::Settings& c = s.scp;
+  return {
+      {"variant", variants::to_string(c.builder.variant)},
+      {"curvature_term", c.builder.hard_curvature ? "hard" : "soft_inf_norm"},
+      {"lambda_factor", c.builder.lambda_factor},
+      {"energy_floor", c.builder.energy_floor},
+      {"max_iterations", c.max_iterations},
+      {"time_limit_s", num(c.time_limit_s)},
+      {"flat_tol_abs", c.flat_tol_abs},
+      {"max_halvings", c.max_halvings},
+      {"use_cetm", c.use_cetm},
+      {"cetm_threshold", c.cetm_threshold},
+      {"cetm_threshold_rel", c.cetm_threshold_rel},
+      {"cetm_min_iterations", c.cetm_min_iterations},
+      {"layout_tol_length_rel", s.layout.tol_length_rel},
+      {"variant_default_bounds", bound_json(variants::default_bounds(c.builder.variant))},
+      {"user_bounds", bound_json(s.bounds.global)},
+      {"per_face_bounds", !s.bounds.per_face.empty()},
+      {"threads", s.num_threads},
+      {"ipm",
+       {{"max_iter", c.ipm.max_iter},
+        {"tol_gap_rel", c.ipm.tol_gap_rel},
+        {"tol_feas", c.ipm.tol_feas}}},
+      {"cetm",
+       {{"max_iterations", c.cetm.max_iterations}, {"tol_angle_abs", c.cetm.tol_angle_abs}}},
+  };
+}
+
+nlohmann::json report_json(const Report& r) {
+  nlohmann::json it = nlohmann::json::array();
+  for (const scp::IterationRecord& h : r.scp.history) {
+    it.push_back({{"iteration", h.iteration},
+                  {"cetm", h.cetm},
+                  {"curvature_error", num(h.curvature_error)},
+                  {"energy", num(h.energy)},
+                  {"lambda", num(h.lambda)},
+                  {"step", h.step},
+                  {"halvings", h.halvings},
+                  {"ipm_iterations", h.ipm_iterations},
+                  {"ipm_status", h.ipm_status},
+                  {"seconds", h.seconds}});
+  }
+  const layout::LayoutReport& lr = r.layout.report;
+  return {
+      {"status", to_string(r.status)},
+      {"message", r.message},
+      {"settings", settings_json(r.settings)},
+      {"iterations", it},
+      {"scp",
+       {{"iterations", r.scp.iterations},
+        {"status", scp::to_string(r.scp.status)},
+        {"stop_reason", scp::to_string(r.scp.reason)},
+        {"message", r.scp.message},
+        {"initial_curvature_error", num(r.scp.initial_curvature_error)},
+        {"final_curvature_error", num(r.scp.final_curvature_error)},
+        {"initial_energy", num(r.scp.initial_energy)},
+        {"final_energy", num(r.scp.final_energy)},
+        {"cetm_accepted", r.scp.cetm_accepted},
+        {"cetm_attempts", r.scp.cetm_attempts},
+        {"ipm_analyses", r.scp.ipm_analyses}}},
+      {"distortion",
+       {{"sqrt_tau", stat_json(r.distortion.sqrt_tau)},
+        {"sigma_a", stat_json(r.distortion.sigma_a)},
+        {"inv_sigma_b", stat_json(r.distortion.inv_sigma_b)},
+        {"k", stat_json(r.distortion.k)}}},
+      {"flips", r.flips},
+      {"worst_angle_error", num(r.worst_angle_error)},
+      {"constrained_vertices", r.num_constrained},
+      {"cones", r.num_cones},
+      {"layout",
+       {{"status", layout::to_string(lr.status)},
+        {"message", lr.message},
+        {"max_length_error_rel", num(lr.max_length_error_rel)},
+        {"max_seam_mismatch_rel", num(lr.max_seam_mismatch_rel)},
+        {"max_angle_sum_error", num(lr.max_angle_sum_error)},
+        {"cut_edges", r.cut.num_cut_edges},
+        {"cut_vertices", r.cut.cut_mesh.num_cut_vertices}}},
+      {"timings",
+       {{"scp_s", r.timings.scp_s},
+        {"cetm_s", r.timings.cetm_s},
+        {"ipm_s", r.scp.ipm_seconds},
+        {"cut_s", r.timings.cut_s},
+        {"layout_s", r.timings.layout_s},
+        {"stats_s", r.timings.stats_s},
+        {"total_s", r.timings.total_s}}},
+  };
+}
+
+}  // namespace bdflat::pipeline

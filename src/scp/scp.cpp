@@ -1,0 +1,282 @@
+// The SCP loop of [CLW16 §7.2] with the CETM finisher of [§8.2]. Reads like the algorithm:
+//   repeat: flat? → stop;  error < 1°? → CETM;  linearize at e_l; solve the SOCP → e*;
+//           e_{l+1} = e_l + s(e* − e_l), s = 1, ½, ¼, … the first that lowers ‖K − K0‖∞.
+#include "scp/scp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "curvature/curvature.h"
+#include "ipm/cbf.h"
+#include "ipm/solver.h"
+#include "kernels/timer.h"
+
+namespace bdflat::scp {
+
+const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::kFlat:
+      return "flat";
+    case Status::kNotFlat:
+      return "not_flat";
+    case Status::kError:
+      return "error";
+  }
+  return "?";
+}
+
+const char* to_string(StopReason r) noexcept {
+  switch (r) {
+    case StopReason::kFlat:
+      return "flat";
+    case StopReason::kMaxIterations:
+      return "max_iterations";
+    case StopReason::kTimeLimit:
+      return "time_limit";
+    case StopReason::kNoProgress:
+      return "no_progress";
+    case StopReason::kSolverFailure:
+      return "solver_failure";
+  }
+  return "?";
+}
+
+bdflat::Status Settings::validate() const {
+  auto bad = [](const std::string& m) { return make_error(ErrorCode::kInvalidArgument, m); };
+  if (max_iterations < 0) return bad("scp.max_iterations must be >= 0");
+  if (!(time_limit_s > 0.0)) return bad("scp.time_limit_s must be > 0");
+  if (!(flat_tol_abs > 0.0) || !std::isfinite(flat_tol_abs))
+    return bad("scp.flat_tol_abs must be > 0");
+  if (max_halvings < 0 || max_halvings > 60) return bad("scp.max_halvings must be in [0, 60]");
+  if (!(cetm_threshold > 0.0)) return bad("scp.cetm_threshold must be > 0");
+  if (!(cetm_retry_factor > 0.0 && cetm_retry_factor < 1.0)) {
+    return bad("scp.cetm_retry_factor must be in (0, 1)");
+  }
+  if (!(bound_tol_rel >= 0.0)) return bad("scp.bound_tol_rel must be >= 0");
+  if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
+  if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
+  if (auto st = builder.validate(); !st) return st;
+  if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);
+  if (auto st = cetm.validate(); !st) return bad("scp.cetm: " + st.error().message);
+  return ok();
+}
+
+double curvature_error(const mesh::Topology& topo,
+                       const Eigen::VectorXd& e,
+                       const Eigen::VectorXd& target_curvature,
+                       const std::vector<uint8_t>& constrained) {
+  const Eigen::VectorXd K = curvature::gaussian_curvature(topo, e);
+  double err = 0.0;
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    if (constrained[static_cast<size_t>(v)] && topo.vertex_referenced[static_cast<size_t>(v)]) {
+      err = std::max(err, std::abs(K[v] - target_curvature[v]));
+    }
+  }
+  return err;
+}
+
+namespace {
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+struct Loop {
+  const Settings& s;
+  variants::ProblemBuilder& builder;
+  ipm::Solver& solver;
+  const ProgressCallback& progress;
+  Summary& sum;
+  const mesh::Topology& topo;
+  Eigen::VectorXd e;  // current iterate e_l
+  double err = 0.0;   // ‖K(e_l) − K0‖∞
+
+  double error_of(const Eigen::VectorXd& x) const {
+    const auto& in = builder.input();
+    return curvature_error(topo, x, in.target_curvature, in.constrained);
+  }
+
+  void emit(IterationRecord rec) {
+    if (progress) progress(rec);
+    sum.history.push_back(std::move(rec));
+  }
+
+  // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
+  bool try_cetm() {
+    kernels::Timer t;
+    const auto& in = builder.input();
+    Eigen::VectorXd theta = curvature::flat_angle_sums(topo) - in.target_curvature;
+    for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+      if (!in.constrained[static_cast<size_t>(v)]) theta[v] = std::nan("");
+    }
+    ++sum.cetm_attempts;
+    auto res = cetm::solve(topo, e, theta, s.cetm);
+    IterationRecord rec;
+    rec.iteration = sum.iterations + 1;
+    rec.cetm = true;
+    bool accepted = false;
+    if (res) {
+      rec.ipm_iterations = res->iterations;
+      rec.ipm_status = cetm::to_string(res->status);
+      if (curvature::check_metric(topo, res->e)) {
+        // A uniform scale keeps the metric flat and K unchanged [§7.1]: use the one closest
+        // to 1 that brings σa, σb inside their bounds (e.g. V4's σb ≥ 1), if any.
+        const auto [lo, hi] = builder.feasible_scale_range(res->e);
+        if (lo <= hi) res->e *= std::clamp(1.0, lo, hi);
+        const double err_c = error_of(res->e);
+        const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
+        accepted = err_c <= s.flat_tol_abs && in_bounds;
+        rec.curvature_error = err_c;
+        rec.energy = builder.energy(res->e);
+        if (accepted) {
+          e = res->e;
+          err = err_c;
+          if (s.record_iterates) sum.iterates.push_back(e);
+        } else if (!in_bounds) {
+          rec.ipm_status += " (leaves the bounds: rejected)";
+        }
+      }
+    } else {
+      rec.ipm_status = "error: " + res.error().message;
+    }
+    rec.step = accepted ? 1.0 : 0.0;
+    rec.seconds = t.seconds();
+    sum.cetm_seconds += rec.seconds;
+    sum.cetm_accepted = accepted;
+    emit(std::move(rec));
+    return accepted;
+  }
+
+  // One SCP iteration. Returns false with sum.reason / message set when it cannot go on.
+  Expected<bool> step() {
+    kernels::Timer t;
+    IterationRecord rec;
+    rec.iteration = ++sum.iterations;
+    auto lin = builder.linearize(e);
+    if (!lin) return lin.error();
+    rec.lambda = lin->lambda;
+    if (!s.dump_cbf_prefix.empty()) {
+      const std::string path = s.dump_cbf_prefix + std::to_string(sum.iterations) + ".cbf";
+      if (auto st = ipm::write_cbf(builder.problem(), path); !st) return st.error();
+    }
+    auto res = solver.solve(builder.problem());
+    if (!res) return res.error();
+    sum.ipm_seconds += res->timings.total_s;
+    sum.ipm_analyses = res->timings.total_analyses;
+    rec.ipm_iterations = res->iterations;
+    rec.ipm_status = ipm::to_string(res->status);
+    // Infeasibility certificates are not points; any other outcome returns the best iterate,
+    // which is tried like a solution (a numerical error late in the IPM often leaves a good
+    // point). Bounds are re-checked on every trial, so a poor point cannot leave the set.
+    // An unconverged point is used only if it is primal feasible to the reduced tolerance
+    // and its duality gap is within 1% (else it may be far outside the cones: garbage).
+    const bool converged =
+        res->status == ipm::Status::kSolved || res->status == ipm::Status::kAlmostSolved;
+    const bool near = res->pres <= s.ipm.reduced_tol_feas &&
+                      res->gap <= 1e-2 * std::max(1.0, std::abs(res->pcost));
+    const bool usable = res->status != ipm::Status::kPrimalInfeasible &&
+                        res->status != ipm::Status::kDualInfeasible && (converged || near);
+    bool accepted = false;
+    if (usable && res->x.allFinite()) {
+      const Eigen::VectorXd e_star = builder.edge_lengths(res->x);
+      double step_len = 1.0;
+      for (int32_t k = 0; k <= s.max_halvings && !accepted; ++k, step_len *= 0.5) {
+        const Eigen::VectorXd trial = e + step_len * (e_star - e);
+        if (curvature::check_metric(topo, trial) &&
+            builder.max_bound_violation(trial) <= s.bound_tol_rel) {
+          const double err_t = error_of(trial);
+          if (err_t < err) {
+            accepted = true;
+            e = trial;
+            err = err_t;
+            rec.step = step_len;
+            rec.halvings = k;
+            if (s.record_iterates) sum.iterates.push_back(e);
+          }
+        }
+      }
+    }
+    rec.curvature_error = err;
+    rec.energy = builder.energy(e);
+    rec.seconds = t.seconds();
+    emit(std::move(rec));
+    if (!usable) {
+      sum.reason = StopReason::kSolverFailure;
+      sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": IPM " +
+                    ipm::to_string(res->status) + " (pres " + fmt(res->pres) + ", gap " +
+                    fmt(res->gap) + "): " + res->message;
+      return false;
+    }
+    if (!accepted) {
+      sum.reason = StopReason::kNoProgress;
+      sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": " +
+                    std::to_string(s.max_halvings) +
+                    " halvings did not lower the curvature error " + fmt(err) + " (IPM " +
+                    ipm::to_string(res->status) + ")";
+      return false;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+Expected<Summary> minimize(variants::BuilderInput input,
+                           const Settings& settings,
+                           const ProgressCallback& progress) {
+  if (auto st = settings.validate(); !st) return st.error();
+  auto built = variants::ProblemBuilder::create(std::move(input), settings.builder);
+  if (!built) return built.error();
+  variants::ProblemBuilder& builder = *built;
+  ipm::Solver solver(settings.ipm);
+  kernels::Timer timer;
+  Summary sum;
+  Loop loop{settings,          builder, solver, progress, sum, *builder.input().topology,
+            builder.input().e0};
+  loop.err = loop.error_of(loop.e);
+  if (settings.record_iterates) sum.iterates.push_back(loop.e);
+  sum.initial_curvature_error = loop.err;
+  sum.initial_energy = builder.energy(loop.e);
+  double cetm_gate =
+      std::min(settings.cetm_threshold, settings.cetm_threshold_rel * sum.initial_curvature_error);
+  bool running = true;
+  while (running) {
+    if (loop.err <= settings.flat_tol_abs) {
+      sum.reason = StopReason::kFlat;
+      sum.message = "curvature error " + fmt(loop.err) + " <= " + fmt(settings.flat_tol_abs);
+      break;
+    }
+    if (settings.use_cetm && loop.err < cetm_gate &&
+        sum.iterations >= settings.cetm_min_iterations) {
+      if (loop.try_cetm()) continue;
+      cetm_gate = loop.err * settings.cetm_retry_factor;
+    }
+    if (sum.iterations >= settings.max_iterations) {
+      sum.reason = StopReason::kMaxIterations;
+      sum.message = "max_iterations " + std::to_string(settings.max_iterations) + " reached";
+      break;
+    }
+    if (timer.seconds() >= settings.time_limit_s) {
+      sum.reason = StopReason::kTimeLimit;
+      sum.message = "time limit " + fmt(settings.time_limit_s) + " s reached";
+      break;
+    }
+    auto ok_step = loop.step();
+    if (!ok_step) return ok_step.error();
+    running = *ok_step;
+  }
+  sum.status = sum.reason == StopReason::kFlat            ? Status::kFlat
+               : sum.reason == StopReason::kSolverFailure ? Status::kError
+                                                          : Status::kNotFlat;
+  sum.final_curvature_error = loop.err;
+  sum.final_energy = builder.energy(loop.e);
+  sum.e = std::move(loop.e);
+  sum.seconds = timer.seconds();
+  return sum;
+}
+
+}  // namespace bdflat::scp

@@ -1,0 +1,269 @@
+// ProblemBuilder: validation, pattern assembly and per-iteration value updates of the SCP
+// subproblem [CLW16 §7.1-§7.2]. The cone blocks depend on e0 only (A, η are linear in e,
+// §4.3), so linearize() rewrites just the Jacobian slots of G (or A), h (r_l) and q (λ_l).
+#include "variants/problem_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "variants/builder_detail.h"
+
+namespace bdflat::variants {
+
+using detail::Triplet;
+
+const char* to_string(ConeKind k) noexcept {
+  switch (k) {
+    case ConeKind::kTauUpper:
+      return "tau_upper";
+    case ConeKind::kTauLower:
+      return "tau_lower";
+    case ConeKind::kHyperbolic:
+      return "hyperbolic";
+    case ConeKind::kEtaUpper:
+      return "eta_upper";
+    case ConeKind::kAuxSigmaA:
+      return "aux_sigma_a";
+    case ConeKind::kAuxSigmaB:
+      return "aux_sigma_b";
+    case ConeKind::kBoundSigmaA:
+      return "bound_sigma_a";
+    case ConeKind::kBoundSigmaB:
+      return "bound_sigma_b";
+    case ConeKind::kBoundK:
+      return "bound_k";
+  }
+  return "?";
+}
+
+Status BuilderSettings::validate() const {
+  if (!(lambda_factor > 0.0) || !std::isfinite(lambda_factor)) {
+    return make_error(ErrorCode::kInvalidArgument, "BuilderSettings.lambda_factor must be > 0");
+  }
+  if (!(energy_floor >= 0.0) || !std::isfinite(energy_floor)) {
+    return make_error(ErrorCode::kInvalidArgument, "BuilderSettings.energy_floor must be >= 0");
+  }
+  return ok();
+}
+
+namespace {
+
+Status check_input(const BuilderInput& in, Variant variant) {
+  auto bad = [](const std::string& m) { return make_error(ErrorCode::kInvalidArgument, m); };
+  if (in.topology == nullptr) return bad("builder input: no topology");
+  const mesh::Topology& topo = *in.topology;
+  if (in.e0.size() != topo.num_edges) {
+    return bad("builder input: e0 has " + std::to_string(in.e0.size()) + " entries for " +
+               std::to_string(topo.num_edges) + " edges");
+  }
+  if (auto st = curvature::check_metric(topo, in.e0); !st) {
+    return bad("builder input: e0 is not a valid metric: " + st.error().message);
+  }
+  if (in.target_curvature.size() != topo.num_vertices ||
+      in.constrained.size() != static_cast<size_t>(topo.num_vertices)) {
+    return bad("builder input: targets / constrained must have one entry per vertex");
+  }
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    if (in.constrained[static_cast<size_t>(v)] && !std::isfinite(in.target_curvature[v])) {
+      return bad("builder input: target curvature of vertex " + std::to_string(v) +
+                 " is not finite");
+    }
+  }
+  if (in.bounds.size() != static_cast<size_t>(topo.num_faces)) {
+    return bad("builder input: bounds must have one entry per face (use effective_bounds)");
+  }
+  for (size_t f = 0; f < in.bounds.size(); ++f) {
+    if (auto st = in.bounds[f].validate(); !st) {
+      return bad("bounds of face " + std::to_string(f) + ": " + st.error().message);
+    }
+  }
+  if (variant == Variant::kV5 && in.reference.size() != static_cast<size_t>(topo.num_faces)) {
+    return bad("variant v5 needs a reference map (A0, eta0) for every face");
+  }
+  return ok();
+}
+
+}  // namespace
+
+Expected<ProblemBuilder> ProblemBuilder::create(BuilderInput input,
+                                                const BuilderSettings& settings) {
+  if (auto st = settings.validate(); !st) return st.error();
+  if (auto st = check_input(input, settings.variant); !st) return st.error();
+  ProblemBuilder b;
+  b.topo_ = input.topology;
+  b.settings_ = settings;
+  b.input_ = std::move(input);
+  const mesh::Topology& topo = *b.topo_;
+  b.scale_ = b.input_.e0.mean();
+  const Eigen::VectorXd e0s = b.input_.e0 / b.scale_;
+  b.maps_.resize(static_cast<size_t>(topo.num_faces));
+  b.weights_.resize(static_cast<size_t>(topo.num_faces));
+  double total = 0;
+  for (mesh::Index f = 0; f < topo.num_faces; ++f) {
+    const auto l0 = curvature::face_squared_lengths(topo, e0s, f);
+    b.maps_[static_cast<size_t>(f)] = metric::linear_metric_map(l0);
+    b.weights_[static_cast<size_t>(f)] = std::sqrt(metric::t_squared(l0));
+    total += b.weights_[static_cast<size_t>(f)];
+  }
+  for (double& w : b.weights_) w /= total;
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    if (b.input_.constrained[static_cast<size_t>(v)] &&
+        topo.vertex_referenced[static_cast<size_t>(v)]) {
+      b.constrained_vertices_.push_back(v);
+    }
+  }
+  b.num_constrained_ = static_cast<int32_t>(b.constrained_vertices_.size());
+  b.jacobian_.emplace(topo);
+  b.assemble();
+  return b;
+}
+
+void ProblemBuilder::assemble() {
+  const mesh::Topology& topo = *topo_;
+  const Variant v = settings_.variant;
+  const bool soft = !settings_.hard_curvature && num_constrained_ > 0;
+  VariableLayout& L = layout_;
+  L = VariableLayout{};
+  L.num_edges = topo.num_edges;
+  int32_t n = topo.num_edges;
+  if (v == Variant::kV1) {
+    L.t = n++;
+    L.y = n++;
+  }
+  if (v == Variant::kV4) L.t = n++;
+  if (v == Variant::kV2) {
+    L.face_aux = n;
+    n += 3 * topo.num_faces;
+  }
+  if (soft) L.u = n++;
+  L.num_variables = n;
+
+  std::vector<Triplet> trip;
+  std::vector<double> h;
+  int32_t row = 0;
+  const curvature::SparseMatrix& J = jacobian_->matrix();
+  // Nonnegative rows: r − Jx + u ≥ 0 and Jx − r + u ≥ 0 per constrained vertex (values later).
+  if (soft) {
+    detail::add_jacobian_pattern(J, constrained_vertices_, topo.num_vertices, 2, L.u, &trip);
+    row = 2 * num_constrained_;
+    h.assign(static_cast<size_t>(row), 0.0);
+  }
+  if (v == Variant::kV2) {  // a_f ≤ Ca, y_f ≥ Cb as linear rows (σa² ≤ a_f, y_f ≤ σb²)
+    for (mesh::Index f = 0; f < topo.num_faces; ++f) {
+      const FaceBounds& fb = input_.bounds[static_cast<size_t>(f)];
+      trip.emplace_back(row++, L.face_aux + 3 * f + 0, 1.0);
+      h.push_back(fb.has_sigma_a() ? fb.max_sigma_a_sq : 1e20);
+      trip.emplace_back(row++, L.face_aux + 3 * f + 1, -1.0);
+      h.push_back(-fb.min_sigma_b_sq);
+    }
+  }
+  num_nonneg_ = row;
+  problem_.cones = ipm::ConeDims{};
+  problem_.cones.nonneg = num_nonneg_;
+  tags_.clear();
+  for (mesh::Index f = 0; f < topo.num_faces; ++f) add_face_cones(f, &trip, &h, &row);
+  if (v == Variant::kV1) {  // (t + y, t − y, 2) ∈ Q³ ⇔ t·y ≥ 1, t, y ≥ 0
+    tags_.push_back({ConeKind::kHyperbolic, mesh::kInvalid, row});
+    trip.emplace_back(row, L.t, -1.0);
+    trip.emplace_back(row, L.y, -1.0);
+    trip.emplace_back(row + 1, L.t, -1.0);
+    trip.emplace_back(row + 1, L.y, 1.0);
+    h.insert(h.end(), {0.0, 0.0, 2.0});
+    row += 3;
+    problem_.cones.soc.push_back(3);
+  }
+  problem_.G.resize(row, n);
+  problem_.G.setFromTriplets(trip.begin(), trip.end());
+  problem_.G.makeCompressed();
+  problem_.h = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
+  if (!soft && settings_.hard_curvature && num_constrained_ > 0) {
+    std::vector<Triplet> eq;  // J x = r   [Eq. 12/13]
+    detail::add_jacobian_pattern(J, constrained_vertices_, topo.num_vertices, 1, -1, &eq);
+    problem_.A.resize(num_constrained_, n);
+    problem_.A.setFromTriplets(eq.begin(), eq.end());
+    problem_.b = Eigen::VectorXd::Zero(num_constrained_);
+  } else {
+    problem_.A.resize(0, n);
+    problem_.b.resize(0);
+  }
+  problem_.A.makeCompressed();
+  add_objective();
+  map_jacobian();
+}
+
+void ProblemBuilder::map_jacobian() {
+  const curvature::SparseMatrix& J = jacobian_->matrix();
+  std::vector<int32_t> slot(static_cast<size_t>(topo_->num_vertices), -1);
+  for (int32_t c = 0; c < num_constrained_; ++c) {
+    slot[static_cast<size_t>(constrained_vertices_[static_cast<size_t>(c)])] = c;
+  }
+  jac_plus_.assign(static_cast<size_t>(J.nonZeros()), -1);
+  jac_minus_.assign(static_cast<size_t>(J.nonZeros()), -1);
+  const bool hard = problem_.A.rows() > 0;
+  for (int32_t col = 0; col < J.outerSize(); ++col) {
+    for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
+      const int32_t c = slot[static_cast<size_t>(J.innerIndexPtr()[k])];
+      if (c < 0) continue;
+      if (hard) {
+        jac_plus_[static_cast<size_t>(k)] = detail::find_entry(problem_.A, c, col);
+      } else if (layout_.u >= 0) {
+        jac_plus_[static_cast<size_t>(k)] = detail::find_entry(problem_.G, 2 * c, col);
+        jac_minus_[static_cast<size_t>(k)] = detail::find_entry(problem_.G, 2 * c + 1, col);
+      }
+    }
+  }
+}
+
+Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
+  if (e_l.size() != topo_->num_edges) {
+    return make_error(ErrorCode::kInvalidArgument, "linearize: e_l has the wrong size");
+  }
+  if (auto st = curvature::check_metric(*topo_, e_l); !st) {
+    return make_error(ErrorCode::kInvalidArgument, "linearize: " + st.error().message);
+  }
+  const Eigen::VectorXd x = e_l / scale_;
+  jacobian_->update(x);  // dK/dx = scale · dK/de: the Jacobian in solver units
+  const Eigen::VectorXd& K = jacobian_->curvature();
+  const curvature::SparseMatrix& J = jacobian_->matrix();
+  Linearization lin;
+  lin.energy = energy(e_l);
+  Eigen::VectorXd r(num_constrained_);
+  for (int32_t c = 0; c < num_constrained_; ++c) {
+    const mesh::Index v = constrained_vertices_[static_cast<size_t>(c)];
+    r[c] = input_.target_curvature[v] - K[v];  // r_l = K0 − K(e_l)   [Eq. 13]
+  }
+  lin.residual_inf = num_constrained_ > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
+  const bool hard = problem_.A.rows() > 0;
+  double* gv = problem_.G.valuePtr();
+  double* av = problem_.A.valuePtr();
+  for (size_t k = 0; k < jac_plus_.size(); ++k) {
+    const double val = J.valuePtr()[k];
+    if (jac_plus_[k] < 0) continue;
+    if (hard) {
+      av[jac_plus_[k]] = val;
+    } else {
+      gv[jac_plus_[k]] = val;    // row "+": s = r − J x + u
+      gv[jac_minus_[k]] = -val;  // row "−": s = J x − r + u
+    }
+  }
+  if (hard) {
+    problem_.b = r;
+  } else if (layout_.u >= 0) {
+    for (int32_t c = 0; c < num_constrained_; ++c) {
+      problem_.h[2 * c] = r[c];
+      problem_.h[2 * c + 1] = -r[c];
+    }
+    // λ_l = 100·E(e_l)/‖r_l‖∞ [§7.2]; the residual is floored so a flat e_l stays finite.
+    lin.lambda = settings_.lambda_factor * std::max(lin.energy, settings_.energy_floor) /
+                 std::max(lin.residual_inf, 1e-14);
+    problem_.q[layout_.u] = lin.lambda;
+  }
+  return lin;
+}
+
+Eigen::VectorXd ProblemBuilder::edge_lengths(const Eigen::VectorXd& x) const {
+  return x.head(layout_.num_edges) * scale_;
+}
+
+}  // namespace bdflat::variants

@@ -1,0 +1,140 @@
+// ProblemBuilder: the SCP subproblem of [CLW16 §6.1, §7.1-§7.2, §8.1] as an ipm::Problem,
+//   min E(e) + λ_l ‖J_l e − r_l‖∞   (soft, §7.2)   or   min E(e) s.t. J_l e = r_l (Eq. 12/13)
+//   s.t. the variant's distortion cones and every user bound (Eq. 6-8, one Q³ per bound),
+// with r_l = K0 − K(e_l) (J_l e_l = 0, §7.1) and λ_l = 100·E(e_l)/‖r_l‖∞.
+// Units: the solver variables are x_e = e / scale, scale = mean(e0), so the data are O(1).
+// Invariant: the sparsity pattern of P, A, G (explicit zeros included) is fixed at create();
+// linearize() only rewrites values, so ipm::Solver reuses its symbolic analysis.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "curvature/curvature.h"
+#include "ipm/problem.h"
+#include "kernels/expected.h"
+#include "mesh/mesh.h"
+#include "metric/triangle_metric.h"
+#include "variants/variant.h"
+
+namespace bdflat::variants {
+
+struct BuilderSettings {
+  Variant variant = Variant::kV1;  // energy and default bounds [§8.1]
+  bool hard_curvature = false;  // true: linearized equality J e = r (Eq. 12); false: soft ∞-norm
+  double lambda_factor = 100.0;  // λ_l = lambda_factor·max(E(e_l), energy_floor)/‖r_l‖∞ [§7.2]
+  double energy_floor = 1.0;  // keeps λ > 0 where E(e_l) = 0 (V3/V4 at e0; paper: none)
+
+  [[nodiscard]] Status validate() const;
+};
+
+// Where the unknowns sit in the solver's x.
+struct VariableLayout {
+  int32_t num_edges = 0;  // x[0, num_edges) = e / scale
+  int32_t t = -1;         // V1: max τ_i (σa² ≤ t);  V4: max 2|η_i|
+  int32_t y = -1;         // V1: min σb² (t·y ≥ 1)
+  int32_t u = -1;         // soft curvature term: |J e − r|_v ≤ u
+  int32_t face_aux =
+      -1;  // V2: per face f, x[face_aux + 3f + {0,1,2}] = (a_f ≥ σa², y_f ≤ σb², b_f ≥ 1/y_f)
+  int32_t num_variables = 0;
+};
+
+// What each second-order cone of the problem means (for tests and diagnostics).
+enum class ConeKind {
+  kTauUpper,     // V1: (t − A, 2η) ∈ Q³
+  kTauLower,     // V1: (A − y, 2η) ∈ Q³
+  kHyperbolic,   // V1: (t + y, t − y, 2) ∈ Q³;  V2 per face: (b + y_f, b − y_f, 2)
+  kEtaUpper,     // V4: (t, 2η) ∈ Q³
+  kAuxSigmaA,    // V2: (a_f − A, 2η) ∈ Q³
+  kAuxSigmaB,    // V2: (A − y_f, 2η) ∈ Q³
+  kBoundSigmaA,  // (Ca − A, 2η) ∈ Q³   [Eq. 6]
+  kBoundSigmaB,  // (A − Cb, 2η) ∈ Q³   [Eq. 7]
+  kBoundK,       // (A (CK−1)/(CK+1), 2η) ∈ Q³   [Eq. 8]
+};
+const char* to_string(ConeKind k) noexcept;
+
+struct ConeTag {
+  ConeKind kind = ConeKind::kTauUpper;
+  mesh::Index face = mesh::kInvalid;  // kInvalid for the global hyperbolic cone of V1
+  int32_t first_row = 0;              // first row of the cone in G
+};
+
+struct Linearization {
+  double energy = 0;        // E(e_l) of the variant
+  double residual_inf = 0;  // ‖K0 − K(e_l)‖∞ over the constrained vertices (rad)
+  double lambda = 0;        // λ_l (0 in hard mode or without constrained vertices)
+};
+
+struct BuilderInput {
+  const mesh::Topology* topology = nullptr;     // must outlive the builder
+  Eigen::VectorXd e0;                           // original squared lengths, one per edge
+  Eigen::VectorXd target_curvature;             // K0 per vertex (rad); read where constrained
+  std::vector<uint8_t> constrained;             // per vertex: 1 = curvature row (V_c)
+  std::vector<FaceBounds> bounds;               // per face, effective (see effective_bounds())
+  std::vector<metric::MetricCoords> reference;  // V5: (A0, η0) per face; else empty
+};
+
+class ProblemBuilder {
+ public:
+  // Validates the input (sizes, e0 a valid metric, finite targets, bounds) and fixes the
+  // pattern. Errors are kInvalidArgument naming the field / vertex / face.
+  static Expected<ProblemBuilder> create(BuilderInput input, const BuilderSettings& settings);
+
+  // Rewrites the values for the linearization at e_l (a valid metric, original units).
+  Expected<Linearization> linearize(const Eigen::VectorXd& e_l);
+
+  [[nodiscard]] const ipm::Problem& problem() const { return problem_; }
+  [[nodiscard]] const VariableLayout& layout() const { return layout_; }
+  [[nodiscard]] const std::vector<ConeTag>& cone_tags() const { return tags_; }
+  [[nodiscard]] double scale() const { return scale_; }
+  [[nodiscard]] int32_t num_constrained() const { return num_constrained_; }
+  [[nodiscard]] const BuilderSettings& settings() const { return settings_; }
+  [[nodiscard]] const std::vector<double>& face_weights() const { return weights_; }
+
+  // e (original units) from a solver point x.
+  [[nodiscard]] Eigen::VectorXd edge_lengths(const Eigen::VectorXd& x) const;
+  // The variant's energy E(e) [§8.1], evaluated with metric::distortion.
+  [[nodiscard]] double energy(const Eigen::VectorXd& e) const;
+  // A solver point for e whose auxiliary variables are set to their tightest values
+  // (t = max τ, y = 1/t, ... ; u = 0), e.g. to evaluate the slack h − G x at e.
+  [[nodiscard]] Eigen::VectorXd point_at(const Eigen::VectorXd& e) const;
+  // Largest relative violation of the face bounds at e: max over faces of
+  // (σa² − Ca)/Ca, (Cb − σb²)/Cb, (K² − CK)/CK (≤ 0 inside; +inf for an invalid triangle).
+  [[nodiscard]] double max_bound_violation(const Eigen::VectorXd& e) const;
+  // Uniform scales c with c·e inside the σ bounds: [max_f Cb/σb², min_f Ca/σa²] (K and the
+  // curvature are scale invariant [§7.1]); empty (first > second) if no such c exists.
+  [[nodiscard]] std::pair<double, double> feasible_scale_range(const Eigen::VectorXd& e) const;
+  [[nodiscard]] const BuilderInput& input() const { return input_; }
+
+ private:
+  ProblemBuilder() = default;
+  void assemble();
+  void add_face_cones(mesh::Index f,
+                      std::vector<Eigen::Triplet<double, int32_t>>* trip,
+                      std::vector<double>* h,
+                      int32_t* row);
+  void add_objective();
+  void map_jacobian();
+
+  const mesh::Topology* topo_ = nullptr;
+  BuilderSettings settings_;
+  BuilderInput input_;
+  double scale_ = 1.0;
+  std::vector<metric::LinearMetricMap> maps_;  // per face, for scaled lengths e / scale
+  std::vector<double> weights_;                // per face: area fraction w_i [§8.1]
+  std::vector<mesh::Index> constrained_vertices_;
+  int32_t num_constrained_ = 0;
+  int32_t num_nonneg_ = 0;
+  VariableLayout layout_;
+  std::vector<ConeTag> tags_;
+  std::optional<curvature::CurvatureJacobian> jacobian_;  // fixed pattern, refilled per l
+  std::vector<int32_t> jac_plus_;   // per nonzero of J: value slot in G (or A), -1 if unused
+  std::vector<int32_t> jac_minus_;  // per nonzero of J: value slot of the "−" row in G
+  ipm::Problem problem_;
+};
+
+}  // namespace bdflat::variants

@@ -1,0 +1,154 @@
+// `bdflat param` end to end: exit codes, the OBJ checked by the independent
+// /work/shared/tools/verify_uv.py (skipped with a message when absent), the JSON report,
+// honest non-flat output naming, and byte-identical output for --threads 1 and 2.
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = BDFLAT_EXE;
+const std::string kData = BDFLAT_TEST_DATA_DIR;
+const std::string kShared = BDFLAT_SHARED_DATA_DIR;
+const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
+
+int run(const std::string& cmd) {
+  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path scratch_dir() {
+  return fs::temp_directory_path() / ("bdflat_param_test_" + std::to_string(::getpid()));
+}
+
+// Removes the scratch directory when the test binary exits.
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    std::error_code ec;
+    fs::remove_all(scratch_dir(), ec);
+  }
+} const kCleanup;
+
+fs::path scratch(const std::string& name) {
+  fs::create_directories(scratch_dir());
+  return scratch_dir() / name;
+}
+
+// verify_uv.py wants `index angle` lines: convert a Th_hat (one angle per vertex).
+std::string th_hat_to_cones(const std::string& th_hat) {
+  const fs::path out = scratch(fs::path(th_hat).filename().string() + ".cones");
+  std::ifstream in(th_hat);
+  std::ofstream o(out);
+  o.precision(17);
+  double v = 0;
+  for (int i = 0; in >> v; ++i) o << i << " " << v << "\n";
+  return out.string();
+}
+
+bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
+
+// Runs param on MESH (+ Th_hat), expects exit 0 and a verify_uv.py pass.
+void param_and_verify(const std::string& mesh, const std::string& th_hat, const std::string& tag) {
+  const std::string out = scratch(tag + ".obj").string();
+  const std::string rep = scratch(tag + ".json").string();
+  std::string cmd = kExe + " param " + mesh + " -o " + out + " --report " + rep + " --quiet";
+  if (!th_hat.empty()) cmd += " --cones " + th_hat;
+  REQUIRE(run(cmd) == 0);
+  auto j = nlohmann::json::parse(slurp(rep));
+  CHECK(j["status"] == "flat");
+  CHECK(j["flips"] == 0);
+  CHECK(j["worst_angle_error"].get<double>() <= 1e-10);
+  CHECK(j["iterations"].is_array());
+  if (!have_verifier()) {
+    MESSAGE("verify_uv.py not found at " << kVerify << ": independent check skipped");
+    return;
+  }
+  std::string vcmd = "python3 " + kVerify + " " + mesh + " " + out + " --angle-tol 1e-8";
+  if (!th_hat.empty()) vcmd += " --cones " + th_hat_to_cones(th_hat);
+  CHECK(run(vcmd) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("cli.param.cube_with_cones_verified") {
+  param_and_verify(kData + "/cube.obj", kData + "/cube_Th_hat", "cube");
+}
+
+TEST_CASE("cli.param.torus2_with_cones_verified") {
+  param_and_verify(kData + "/torus2.obj", kData + "/torus2_Th_hat", "torus2");
+}
+
+TEST_CASE("cli.param.torus_without_cones_verified") {
+  param_and_verify(kData + "/torus.obj", "", "torus");
+}
+
+TEST_CASE("cli.param.knot1_regression") {
+  const std::string mesh = kShared + "/penner-closed-myles/knot1.obj";
+  if (!fs::exists(mesh)) {
+    MESSAGE("shared data absent: " << mesh << " skipped");
+    return;
+  }
+  param_and_verify(mesh, kShared + "/penner-closed-myles/knot1_Th_hat", "knot1");
+  auto j = nlohmann::json::parse(slurp(scratch("knot1.json").string()));
+  // Reference V1 result: max √τ 1.253 (notes/reference-results.md), within ~1%.
+  CHECK(j["distortion"]["sqrt_tau"]["max"].get<double>() == doctest::Approx(1.253).epsilon(0.02));
+}
+
+TEST_CASE("cli.param.threads_give_identical_output") {
+  const std::string a = scratch("t1.obj").string(), b = scratch("t2.obj").string();
+  const std::string base =
+      kExe + " param " + kData + "/torus2.obj --cones " + kData + "/torus2_Th_hat --quiet ";
+  REQUIRE(run(base + "--threads 1 -o " + a) == 0);
+  REQUIRE(run(base + "--threads 2 -o " + b) == 0);
+  const std::string sa = slurp(a), sb = slurp(b);
+  CHECK(!sa.empty());
+  CHECK(sa == sb);
+}
+
+TEST_CASE("cli.param.not_flat_goes_to_marked_file") {
+  const std::string out = scratch("nf.obj").string();
+  const std::string marked = scratch("nf.not_flat.obj").string();
+  fs::remove(out);
+  fs::remove(marked);
+  const std::string rep = scratch("nf.json").string();
+  const int rc = run(kExe + " param " + kData + "/cube.obj --cones " + kData +
+                     "/cube_Th_hat --max-iterations 1 --no-cetm --quiet -o " + out + " --report " +
+                     rep + " --dump-socp " + scratch("sub").string());
+  CHECK(rc == 1);
+  CHECK(!fs::exists(out));
+  CHECK(fs::exists(marked));
+  auto j = nlohmann::json::parse(slurp(rep));
+  CHECK(j["status"] == "not_flat");
+  CHECK(j["output"] == marked);
+  CHECK(fs::file_size(scratch("sub1.cbf")) > 100);  // the subproblem, for solver replay
+}
+
+TEST_CASE("cli.param.usage_errors") {
+  const std::string mesh = kData + "/cube.obj";
+  CHECK(run(kExe + " param " + mesh) == 2);                             // no -o
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --variant v9") == 2);  // bad variant
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --max-k 0.5") == 2);   // K > 1
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --bogus") == 2);       // unknown flag
+  CHECK(run(kExe + " param --help") == 0);
+  CHECK(run(kExe + " param " + kData + "/missing.obj -o x.obj") == 1);  // unreadable
+  // A closed sphere without cones has no flat metric: rejected before any work.
+  CHECK(run(kExe + " param " + mesh + " -o " + scratch("x.obj").string()) == 1);
+}

@@ -1,0 +1,229 @@
+// SCP loop [CLW16 §7.2, §8.2]: flattening a bumpy disk with every variant, every iterate
+// inside the bounds (checked with metric::distortion), the already-flat case, stopping
+// rules and settings validation.
+#include "scp/scp.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "metric/triangle_metric.h"
+#include "variants/test_meshes.h"
+
+using namespace bdflat;
+using variants::Variant;
+
+namespace {
+
+struct Disk {
+  mesh::Mesh mesh = testing::bumpy_disk(4, 0.35);
+  mesh::Topology topo = *mesh::build_topology(mesh);
+  Eigen::VectorXd e0 = testing::squared_lengths(topo, mesh);
+
+  variants::BuilderInput input(Variant v, variants::FaceBounds user = {}) const {
+    variants::BuilderInput in;
+    in.topology = &topo;
+    in.e0 = e0;
+    testing::flat_interior_targets(topo, &in.target_curvature, &in.constrained);
+    variants::BoundSpec spec;
+    spec.global = user;
+    in.bounds = *variants::effective_bounds(v, spec, topo.num_faces);
+    if (v == Variant::kV5)
+      in.reference.assign(static_cast<size_t>(topo.num_faces), {1.0, 0.0, 0.0});
+    return in;
+  }
+};
+
+// Largest relative bound violation over faces, from metric::distortion(l0, l1) directly.
+double violation(const Disk& d,
+                 const std::vector<variants::FaceBounds>& b,
+                 const Eigen::VectorXd& e) {
+  double worst = -1.0;
+  for (mesh::Index f = 0; f < d.topo.num_faces; ++f) {
+    const auto dist = metric::distortion(curvature::face_squared_lengths(d.topo, d.e0, f),
+                                         curvature::face_squared_lengths(d.topo, e, f));
+    if (!dist.valid) return 1e300;
+    const auto& fb = b[static_cast<size_t>(f)];
+    if (fb.has_sigma_a()) worst = std::max(worst, dist.sigma_a_sq / fb.max_sigma_a_sq - 1);
+    if (fb.has_sigma_b()) worst = std::max(worst, 1 - dist.sigma_b_sq / fb.min_sigma_b_sq);
+    if (fb.has_k()) worst = std::max(worst, dist.K * dist.K / fb.max_k_sq - 1);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
+  Disk d;
+  for (Variant v : {Variant::kV1, Variant::kV2, Variant::kV3, Variant::kV4, Variant::kV5}) {
+    for (bool cetm : {true, false}) {
+      const std::string name = variants::to_string(v);
+      CAPTURE(name);
+      CAPTURE(cetm);
+      scp::Settings s;
+      s.builder.variant = v;
+      s.use_cetm = cetm;
+      s.record_iterates = true;
+      // A K bound on top of every variant's defaults (loose enough to stay feasible).
+      const variants::FaceBounds user{variants::kNoUpperBound, 0.0, 2.0 * 2.0};
+      auto in = d.input(v, user);
+      const auto bounds = in.bounds;
+      if (!cetm) s.max_iterations = 25;
+      auto sum = scp::minimize(in, s);
+      REQUIRE(sum);
+      INFO(sum->message);
+      CHECK(sum->initial_curvature_error > 0.05);
+      const double err = scp::curvature_error(d.topo, sum->e, in.target_curvature, in.constrained);
+      CHECK(err == doctest::Approx(sum->final_curvature_error));
+      if (cetm) {
+        CHECK(sum->status == scp::Status::kFlat);
+        CHECK(err <= 1e-10);
+        // The finisher is accepted (V4: after the uniform rescale into σb ≥ 1).
+        CHECK(sum->cetm_accepted);
+      } else {
+        // Pure SCP: fast decrease; the last digits are limited by the IPM's accuracy at
+        // large λ (the paper always finishes with CETM [§8.2]).
+        CHECK(sum->status != scp::Status::kError);
+        CHECK(err <= 1e-3);
+      }
+      CHECK(sum->history.size() >= 1);
+      CHECK(sum->ipm_analyses <= 1);  // one symbolic analysis for the whole run
+      REQUIRE(sum->iterates.size() >= 2);
+      // Every SCP iterate inside the bounds (convexity, §7.2); the CETM result too.
+      for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
+      // Errors decrease monotonically along the accepted iterates.
+      for (size_t k = 1; k < sum->iterates.size(); ++k) {
+        CHECK(scp::curvature_error(d.topo, sum->iterates[k], in.target_curvature, in.constrained) <
+              scp::curvature_error(d.topo, sum->iterates[k - 1], in.target_curvature,
+                                   in.constrained));
+      }
+    }
+  }
+}
+
+TEST_CASE("scp.v1_matches_known_optimum_trend") {
+  // V1 on the disk: max √τ > 1 (a bump cannot be flattened isometrically) and CETM raises
+  // the final distortion only slightly versus pure SCP [§9.3].
+  Disk d;
+  scp::Settings with, without;
+  without.use_cetm = false;
+  without.max_iterations = 10;
+  auto a = scp::minimize(d.input(Variant::kV1), with);
+  auto b = scp::minimize(d.input(Variant::kV1), without);
+  REQUIRE(a);
+  REQUIRE(b);
+  REQUIRE(a->status == scp::Status::kFlat);
+  CHECK(a->cetm_accepted);
+  REQUIRE(b->final_curvature_error < 1e-3);
+  CHECK(a->final_energy > 1.01);
+  CHECK(std::abs(a->final_energy / b->final_energy - 1.0) < 0.05);
+}
+
+TEST_CASE("scp.already_flat_returns_input") {
+  // Planar disk, interior flat: nothing to do, e is returned bit-identical.
+  mesh::Mesh m = testing::bumpy_disk(3, 0.0);
+  const mesh::Topology topo = *mesh::build_topology(m);
+  variants::BuilderInput in;
+  in.topology = &topo;
+  in.e0 = testing::squared_lengths(topo, m);
+  testing::flat_interior_targets(topo, &in.target_curvature, &in.constrained);
+  in.bounds = *variants::effective_bounds(Variant::kV1, {}, topo.num_faces);
+  const Eigen::VectorXd e0 = in.e0;
+  auto sum = scp::minimize(in, {});
+  REQUIRE(sum);
+  CHECK(sum->status == scp::Status::kFlat);
+  CHECK(sum->iterations == 0);
+  CHECK((sum->e - e0).norm() == 0.0);
+  CHECK(sum->final_energy == doctest::Approx(1.0).epsilon(1e-12));
+}
+
+TEST_CASE("scp.stopping_rules_and_validation") {
+  Disk d;
+  scp::Settings s;
+  s.max_iterations = 1;
+  s.use_cetm = false;
+  auto sum = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(sum);
+  CHECK(sum->status == scp::Status::kNotFlat);
+  CHECK(sum->reason == scp::StopReason::kMaxIterations);
+  CHECK(sum->iterations == 1);
+  CHECK(sum->final_curvature_error < sum->initial_curvature_error);
+  CHECK(std::string(scp::to_string(sum->status)) == "not_flat");
+
+  scp::Settings bad;
+  bad.max_halvings = -1;
+  auto err = scp::minimize(d.input(Variant::kV1), bad);
+  REQUIRE(!err);
+  CHECK(err.error().message.find("max_halvings") != std::string::npos);
+  bad = {};
+  bad.flat_tol_abs = 0.0;
+  CHECK(!bad.validate());
+}
+
+TEST_CASE("scp.hard_linearized_constraint_option") {
+  // Eq. 12 as an equality instead of the soft term: same fixed point, flat at the end.
+  Disk d;
+  scp::Settings s;
+  s.builder.hard_curvature = true;
+  auto sum = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(sum);
+  INFO(sum->message);
+  CHECK(sum->status == scp::Status::kFlat);
+  CHECK(sum->history.front().lambda == 0.0);
+  scp::Settings soft;
+  auto ref = scp::minimize(d.input(Variant::kV1), soft);
+  REQUIRE(ref);
+  CHECK(sum->final_energy == doctest::Approx(ref->final_energy).epsilon(0.02));
+}
+
+TEST_CASE("scp.flat_torus_grid_without_cones") {
+  // A flat torus metric (unit-square grid) with every vertex constrained to K0 = 0: already
+  // flat, returned unchanged; from the curved 3D embedding SCP + CETM flattens it.
+  const int n = 6, m = 5;
+  const mesh::Mesh t = testing::torus_grid(n, m);
+  const mesh::Topology topo = *mesh::build_topology(t);
+  REQUIRE(topo.genus() == 1);
+  variants::BuilderInput in;
+  in.topology = &topo;
+  in.e0 = testing::flat_torus_lengths(topo, n, m);
+  REQUIRE(curvature::check_metric(topo, in.e0));
+  in.target_curvature = Eigen::VectorXd::Zero(topo.num_vertices);
+  in.constrained.assign(static_cast<size_t>(topo.num_vertices), 1);
+  in.bounds = *variants::effective_bounds(Variant::kV1, {}, topo.num_faces);
+  CHECK(scp::curvature_error(topo, in.e0, in.target_curvature, in.constrained) < 1e-12);
+  auto flat = scp::minimize(in, {});
+  REQUIRE(flat);
+  CHECK(flat->status == scp::Status::kFlat);
+  CHECK(flat->iterations == 0);
+  CHECK(flat->final_energy == doctest::Approx(1.0).epsilon(1e-12));
+  in.e0 = testing::squared_lengths(topo, t);  // the curved ring torus
+  auto curved = scp::minimize(in, {});
+  REQUIRE(curved);
+  INFO(curved->message);
+  CHECK(curved->status == scp::Status::kFlat);
+  CHECK(curved->iterations >= 1);
+  CHECK(curved->final_energy > 1.0);
+}
+
+TEST_CASE("scp.cetm_gate") {
+  // Gate = min(1°, 5% of the initial error), after >= 1 SCP iteration by default; with the
+  // gate wide open CETM alone flattens e0 (0 SCP iterations) at a higher max τ than SCP+CETM.
+  Disk d;
+  scp::Settings open;
+  open.cetm_threshold = 10.0;
+  open.cetm_threshold_rel = 10.0;
+  open.cetm_min_iterations = 0;
+  auto a = scp::minimize(d.input(Variant::kV1), open);
+  auto b = scp::minimize(d.input(Variant::kV1), {});
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a->status == scp::Status::kFlat);
+  CHECK(a->iterations == 0);
+  CHECK(a->cetm_accepted);
+  CHECK(b->status == scp::Status::kFlat);
+  CHECK(b->iterations >= 1);
+  CHECK(b->final_energy < a->final_energy);
+  scp::Settings bad;
+  bad.cetm_threshold_rel = 0.0;
+  CHECK(!bad.validate());
+}
