@@ -67,8 +67,8 @@ void KktSystem::split_variables(const Problem& p) {
 // Blocks: one per orthant row, one per SOC, each with the sorted columns its rows touch.
 void KktSystem::build_blocks(const Problem& p) {
   blocks_.clear();
-  block_of_row_.assign(static_cast<size_t>(m_), 0);
-  for (int32_t i = 0; i < K_.nonneg(); ++i) blocks_.push_back({i, 1, -1, 0, 0, 0, 0});
+  block_of_row_.assign(static_cast<size_t>(m_), -1);  // -1: unreduced row (qd_)
+  for (int32_t i = nl_; i < K_.nonneg(); ++i) blocks_.push_back({i, 1, -1, 0, 0, 0, 0});
   for (int32_t k = 0; k < K_.num_soc(); ++k) {
     blocks_.push_back({K_.soc_offset(k), K_.soc_dim(k), k, 0, 0, 0, 0});
   }
@@ -152,19 +152,25 @@ void KktSystem::build_gather_map(const Problem& p) {
   m_ = static_cast<int32_t>(p.G.rows());
   p_ = static_cast<int32_t>(p.A.rows());
   split_variables(p);
+  qd_ = choose_quasidefinite(p);
+  nl_ = qd_ ? K_.nonneg() : 0;
+  nr_ = ns_ + nl_;
   build_blocks(p);
   build_pattern(p);
   build_gather_map(p);
+  if (qd_) build_quasidefinite_pattern(p);
   // Symbolic analysis, once per pattern.
   chol_ = kernels::SpdFactorization(kernels::FactorSettings{s.ordering, true});
-  if (ns_ > 0) {
+  ldl_ = kernels::QuasidefiniteLdl();
+  if (nr_ > 0) {
     kernels::Timer timer;
-    const kernels::FactorStatus st = chol_.analyze(H_);
+    const kernels::FactorStatus st = qd_ ? ldl_.analyze(S_) : chol_.analyze(H_);
     t.analyze_s += timer.seconds();
     if (st != kernels::FactorStatus::kOk) {
       return make_error(ErrorCode::kNumerical,
-                        std::string("CHOLMOD analysis of the normal matrix (n = ") +
-                            std::to_string(ns_) + ") failed: " + kernels::to_string(st));
+                        std::string(qd_ ? "MUMPS analysis of the quasidefinite KKT matrix (n = "
+                                        : "CHOLMOD analysis of the normal matrix (n = ") +
+                            std::to_string(nr_) + ") failed: " + kernels::to_string(st));
     }
     ++t.analyses;
   }
@@ -184,13 +190,16 @@ void KktSystem::load_values(const Problem& p) {
   std::fill(gloc_.begin(), gloc_.end(), 0.0);
   kernels::parallel_for(n_, [&](int64_t j) {
     for (SparseMatrix::InnerIterator it(p.G, static_cast<Eigen::Index>(j)); it; ++it) {
-      const Block& B = blocks_[static_cast<size_t>(block_of_row_[static_cast<size_t>(it.row())])];
+      const int32_t b = block_of_row_[static_cast<size_t>(it.row())];
+      if (b < 0) continue;  // unreduced row: its values go to S_
+      const Block& B = blocks_[static_cast<size_t>(b)];
       const int32_t* c = cols_.data() + B.col0;
       const auto lc = std::lower_bound(c, c + B.ncols, static_cast<int32_t>(j)) - c;
       gloc_[static_cast<size_t>(B.g0 + lc * B.rows + (it.row() - B.row0))] = it.value();
     }
   });
   std::copy(p.P.valuePtr(), p.P.valuePtr() + p.P.nonZeros(), contrib_.begin() + num_block_contrib_);
+  if (qd_) load_quasidefinite_values(p);
 }
 
 }  // namespace bdflat::ipm

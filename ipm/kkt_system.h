@@ -9,6 +9,10 @@
 // border of width k: with B = [H_sd, A_s'], C = [[H_dd + delta, A_d'], [A_d, -delta]] the
 // Schur complement S = C - B' H_ss^{-1} B (k x k, dense LU) needs k extra solves per
 // factorization. Every solve is refined against the unregularized KKT residual.
+// Quasidefinite variant (Settings::kkt_method): the orthant rows l stay unreduced,
+//   [ H0   G_l' ] [dx  ]   [rx + G_q'W_q^{-2} rz_q]
+//   [ G_l -W_l^2] [dz_l] = [rz_l                  ],  H0 = P + G_q'W_q^{-2}G_q + delta I,
+// factored by MUMPS LDL' without pivoting (same border for dense columns / A rows).
 // Invariant: values are refilled through a GatherMap computed once per pattern.
 #pragma once
 
@@ -22,9 +26,15 @@
 #include "ipm/result.h"
 #include "ipm/settings.h"
 #include "kernels/fixed_pattern_assembly.h"
+#include "kernels/quasidefinite_ldl.h"
 #include "kernels/spd_factorization.h"
 
 namespace bdflat::ipm {
+
+// One (x, y, z) triple: a KKT right-hand side or solution.
+struct KktVectors {
+  Eigen::VectorXd x, y, z;
+};
 
 class KktSystem {
  public:
@@ -48,12 +58,29 @@ class KktSystem {
                 Eigen::VectorXd& dz,
                 Timings& t,
                 int32_t max_refine = -1);
+  // Several right-hand sides at once: each refinement round is one multi-column pass
+  // through the factor for the columns not yet converged (same per-column rule as solve()).
+  // rhs[k] -> sol[k]; max_refine[k] as above; returns the steps taken per column.
+  std::vector<int32_t> solve_many(const std::vector<KktVectors>& rhs,
+                                  std::vector<KktVectors>& sol,
+                                  const std::vector<int32_t>& max_refine,
+                                  Timings& t);
 
   [[nodiscard]] int32_t num_dense_columns() const noexcept {
     return static_cast<int32_t>(dense_.size());
   }
-  [[nodiscard]] double factor_nonzeros() const { return chol_.factor_nonzeros(); }
-  [[nodiscard]] int32_t num_analyses() const { return chol_.num_analyses(); }
+  [[nodiscard]] double factor_nonzeros() const {
+    return qd_ ? ldl_.factor_nonzeros() : chol_.factor_nonzeros();
+  }
+  [[nodiscard]] int32_t num_analyses() const {
+    return qd_ ? ldl_.num_analyses() : chol_.num_analyses();
+  }
+  // The method setup() resolved kAuto to.
+  [[nodiscard]] KktMethod method() const noexcept {
+    return qd_ ? KktMethod::kQuasidefiniteMumps : KktMethod::kNormalCholmod;
+  }
+  // Unreduced (orthant) rows of the quasidefinite variant; 0 for the normal equations.
+  [[nodiscard]] int32_t num_unreduced_rows() const noexcept { return nl_; }
   // Last solve's final relative residual ||K d - r||_inf / (1 + ||r||_inf).
   [[nodiscard]] double last_residual() const noexcept { return last_residual_; }
 
@@ -70,30 +97,29 @@ class KktSystem {
   void build_blocks(const Problem& p);
   void build_pattern(const Problem& p);
   void build_gather_map(const Problem& p);
+  bool choose_quasidefinite(const Problem& p) const;   // resolves settings_.kkt_method
+  void build_quasidefinite_pattern(const Problem& p);  // S_ from H_ and the rows [0, nl_)
+  void load_quasidefinite_values(const Problem& p);    // G_l values into S_
+  kernels::FactorStatus factor_sparse(double beta);    // H_ (CHOLMOD) or S_ (MUMPS)
+  kernels::FactorStatus sparse_solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
+  kernels::FactorStatus sparse_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   void assemble(const NtScaling& W);
-  void solve_reduced(const Eigen::VectorXd& f,
-                     const Eigen::VectorXd& g,
-                     Eigen::VectorXd& dx,
-                     Eigen::VectorXd& dy);
-  void solve_once(const Eigen::VectorXd& rx,
-                  const Eigen::VectorXd& ry,
-                  const Eigen::VectorXd& rz,
-                  Eigen::VectorXd& dx,
-                  Eigen::VectorXd& dy,
-                  Eigen::VectorXd& dz);
-  void residual(const Eigen::VectorXd& rx,
-                const Eigen::VectorXd& ry,
-                const Eigen::VectorXd& rz,
-                const Eigen::VectorXd& dx,
-                const Eigen::VectorXd& dy,
-                const Eigen::VectorXd& dz,
-                Eigen::VectorXd& ex,
-                Eigen::VectorXd& ey,
-                Eigen::VectorXd& ez) const;
+  // Columns of F = [x part (n); unreduced z part (nl_)], G = equality parts -> solutions.
+  void solve_reduced(const Eigen::MatrixXd& F,
+                     const Eigen::MatrixXd& G,
+                     Eigen::MatrixXd& DX,
+                     Eigen::MatrixXd& DY,
+                     Eigen::MatrixXd& DZL);
+  // One unrefined solve of every column of r (one pass through the factor).
+  void solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d);
+  void residual(const KktVectors& r, const KktVectors& d, KktVectors& e) const;
 
   Settings settings_;
   ConeSet K_;
   int32_t n_ = 0, m_ = 0, p_ = 0, ns_ = 0;
+  bool qd_ = false;                    // quasidefinite variant
+  int32_t nl_ = 0;                     // unreduced orthant rows [0, nl_) (qd_ only)
+  int32_t nr_ = 0;                     // rows of the sparse factor: ns_ + nl_
   std::vector<int32_t> dense_;         // global indices of dense columns (sorted)
   std::vector<int32_t> sparse_index_;  // global -> sparse index or -1
   std::vector<int32_t> dense_index_;   // global -> dense index or -1
@@ -105,15 +131,19 @@ class KktSystem {
   std::vector<double> contrib_;  // block contributions, then P values
   int64_t num_block_contrib_ = 0;
   kernels::GatherMap gather_;
-  std::vector<double> values_;  // [H_ss values | H_sd (ns x kd) | H_dd (kd x kd)]
-  SparseMatrix H_;              // upper, ns x ns
-  Eigen::MatrixXd B_, C_, Z_;   // border ns x k, corner k x k, Z = H_ss^{-1} B
+  std::vector<double> values_;   // [H_ss values | H_sd (ns x kd) | H_dd (kd x kd)]
+  SparseMatrix H_;               // upper, ns x ns
+  SparseMatrix S_;               // upper, nr x nr: H_ columns, then one column per row in nl_
+  std::vector<int64_t> gl_pos_;  // G's stored entry q (row < nl_, sparse column) -> S_ value, or -1
+  Eigen::MatrixXd B_, C_, Z_;    // border nr x k, corner k x k, Z = H_ss^{-1} B
   Eigen::FullPivLU<Eigen::MatrixXd> S_lu_;
   SparseMatrix P_full_, A_, G_;  // current values (P symmetric full)
   const NtScaling* W_ = nullptr;
   double delta_ = 0.0;
   double last_residual_ = 0.0;
+  int64_t num_solves_ = 0;  // right-hand sides through sparse_solve()
   kernels::SpdFactorization chol_;
+  kernels::QuasidefiniteLdl ldl_;
 };
 
 }  // namespace bdflat::ipm

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ipm/settings.h"
 #include "ipm/status.h"
 
 namespace bdflat::ipm {
@@ -39,6 +40,7 @@ struct Timings {
   double total_s = 0;          // wall time of Solver::solve
   int32_t analyses = 0;        // symbolic analyses done by this solve (0 = reused)
   int32_t factorizations = 0;  // numeric factorizations (incl. retries)
+  int64_t sparse_solves = 0;   // right-hand sides solved with the sparse factor (all phases)
   int32_t total_analyses = 0;  // analyses done by this Solver object so far
 };
 
@@ -51,8 +53,10 @@ struct Result {
   double pres = 0;             // max(||Gx+s-h||, ||Ax-b||)_inf / max(1, ||h||+||x||+||s||, ...)
   double dres = 0;             // ||Px+q+G'z+A'y||_inf / max(1, ||q|| + ||x|| + ||z||)
   int32_t iterations = 0;
-  int32_t num_dense_columns = 0;  // columns of G handled by the bordered solve
-  double factor_nonzeros = 0;     // nnz(L) of the sparse factor
+  int32_t num_dense_columns = 0;                     // columns of G handled by the bordered solve
+  KktMethod kkt_method = KktMethod::kNormalCholmod;  // the KKT method used (kAuto resolved)
+  int32_t num_unreduced_rows = 0;  // orthant rows kept unreduced (kQuasidefiniteMumps)
+  double factor_nonzeros = 0;      // nnz(L) of the sparse factor
   std::vector<IterationInfo> history;
   Timings timings;
   std::string message;  // the stopping predicate with its numbers

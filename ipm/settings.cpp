@@ -13,6 +13,29 @@ namespace {
 
 }  // namespace
 
+const char* to_string(KktMethod m) noexcept {
+  switch (m) {
+    case KktMethod::kAuto:
+      return "auto";
+    case KktMethod::kNormalCholmod:
+      return "cholmod";
+    case KktMethod::kQuasidefiniteMumps:
+      return "mumps";
+  }
+  return "?";
+}
+
+::bdflat::Expected<KktMethod> parse_kkt_method(std::string_view name) {
+  for (KktMethod m :
+       {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps}) {
+    if (name == to_string(m)) return m;
+  }
+  if (name == "normal") return KktMethod::kNormalCholmod;
+  if (name == "quasidefinite") return KktMethod::kQuasidefiniteMumps;
+  return make_error(ErrorCode::kInvalidArgument, "unknown KKT method '" + std::string(name) +
+                                                     "' (expected auto, cholmod or mumps)");
+}
+
 ::bdflat::Status Settings::validate() const {
   const struct {
     const char* name;

@@ -4,11 +4,22 @@
 
 #include <cstdint>
 #include <limits>
+#include <string_view>
 
 #include "kernels/expected.h"
 #include "kernels/spd_factorization.h"
 
 namespace bdflat::ipm {
+
+// How the KKT system of each iteration is factored (see kkt_system.h).
+enum class KktMethod {
+  kAuto,                // currently kNormalCholmod (measured faster on the V1 problem)
+  kNormalCholmod,       // every block reduced into H = P + G'W^{-2}G, CHOLMOD supernodal LL'
+  kQuasidefiniteMumps,  // orthant rows kept unreduced in [[H0, G_l'], [G_l, -W_l^2]], MUMPS LDL'
+};
+const char* to_string(KktMethod m) noexcept;
+// "auto", "cholmod", "mumps" (the to_string names are accepted too).
+[[nodiscard]] ::bdflat::Expected<KktMethod> parse_kkt_method(std::string_view name);
 
 struct Settings {
   // --- termination (full accuracy) ---
@@ -46,6 +57,7 @@ struct Settings {
   double refine_reltol = 1e-13;    // stop when ||res|| <= reltol * ||rhs|| (+ abstol)
   double refine_abstol = 1e-12;    // absolute part of the refinement stopping test
   double refine_stop_ratio = 5.0;  // stop when the residual falls by less than this factor
+  KktMethod kkt_method = KktMethod::kAuto;  // KKT factorization (kAuto: kkt_quasidefinite.cpp)
   kernels::Ordering ordering = kernels::Ordering::kMetis;  // CHOLMOD fill-reducing ordering
   bool dense_columns = true;          // keep dense columns out of the factor (bordered solve)
   int32_t dense_column_min_nnz = 40;  // a column of G is dense if nnz > max(this,

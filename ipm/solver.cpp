@@ -87,8 +87,10 @@ bool Solver::Impl::scale_cones() {
   return W.compute(K, it.s, it.z);
 }
 
-void Solver::Impl::solve_constant() {
-  kkt.solve(-sp.data.q, sp.data.b, sp.data.h, x1, y1, z1, *timings);
+void Solver::Impl::finish_constant(KktVectors& v1) {
+  x1 = std::move(v1.x);
+  y1 = std::move(v1.y);
+  z1 = std::move(v1.z);
   const Eigen::VectorXd dxt = x1 - it.x / it.tau;
   Eigen::VectorXd wz;
   W.apply_w(K, z1, wz);
@@ -102,28 +104,35 @@ void Solver::Impl::solve_constant() {
   den = direct < 0.0 ? direct : stable;
 }
 
-void Solver::Impl::direction(double one_minus_sigma,
-                             const Eigen::VectorXd& ds_rhs,
-                             double dkappa_rhs,
-                             int32_t max_refine,
-                             Dir& d) {
-  Eigen::VectorXd t, wt;
+void Solver::Impl::direction_rhs(double one_minus_sigma,
+                                 const Eigen::VectorXd& ds_rhs,
+                                 Eigen::VectorXd& t,
+                                 KktVectors& rhs) {
+  Eigen::VectorXd wt;
   {
     kernels::ScopedTimer st(&timings->cones_s);
     K.inverse_product(W.lambda, ds_rhs, t);
     W.apply_w(K, t, wt);
   }
   const double g = one_minus_sigma;
-  const Eigen::VectorXd rz = -g * r.rz + wt;
-  Eigen::VectorXd x2, y2, z2;
-  d.refine = kkt.solve(-g * r.rx, -g * r.ry, rz, x2, y2, z2, *timings, max_refine);
+  rhs.x = -g * r.rx;
+  rhs.y = -g * r.ry;
+  rhs.z = -g * r.rz + wt;
+}
+
+void Solver::Impl::direction_finish(double one_minus_sigma,
+                                    const Eigen::VectorXd& t,
+                                    double dkappa_rhs,
+                                    const KktVectors& v2,
+                                    Dir& d) {
+  const double g = one_minus_sigma;
   const double tau = it.tau;
-  const double num = -g * r.rtau + dkappa_rhs / tau - (sp.data.q + 2.0 / tau * r.Px).dot(x2) -
-                     sp.data.b.dot(y2) - sp.data.h.dot(z2);
+  const double num = -g * r.rtau + dkappa_rhs / tau - (sp.data.q + 2.0 / tau * r.Px).dot(v2.x) -
+                     sp.data.b.dot(v2.y) - sp.data.h.dot(v2.z);
   d.tau = num / den;
-  d.x = x2 + d.tau * x1;
-  d.y = y2 + d.tau * y1;
-  d.z = z2 + d.tau * z1;
+  d.x = v2.x + d.tau * x1;
+  d.y = v2.y + d.tau * y1;
+  d.z = v2.z + d.tau * z1;
   d.kappa = -(dkappa_rhs + it.kappa * d.tau) / tau;
   Eigen::VectorXd wdz;
   kernels::ScopedTimer st(&timings->cones_s);
@@ -131,6 +140,32 @@ void Solver::Impl::direction(double one_minus_sigma,
   wdz += t;
   W.apply_w(K, wdz, d.s);
   d.s = -d.s;
+}
+
+// The constant system K v1 = [-q; b; h] and the affine system share one batched solve
+// (one pass through the factor per refinement round instead of two).
+void Solver::Impl::constant_and_affine(const Eigen::VectorXd& ll, Dir& aff) {
+  std::vector<KktVectors> rhs(2), sol;
+  rhs[0] = KktVectors{-sp.data.q, sp.data.b, sp.data.h};
+  Eigen::VectorXd t;
+  direction_rhs(1.0, ll, t, rhs[1]);
+  const std::vector<int32_t> steps =
+      kkt.solve_many(rhs, sol, {-1, settings.refine_affine ? -1 : 0}, *timings);
+  finish_constant(sol[0]);
+  aff.refine = steps[1];
+  direction_finish(1.0, t, it.tau * it.kappa, sol[1], aff);
+}
+
+void Solver::Impl::direction(double one_minus_sigma,
+                             const Eigen::VectorXd& ds_rhs,
+                             double dkappa_rhs,
+                             int32_t max_refine,
+                             Dir& d) {
+  Eigen::VectorXd t;
+  KktVectors rhs, v2;
+  direction_rhs(one_minus_sigma, ds_rhs, t, rhs);
+  d.refine = kkt.solve(rhs.x, rhs.y, rhs.z, v2.x, v2.y, v2.z, *timings, max_refine);
+  direction_finish(one_minus_sigma, t, dkappa_rhs, v2, d);
 }
 
 double Solver::Impl::step_length(const Dir& d, double fraction) const {

@@ -3,13 +3,16 @@
 // on the homogeneous embedding with quadratic objective (tau, kappa; Goulart & Chen 2024,
 // reducing to the CVXOPT/ECOS conelp embedding when P = 0), NT scaling, Mehrotra
 // predictor-corrector. The KKT system is reduced to SPD normal equations factored by
-// CHOLMOD; the symbolic analysis is kept and reused by the next solve() of a problem
-// with the same pattern (Problem::same_pattern). Dense columns of G (e.g. a shared
-// epigraph t) and the rows of A are eliminated through a dense k x k Schur complement
-// (k = dense columns + rows of A): equality constraints are meant to be few (<= ~100s).
-// Thread count: settings.num_threads for our OpenMP loops; CHOLMOD uses the BLAS threads.
-// On a loaded machine run with OMP_WAIT_POLICY=passive (OpenMP spinning next to
-// OpenBLAS's threads costs up to 20x; measured).
+// CHOLMOD, or (Settings::kkt_method = kQuasidefiniteMumps) the orthant rows stay unreduced
+// in a quasidefinite matrix factored by MUMPS LDL'; per iteration one factorization, the
+// dense-border solve, one 2-column solve (constant + affine) and one combined solve, each
+// with iterative refinement. The symbolic analysis is kept and reused by the next solve() of a
+// problem with the same pattern (Problem::same_pattern). Dense columns of G (e.g. a shared epigraph
+// t) and the rows of A are eliminated through a dense k x k Schur complement (k = dense columns +
+// rows of A): equality constraints are meant to be few (<= ~100s). Thread count:
+// settings.num_threads for our OpenMP loops; CHOLMOD uses the BLAS threads. On a loaded machine run
+// with OMP_WAIT_POLICY=passive (OpenMP spinning next to OpenBLAS's threads costs up to 20x;
+// measured).
 #pragma once
 
 #include <memory>

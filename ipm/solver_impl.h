@@ -24,6 +24,7 @@ struct LoopState {
   Iterate best;
   Metrics best_m;
   double best_merit = std::numeric_limits<double>::infinity();
+  double progress_mu = std::numeric_limits<double>::infinity();  // mu at the last progress
   int32_t k = 0, small_steps = 0, since_best = 0, refine = 0, retries = 0;
   double alpha = 0.0, sigma = 0.0;
 };
@@ -48,12 +49,26 @@ struct Solver::Impl {
   bool factor_kkt(const NtScaling& scaling, int32_t& retries);
   bool initialize();
   bool scale_cones();
-  void solve_constant();
   struct Dir {
     Eigen::VectorXd x, y, z, s;
     double tau = 0, kappa = 0;
     int32_t refine = 0;
   };
+  // Stores v1 (solution of K v1 = [-q; b; h]) and the dtau denominator `den`.
+  void finish_constant(KktVectors& v1);
+  // Right-hand side of a direction (t = lambda \ d_s kept for the s step) and its
+  // completion from the K solve v2 (dtau, dx = v2 + dtau v1, ds, dkappa).
+  void direction_rhs(double one_minus_sigma,
+                     const Eigen::VectorXd& ds_rhs,
+                     Eigen::VectorXd& t,
+                     KktVectors& rhs);
+  void direction_finish(double one_minus_sigma,
+                        const Eigen::VectorXd& t,
+                        double dkappa_rhs,
+                        const KktVectors& v2,
+                        Dir& d);
+  // v1 and the affine direction (d_s = lambda o lambda) from one batched solve.
+  void constant_and_affine(const Eigen::VectorXd& ll, Dir& aff);
   // max_refine: refinement steps for this direction (< 0: settings.refine_max_iter).
   void direction(double one_minus_sigma,
                  const Eigen::VectorXd& ds_rhs,

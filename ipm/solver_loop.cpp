@@ -15,7 +15,11 @@
 namespace bdflat::ipm {
 namespace {
 
-constexpr int32_t kMaxStall = 10;  // iterations without a better iterate (merit) -> stop
+// Iterations without progress -> stop. Progress is a better iterate (merit) OR mu
+// shrinking by kStallMuFactor: early on the gap often grows while the residuals and mu
+// fall steadily, and a merit-only rule stopped such runs after ~10 iterations.
+constexpr int32_t kMaxStall = 10;
+constexpr double kStallMuFactor = 0.5;
 
 std::string describe(const char* what, const Metrics& mt) {
   char buf[256];
@@ -81,7 +85,8 @@ bool Solver::Impl::check_termination(const Metrics& mt, double elapsed, LoopStat
   if (st.since_best >= kMaxStall && it.kappa <= it.tau) {  // not heading to a certificate
     return stop(
         st, Status::kInsufficientProgress,
-        "insufficient progress: no better iterate in " + std::to_string(kMaxStall) + " iterations");
+        "insufficient progress: neither a better iterate nor a halving of mu in " +
+            std::to_string(kMaxStall) + " iterations");
   }
   return false;
 }
@@ -95,12 +100,11 @@ bool Solver::Impl::predictor_corrector(const Metrics& mt, LoopState& st) {
                  "numerical error: KKT factorization failed after " + std::to_string(st.retries) +
                      " retries");
   }
-  solve_constant();
-  // Affine (predictor) direction: d_s = lambda o lambda, d_kappa = tau kappa.
+  // Constant solve and affine (predictor) direction: d_s = lambda o lambda, d_kappa = tau kappa.
   Eigen::VectorXd ll, ws, wz, corr;
   K.product(W.lambda, W.lambda, ll);
   Dir aff, dir;
-  direction(1.0, ll, it.tau * it.kappa, settings.refine_affine ? -1 : 0, aff);
+  constant_and_affine(ll, aff);
   st.sigma = std::pow(1.0 - step_length(aff, 1.0), 3);
   // Combined (corrector) direction with the Mehrotra second-order term.
   W.apply_winv(K, aff.s, ws);
@@ -169,6 +173,8 @@ Expected<Result> Solver::solve(const Problem& problem) {
   if (auto v = S.prepare(problem); !v) return v.error();
   res.timings.total_analyses = S.total_analyses;
   res.num_dense_columns = S.kkt.num_dense_columns();
+  res.kkt_method = S.kkt.method();
+  res.num_unreduced_rows = S.kkt.num_unreduced_rows();
   res.factor_nonzeros = S.kkt.factor_nonzeros();
   if (S.settings.verbosity > 0) print_header(problem, S.K.num_soc(), res);
   LoopState st;
@@ -191,6 +197,10 @@ Expected<Result> Solver::solve(const Problem& problem) {
       st.best_merit = mt.merit();
       st.best = S.it;
       st.best_m = mt;
+      st.since_best = 0;
+      st.progress_mu = std::min(st.progress_mu, mt.mu);
+    } else if (mt.mu <= kStallMuFactor * st.progress_mu) {
+      st.progress_mu = mt.mu;
       st.since_best = 0;
     } else {
       ++st.since_best;

@@ -4,6 +4,16 @@ add_library(bdflat::kernels ALIAS bdflat_kernels)
 target_include_directories(bdflat_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bdflat_kernels PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
   PRIVATE bdflat_warnings)
+# MUMPS (Debian libmumps-seq-dev): sequential LDL' for the quasidefinite KKT path.
+find_path(BDFLAT_MUMPS_INCLUDE dmumps_c.h REQUIRED)
+find_library(BDFLAT_DMUMPS_LIB dmumps_seq REQUIRED)
+find_library(BDFLAT_MUMPS_COMMON_LIB mumps_common_seq REQUIRED)
+find_library(BDFLAT_MPISEQ_LIB mpiseq_seq REQUIRED)
+find_library(BDFLAT_PORD_LIB pord_seq REQUIRED)
+target_include_directories(bdflat_kernels PRIVATE ${BDFLAT_MUMPS_INCLUDE}
+  ${BDFLAT_MUMPS_INCLUDE}/mumps_seq)
+target_link_libraries(bdflat_kernels PRIVATE ${BDFLAT_DMUMPS_LIB} ${BDFLAT_MUMPS_COMMON_LIB}
+  ${BDFLAT_PORD_LIB} ${BDFLAT_MPISEQ_LIB})
 if(BDFLAT_OPENMP)
   target_link_libraries(bdflat_kernels PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(bdflat_kernels PUBLIC BDFLAT_HAVE_OPENMP=1)

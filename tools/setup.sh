@@ -7,7 +7,8 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BDFLAT_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(cmake g++ make libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
-  doctest-dev libbenchmark-dev libomp-dev nlohmann-json3-dev python3)
+  doctest-dev libbenchmark-dev libomp-dev nlohmann-json3-dev python3
+  libmumps-seq-dev)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

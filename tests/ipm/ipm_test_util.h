@@ -3,6 +3,8 @@
 // that uses only Eigen dense algebra on the returned solution.
 #pragma once
 
+#include <doctest/doctest.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -11,8 +13,18 @@
 
 #include "ipm/problem.h"
 #include "ipm/result.h"
+#include "ipm/settings.h"
 
 namespace bdflat::ipm::test {
+
+// Runs the enclosing TEST_CASE once per KKT method (doctest SUBCASEs "kkt cholmod" and
+// "kkt mumps"); call it once, at the top of the test case, and start from its Settings.
+inline Settings kkt_method_subcase() {
+  Settings s;
+  SUBCASE("kkt cholmod") { s.kkt_method = KktMethod::kNormalCholmod; }
+  SUBCASE("kkt mumps") { s.kkt_method = KktMethod::kQuasidefiniteMumps; }
+  return s;
+}
 
 inline SparseMatrix sparse(const Eigen::MatrixXd& M) {
   SparseMatrix S = M.sparseView();

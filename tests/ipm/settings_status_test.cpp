@@ -39,5 +39,18 @@ TEST_CASE("ipm.status.round_trip") {
   CHECK_FALSE(parse_status("optimal").has_value());
 }
 
+TEST_CASE("ipm.settings.kkt_method_round_trip") {
+  for (KktMethod m :
+       {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps}) {
+    const auto p = parse_kkt_method(to_string(m));
+    REQUIRE(p.has_value());
+    CHECK(*p == m);
+  }
+  CHECK(*parse_kkt_method("quasidefinite") == KktMethod::kQuasidefiniteMumps);
+  const auto bad = parse_kkt_method("ldl");
+  REQUIRE_FALSE(bad.has_value());
+  CHECK(bad.error().message.find("ldl") != std::string::npos);
+}
+
 }  // namespace
 }  // namespace bdflat::ipm

@@ -24,6 +24,7 @@ Result solve_ok(const Problem& p, Settings s = {}) {
 }
 
 TEST_CASE("ipm.known.lp") {
+  const Settings kkt = test::kkt_method_subcase();
   // min -x1 - x2  s.t. x1 + 2 x2 <= 4, 3 x1 + x2 <= 6, x >= 0  ->  x = (8/5, 6/5), f = -14/5.
   MatrixXd G(4, 2);
   G << 1, 2, 3, 1, -1, 0, 0, -1;
@@ -31,7 +32,7 @@ TEST_CASE("ipm.known.lp") {
   h << 4, 6, 0, 0;
   q << -1, -1;
   const Problem p = make_problem(MatrixXd(), q, G, h, ConeDims{4, {}});
-  const Result r = solve_ok(p);
+  const Result r = solve_ok(p, kkt);
   CHECK(r.status == Status::kSolved);
   CHECK(r.x[0] == doctest::Approx(1.6).epsilon(1e-7));
   CHECK(r.x[1] == doctest::Approx(1.2).epsilon(1e-7));
@@ -44,6 +45,7 @@ TEST_CASE("ipm.known.lp") {
 }
 
 TEST_CASE("ipm.known.soc_projection") {
+  const Settings kkt = test::kkt_method_subcase();
   // min t s.t. (t, x - a) in Q^4, x in Q^3: t* = dist(a, Q^3).
   VectorXd a(3);
   a << 0.5, 2.0, -1.0;  // ||a1|| = sqrt5 > a0: projection ((a0 + |a1|)/2)(1, a1/|a1|)
@@ -61,13 +63,14 @@ TEST_CASE("ipm.known.soc_projection") {
     G(4 + i, 1 + i) = -1.0;
   }
   const Problem p = make_problem(MatrixXd(), q, G, h, ConeDims{0, {4, 3}});
-  const Result r = solve_ok(p);
+  const Result r = solve_ok(p, kkt);
   CHECK(r.status == Status::kSolved);
   CHECK(r.pcost == doctest::Approx((a - proj).norm()).epsilon(1e-7));
   for (int i = 0; i < 3; ++i) CHECK(r.x[1 + i] == doctest::Approx(proj[i]).epsilon(1e-6));
 }
 
 TEST_CASE("ipm.known.min_norm_equality") {
+  const Settings kkt = test::kkt_method_subcase();
   // min ||x|| s.t. a'x = 1: x* = a/||a||^2, value 1/||a||. Variables (t, x).
   VectorXd a(4);
   a << 1.0, -2.0, 0.5, 3.0;
@@ -77,7 +80,7 @@ TEST_CASE("ipm.known.min_norm_equality") {
   VectorXd b = VectorXd::Ones(1), q = VectorXd::Zero(5);
   q[0] = 1.0;
   const Problem p = make_problem(MatrixXd(), q, G, VectorXd::Zero(5), ConeDims{0, {5}}, A, b);
-  const Result r = solve_ok(p);
+  const Result r = solve_ok(p, kkt);
   CHECK(r.status == Status::kSolved);
   CHECK(r.pcost == doctest::Approx(1.0 / a.norm()).epsilon(1e-7));
   for (int i = 0; i < 4; ++i)
@@ -88,6 +91,7 @@ TEST_CASE("ipm.known.min_norm_equality") {
 }
 
 TEST_CASE("ipm.known.qp") {
+  const Settings kkt = test::kkt_method_subcase();
   // min (x1-1)^2 + (x2-2)^2 - 5 s.t. x1 + x2 <= 1: x = (0, 1), value -3.
   MatrixXd P = 2.0 * MatrixXd::Identity(2, 2);
   VectorXd q(2);
@@ -95,7 +99,7 @@ TEST_CASE("ipm.known.qp") {
   MatrixXd G(1, 2);
   G << 1, 1;
   const Problem p = make_problem(P, q, G, VectorXd::Ones(1), ConeDims{1, {}});
-  const Result r = solve_ok(p);
+  const Result r = solve_ok(p, kkt);
   CHECK(r.status == Status::kSolved);
   CHECK(r.x[0] == doctest::Approx(0.0).epsilon(1e-7).scale(1.0));
   CHECK(r.x[1] == doctest::Approx(1.0).epsilon(1e-7));
@@ -104,6 +108,7 @@ TEST_CASE("ipm.known.qp") {
 }
 
 TEST_CASE("ipm.known.primal_infeasible") {
+  const Settings kkt = test::kkt_method_subcase();
   // x >= 1 and x <= 0 (LP) ; and |x| <= 1 with x >= 2 (SOC twin).
   SUBCASE("lp") {
     MatrixXd G(2, 1);
@@ -112,7 +117,7 @@ TEST_CASE("ipm.known.primal_infeasible") {
     h << -1, 0;
     q << 1;
     const Problem p = make_problem(MatrixXd(), q, G, h, ConeDims{2, {}});
-    const Result r = solve_ok(p);
+    const Result r = solve_ok(p, kkt);
     REQUIRE(r.status == Status::kPrimalInfeasible);
     CHECK(p.h.dot(r.z) == doctest::Approx(-1.0));
     CHECK((MatrixXd(p.G).transpose() * r.z).norm() < 1e-7);
@@ -125,7 +130,7 @@ TEST_CASE("ipm.known.primal_infeasible") {
     h << -2, 1, 0;
     q << 1;
     const Problem p = make_problem(MatrixXd(), q, G, h, ConeDims{1, {2}});
-    const Result r = solve_ok(p);
+    const Result r = solve_ok(p, kkt);
     REQUIRE(r.status == Status::kPrimalInfeasible);
     CHECK(p.h.dot(r.z) == doctest::Approx(-1.0));
     CHECK((MatrixXd(p.G).transpose() * r.z).norm() < 1e-7);
@@ -134,6 +139,7 @@ TEST_CASE("ipm.known.primal_infeasible") {
 }
 
 TEST_CASE("ipm.known.dual_infeasible") {
+  const Settings kkt = test::kkt_method_subcase();
   // min -x1 s.t. x >= 0, (x1 + 1, x2) in Q^2 ... unbounded along x1.
   MatrixXd G(4, 2);
   G << -1, 0, 0, -1, -1, 0, 0, -1;
@@ -141,7 +147,7 @@ TEST_CASE("ipm.known.dual_infeasible") {
   h << 0, 0, 1, 0;
   q << -1, 0;
   const Problem p = make_problem(MatrixXd(), q, G, h, ConeDims{2, {2}});
-  const Result r = solve_ok(p);
+  const Result r = solve_ok(p, kkt);
   REQUIRE(r.status == Status::kDualInfeasible);
   CHECK(p.q.dot(r.x) == doctest::Approx(-1.0));
   const VectorXd gs = MatrixXd(p.G) * r.x + r.s;
@@ -150,6 +156,7 @@ TEST_CASE("ipm.known.dual_infeasible") {
 }
 
 TEST_CASE("ipm.known.degenerate") {
+  const Settings kkt = test::kkt_method_subcase();
   SUBCASE("duplicate constraints and a free variable that only appears in the objective at 0") {
     // min x1 s.t. x1 >= 1 (twice), x2 unused: optimum 1, x2 arbitrary (only delta regularizes it).
     MatrixXd G(2, 2);
@@ -157,7 +164,7 @@ TEST_CASE("ipm.known.degenerate") {
     VectorXd h(2), q(2);
     h << -1, -1;
     q << 1, 0;
-    const Result r = solve_ok(make_problem(MatrixXd(), q, G, h, ConeDims{2, {}}));
+    const Result r = solve_ok(make_problem(MatrixXd(), q, G, h, ConeDims{2, {}}), kkt);
     CHECK(r.status == Status::kSolved);
     CHECK(r.pcost == doctest::Approx(1.0).epsilon(1e-8));
   }
@@ -169,13 +176,15 @@ TEST_CASE("ipm.known.degenerate") {
     VectorXd q = VectorXd::Zero(3);
     q[0] = 1.0;
     const Result r = solve_ok(
-        make_problem(MatrixXd(), q, G, VectorXd::Zero(3), ConeDims{0, {3}}, A, VectorXd::Zero(2)));
+        make_problem(MatrixXd(), q, G, VectorXd::Zero(3), ConeDims{0, {3}}, A, VectorXd::Zero(2)),
+        kkt);
     CHECK((r.status == Status::kSolved || r.status == Status::kAlmostSolved));
     CHECK(std::abs(r.pcost) < 1e-6);
   }
 }
 
 TEST_CASE("ipm.known.uncompressed_input") {
+  const Settings kkt = test::kkt_method_subcase();
   // Same LP as ipm.known.lp, with G left in Eigen's uncompressed mode.
   Problem p;
   p.G.resize(4, 2);
@@ -194,7 +203,7 @@ TEST_CASE("ipm.known.uncompressed_input") {
   p.A.resize(0, 2);
   p.b.resize(0);
   p.cones.nonneg = 4;
-  const Result r = solve_ok(p);
+  const Result r = solve_ok(p, kkt);
   CHECK(r.status == Status::kSolved);
   CHECK(r.pcost == doctest::Approx(-2.8).epsilon(1e-8));
 }

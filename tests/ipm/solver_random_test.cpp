@@ -29,13 +29,14 @@ void check_optimal(const Problem& p, const Result& r, double tol) {
 }
 
 TEST_CASE("ipm.random.feasible_socp_kkt") {
+  const Settings kkt = test::kkt_method_subcase();
   for (unsigned seed = 1; seed <= 12; ++seed) {
     INFO("seed " << seed);
     std::mt19937 rng(seed);
     const bool with_P = seed % 3 == 0;
     const int p = seed % 4 == 1 ? 2 : 0;
     const Problem prob = test::random_socp(12, 5, {3, 3, 4, 2, 3, 6}, p, with_P, 0.3, rng);
-    Solver solver;
+    Solver solver(kkt);
     auto r = solver.solve(prob);
     REQUIRE(r.has_value());
     check_optimal(prob, *r, 1e-7);
@@ -44,6 +45,7 @@ TEST_CASE("ipm.random.feasible_socp_kkt") {
 }
 
 TEST_CASE("ipm.random.infeasible_and_unbounded_twins") {
+  const Settings kkt = test::kkt_method_subcase();
   std::mt19937 rng(99);
   Problem base = test::random_socp(8, 4, {3, 3}, 0, false, 0.4, rng);
   SUBCASE("primal infeasible: add x0 >= h and -x0 >= h' with an empty intersection") {
@@ -56,7 +58,7 @@ TEST_CASE("ipm.random.infeasible_and_unbounded_twins") {
     h2 << -5.0, 4.0, base.h;
     ConeDims K{base.cones.nonneg + 2, base.cones.soc};
     const Problem p = test::make_problem(Eigen::MatrixXd(), base.q, G2, h2, K);
-    Solver solver;
+    Solver solver(kkt);
     auto r = solver.solve(p);
     REQUIRE(r.has_value());
     REQUIRE(r->status == Status::kPrimalInfeasible);
@@ -74,7 +76,7 @@ TEST_CASE("ipm.random.infeasible_and_unbounded_twins") {
     q2 << base.q, -1.0;
     ConeDims K{base.cones.nonneg + 1, base.cones.soc};
     const Problem p = test::make_problem(Eigen::MatrixXd(), q2, G2, h2, K);
-    Solver solver;
+    Solver solver(kkt);
     auto r = solver.solve(p);
     REQUIRE(r.has_value());
     REQUIRE(r->status == Status::kDualInfeasible);
@@ -118,9 +120,10 @@ Problem dense_column_problem(int cones, std::mt19937& rng) {
 }
 
 TEST_CASE("ipm.random.dense_column_matches_plain") {
+  const Settings kkt = test::kkt_method_subcase();
   std::mt19937 rng(5);
   const Problem p = dense_column_problem(300, rng);
-  Settings with, without;
+  Settings with = kkt, without = kkt;
   without.dense_columns = false;
   Solver a(with), b(without);
   auto ra = a.solve(p);
@@ -136,9 +139,10 @@ TEST_CASE("ipm.random.dense_column_matches_plain") {
 }
 
 TEST_CASE("ipm.random.second_solve_reuses_analysis") {
+  const Settings kkt = test::kkt_method_subcase();
   std::mt19937 rng(11);
   Problem p = dense_column_problem(200, rng);
-  Solver solver;
+  Solver solver(kkt);
   auto r1 = solver.solve(p);
   REQUIRE(r1.has_value());
   CHECK(r1->timings.analyses == 1);
@@ -152,7 +156,7 @@ TEST_CASE("ipm.random.second_solve_reuses_analysis") {
   CHECK(solver.num_analyses() == 1);
   check_optimal(p, *r2, 1e-7);
   // The reused solver gives exactly what a fresh solver gives.
-  Solver fresh;
+  Solver fresh(kkt);
   auto r3 = fresh.solve(p);
   REQUIRE(r3.has_value());
   CHECK(r3->iterations == r2->iterations);
@@ -166,10 +170,11 @@ TEST_CASE("ipm.random.second_solve_reuses_analysis") {
 }
 
 TEST_CASE("ipm.random.thread_count_invariance") {
+  const Settings kkt = test::kkt_method_subcase();
   // Large enough (> kernels::kSerialThreshold cones) for the parallel loops to split.
   std::mt19937 rng(3);
   const Problem p = dense_column_problem(6000, rng);
-  Settings s1, s2;
+  Settings s1 = kkt, s2 = kkt;
   s1.num_threads = 1;
   s2.num_threads = 2;
   Solver a(s1), b(s2);

@@ -14,10 +14,11 @@ namespace bdflat::ipm {
 namespace {
 
 TEST_CASE("ipm.synthetic.v1_shape_kkt") {
+  const Settings kkt = test::kkt_method_subcase();
   bench::SyntheticSettings ss;
   ss.triangles = 800;
   const Problem p = bench::make_synthetic_socp(ss);
-  Solver solver;
+  Solver solver(kkt);
   auto r = solver.solve(p);
   REQUIRE(r.has_value());
   REQUIRE(r->status == Status::kSolved);
@@ -31,7 +32,7 @@ TEST_CASE("ipm.synthetic.v1_shape_kkt") {
   CHECK(k.cone_z <= 1e-12);
   CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
   // Same answer without the dense-column border.
-  Settings plain;
+  Settings plain = kkt;
   plain.dense_columns = false;
   Solver other(plain);
   auto r2 = other.solve(p);
@@ -41,6 +42,7 @@ TEST_CASE("ipm.synthetic.v1_shape_kkt") {
 }
 
 TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
+  const Settings kkt = test::kkt_method_subcase();
   // min t + q'x  s.t. (t + 2, x_i - x_{i+1} - d_i, x_i) in Q^3 for all i,  sum x = 1, x_0 = x_5.
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -63,7 +65,7 @@ TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
   b << 1.0, 0.0;
   const Problem p =
       test::make_problem(Eigen::MatrixXd(), q, G, h, ConeDims{0, std::vector<int>(c, 3)}, A, b);
-  Solver solver;
+  Solver solver(kkt);
   auto r = solver.solve(p);
   REQUIRE(r.has_value());
   REQUIRE(r->status == Status::kSolved);
@@ -73,12 +75,46 @@ TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
   CHECK(k.pres <= 1e-7);
   CHECK(k.dres <= 1e-7);
   CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
-  Settings plain;
+  Settings plain = kkt;
   plain.dense_columns = false;
   Solver other(plain);
   auto r2 = other.solve(p);
   REQUIRE(r2.has_value());
   CHECK(r2->pcost == doctest::Approx(r->pcost).epsilon(1e-7));
+}
+
+TEST_CASE("ipm.synthetic.kkt_methods_agree") {
+  // The quasidefinite (MUMPS) and normal-equation (CHOLMOD) paths solve the same Newton
+  // systems: same optimum, same iterate up to the solve accuracy; kAuto's choice is reported.
+  bench::SyntheticSettings ss;
+  ss.triangles = 3000;
+  const Problem p = bench::make_synthetic_socp(ss);
+  Settings sc, sm, sa;
+  sc.kkt_method = KktMethod::kNormalCholmod;
+  sm.kkt_method = KktMethod::kQuasidefiniteMumps;
+  Solver c(sc), m(sm), a(sa);
+  auto rc = c.solve(p);
+  auto rm = m.solve(p);
+  auto ra = a.solve(p);
+  REQUIRE(rc.has_value());
+  REQUIRE(rm.has_value());
+  REQUIRE(ra.has_value());
+  REQUIRE(rc->status == Status::kSolved);
+  REQUIRE(rm->status == Status::kSolved);
+  CHECK(rc->kkt_method == KktMethod::kNormalCholmod);
+  CHECK(rm->kkt_method == KktMethod::kQuasidefiniteMumps);
+  CHECK(rc->num_unreduced_rows == 0);
+  CHECK(rm->num_unreduced_rows == p.cones.nonneg);
+  CHECK(ra->kkt_method == KktMethod::kNormalCholmod);  // kAuto: measured faster (settings.h)
+  CHECK(rm->pcost == doctest::Approx(rc->pcost).epsilon(1e-7));
+  CHECK(std::abs(rm->iterations - rc->iterations) <= 2);
+  const double xs = 1.0 + rc->x.lpNorm<Eigen::Infinity>();
+  CHECK((rm->x - rc->x).lpNorm<Eigen::Infinity>() <= 1e-4 * xs);
+  const auto k = test::check_kkt(p, *rm);
+  const double scale = 1.0 + rm->x.lpNorm<Eigen::Infinity>() + rm->z.lpNorm<Eigen::Infinity>();
+  CHECK(k.pres <= 1e-7 * scale);
+  CHECK(k.dres <= 1e-7 * scale);
+  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
 }
 
 }  // namespace

@@ -98,19 +98,13 @@ TEST_CASE("pipeline.disk_free_boundary_and_k_bound") {
   auto r = pipeline::parametrize(disk, *topo, flat_targets(*topo), s);
   REQUIRE(r);
   INFO(r->message);
-  // The bound holds for whatever metric is returned (flat or not); flatness here depends on
-  // the IPM solving the first subproblem, which the ipm snapshot of 16:20 did not
-  // (insufficient progress, pres 0.35): then the failure must be reported, not hidden.
+  // The bound holds for the returned metric. (Its first subproblem is the regression
+  // file tests/data/cbf/regression_stall_cap_disk_v1.cbf, which the IPM once failed.)
   const double K = (1 + r->distortion.k.max) / (1 - r->distortion.k.max);
   CHECK(K * K <= 1.3 * 1.3 * (1 + 2e-6));
-  WARN(r->status == pipeline::Status::kFlat);
-  if (r->status == pipeline::Status::kFlat) {
-    CHECK(r->distortion.sqrt_tau.max > 1.0);
-    check_uvs(*r);
-  } else {
-    CHECK(r->message.find("IPM") != std::string::npos);
-    CHECK(r->worst_angle_error > 1e-3);
-  }
+  REQUIRE(r->status == pipeline::Status::kFlat);
+  CHECK(r->distortion.sqrt_tau.max > 1.0);
+  check_uvs(*r);
 }
 
 TEST_CASE("pipeline.not_flat_is_reported_not_hidden") {

@@ -1,0 +1,168 @@
+// KktSystem solves: the bordered sparse solve (dense columns / equality rows through the
+// Schur complement of factor()), one unrefined KKT solve for a batch of right-hand sides
+// (one multi-column pass through the sparse factor), and iterative refinement against the
+// unregularized KKT residual, batched over the columns still above tolerance.
+#include <algorithm>
+#include <cmath>
+
+#include "ipm/kkt_system.h"
+#include "kernels/timer.h"
+
+namespace bdflat::ipm {
+namespace {
+
+double inf_norm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+
+double max_norm(const KktVectors& v) {
+  return std::max({inf_norm(v.x), inf_norm(v.y), inf_norm(v.z)});
+}
+
+}  // namespace
+
+// [H_ss B; B' C] [u; w] = [f_s; (f_d, g)] with S = C - B'Z, Z = H_ss^{-1} B (factor()).
+void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
+                              const Eigen::MatrixXd& G,
+                              Eigen::MatrixXd& DX,
+                              Eigen::MatrixXd& DY,
+                              Eigen::MatrixXd& DZL) {
+  const int32_t kd = num_dense_columns(), kb = kd + p_;
+  const auto k = F.cols();
+  Eigen::MatrixXd Fs(nr_, k), U;
+  for (int32_t i = 0; i < ns_; ++i) Fs.row(i) = F.row(sparse_vars_[static_cast<size_t>(i)]);
+  for (int32_t i = 0; i < nl_; ++i) Fs.row(ns_ + i) = F.row(n_ + i);
+  if (nr_ > 0) {
+    (void)sparse_solve(Fs, U);
+  } else {
+    U.resize(0, k);
+  }
+  DX.resize(n_, k);
+  DY.resize(p_, k);
+  if (kb > 0) {
+    Eigen::MatrixXd R(kb, k);
+    for (int32_t d = 0; d < kd; ++d) R.row(d) = F.row(dense_[static_cast<size_t>(d)]);
+    R.bottomRows(p_) = G;
+    if (nr_ > 0) R.noalias() -= B_.transpose() * U;
+    const Eigen::MatrixXd Wm = S_lu_.solve(R);
+    if (nr_ > 0) U.noalias() -= Z_ * Wm;
+    for (int32_t d = 0; d < kd; ++d) DX.row(dense_[static_cast<size_t>(d)]) = Wm.row(d);
+    DY = Wm.bottomRows(p_);
+  }
+  for (int32_t i = 0; i < ns_; ++i) DX.row(sparse_vars_[static_cast<size_t>(i)]) = U.row(i);
+  DZL = U.middleRows(ns_, nl_);
+}
+
+// dz = W^{-2}(G dx - rz) with (P + G'W^{-2}G) dx + A'dy = rx + G'W^{-2} rz, A dx = ry.
+// Quasidefinite variant: only the reduced rows (>= nl_) enter f's x part; the unreduced
+// rows carry rz_l as their own right-hand side and return dz_l directly.
+void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d) {
+  const auto k = static_cast<Eigen::Index>(r.size());
+  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, DZL;
+  Eigen::VectorXd t1;
+  for (Eigen::Index c = 0; c < k; ++c) {
+    W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
+    t1.head(nl_).setZero();
+    F.col(c).head(n_) = r[static_cast<size_t>(c)]->x;
+    F.col(c).head(n_).noalias() += G_.transpose() * t1;
+    F.col(c).tail(nl_) = r[static_cast<size_t>(c)]->z.head(nl_);
+    Gm.col(c) = r[static_cast<size_t>(c)]->y;
+  }
+  solve_reduced(F, Gm, DX, DY, DZL);
+  d.resize(r.size());
+  for (Eigen::Index c = 0; c < k; ++c) {
+    KktVectors& o = d[static_cast<size_t>(c)];
+    o.x = DX.col(c);
+    o.y = DY.col(c);
+    t1 = G_ * o.x - r[static_cast<size_t>(c)]->z;
+    W_->apply_winv2(K_, t1, o.z);
+    o.z.head(nl_) = DZL.col(c);
+  }
+}
+
+void KktSystem::residual(const KktVectors& r, const KktVectors& d, KktVectors& e) const {
+  e.x = r.x - P_full_ * d.x - G_.transpose() * d.z;
+  if (p_ > 0) e.x.noalias() -= A_.transpose() * d.y;
+  e.y = r.y - A_ * d.x;
+  Eigen::VectorXd w2;
+  W_->apply_w2(K_, d.z, w2);
+  e.z = r.z - G_ * d.x + w2;
+}
+
+std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
+                                           std::vector<KktVectors>& sol,
+                                           const std::vector<int32_t>& max_refine,
+                                           Timings& t) {
+  kernels::ScopedTimer st(&t.solve_s);
+  const int64_t solves0 = num_solves_;
+  const size_t k = rhs.size();
+  std::vector<const KktVectors*> ptr(k);
+  for (size_t c = 0; c < k; ++c) ptr[c] = &rhs[c];
+  solve_once(ptr, sol);
+  std::vector<KktVectors> err_v(k);
+  std::vector<double> rnorm(k), err(k);
+  std::vector<int32_t> steps(k, 0), limit(k);
+  std::vector<bool> active(k, true);
+  for (size_t c = 0; c < k; ++c) {
+    residual(rhs[c], sol[c], err_v[c]);
+    rnorm[c] = max_norm(rhs[c]);
+    err[c] = max_norm(err_v[c]);
+    limit[c] = max_refine[c] < 0 ? settings_.refine_max_iter : max_refine[c];
+  }
+  for (;;) {
+    std::vector<size_t> cols;
+    std::vector<const KktVectors*> er;
+    for (size_t c = 0; c < k; ++c) {
+      if (active[c] && steps[c] < limit[c] &&
+          err[c] > settings_.refine_abstol + settings_.refine_reltol * rnorm[c]) {
+        cols.push_back(c);
+        er.push_back(&err_v[c]);
+      } else {
+        active[c] = false;
+      }
+    }
+    if (cols.empty()) break;
+    std::vector<KktVectors> corr;
+    solve_once(er, corr);
+    for (size_t q = 0; q < cols.size(); ++q) {
+      const size_t c = cols[q];
+      KktVectors& cv = corr[q];
+      cv.x += sol[c].x;
+      cv.y += sol[c].y;
+      cv.z += sol[c].z;
+      KktVectors f;
+      residual(rhs[c], cv, f);
+      const double e2 = max_norm(f);
+      ++steps[c];
+      if (!(e2 < err[c])) {  // no improvement: keep the previous solution
+        active[c] = false;
+        continue;
+      }
+      std::swap(sol[c], cv);
+      std::swap(err_v[c], f);
+      active[c] = !(e2 * settings_.refine_stop_ratio > err[c]);  // slow: stop
+      err[c] = e2;
+    }
+  }
+  last_residual_ = 0.0;
+  for (size_t c = 0; c < k; ++c)
+    last_residual_ = std::max(last_residual_, err[c] / (1.0 + rnorm[c]));
+  t.sparse_solves += num_solves_ - solves0;
+  return steps;
+}
+
+int32_t KktSystem::solve(const Eigen::VectorXd& rx,
+                         const Eigen::VectorXd& ry,
+                         const Eigen::VectorXd& rz,
+                         Eigen::VectorXd& dx,
+                         Eigen::VectorXd& dy,
+                         Eigen::VectorXd& dz,
+                         Timings& t,
+                         int32_t max_refine) {
+  std::vector<KktVectors> sol;
+  const std::vector<int32_t> steps = solve_many({KktVectors{rx, ry, rz}}, sol, {max_refine}, t);
+  dx = std::move(sol[0].x);
+  dy = std::move(sol[0].y);
+  dz = std::move(sol[0].z);
+  return steps[0];
+}
+
+}  // namespace bdflat::ipm
