@@ -100,12 +100,16 @@ struct FactorPath {
   const char* name;
   bdflat::kernels::Ordering ordering;
   bool dense_columns;
+  ipm::KktMethod method;
 };
 constexpr FactorPath kPaths[] = {
-    {"normal_metis", bdflat::kernels::Ordering::kMetis, true},
-    {"normal_nesdis", bdflat::kernels::Ordering::kNesdis, true},
-    {"normal_amd", bdflat::kernels::Ordering::kAmd, true},
-    {"normal_metis_no_dense_cols", bdflat::kernels::Ordering::kMetis, false},
+    {"normal_metis", bdflat::kernels::Ordering::kMetis, true, ipm::KktMethod::kNormalCholmod},
+    {"normal_nesdis", bdflat::kernels::Ordering::kNesdis, true, ipm::KktMethod::kNormalCholmod},
+    {"normal_amd", bdflat::kernels::Ordering::kAmd, true, ipm::KktMethod::kNormalCholmod},
+    {"normal_metis_no_dense_cols", bdflat::kernels::Ordering::kMetis, false,
+     ipm::KktMethod::kNormalCholmod},
+    {"quasidefinite_mumps", bdflat::kernels::Ordering::kMetis, true,
+     ipm::KktMethod::kQuasidefiniteMumps},
 };
 
 void kkt_factor(benchmark::State& state, int32_t triangles, FactorPath path) {
@@ -113,6 +117,7 @@ void kkt_factor(benchmark::State& state, int32_t triangles, FactorPath path) {
   ipm::Settings settings;
   settings.ordering = path.ordering;
   settings.dense_columns = path.dense_columns;
+  settings.kkt_method = path.method;
   const ipm::ConeSet K(p.cones);
   ipm::KktSystem kkt;
   ipm::Timings t;
