@@ -2,6 +2,7 @@
 // driven by Solver::solve (solver_loop.cpp).
 #pragma once
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -24,7 +25,10 @@ struct LoopState {
   Iterate best;
   Metrics best_m;
   double best_merit = std::numeric_limits<double>::infinity();
-  double progress_mu = std::numeric_limits<double>::infinity();  // mu at the last progress
+  // pres, dres, absolute gap and mu at the last progress (see the stall rule).
+  std::array<double, 4> progress_ref = {
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   int32_t k = 0, small_steps = 0, since_best = 0, refine = 0, retries = 0;
   double alpha = 0.0, sigma = 0.0;
 };

@@ -15,11 +15,25 @@
 namespace bdflat::ipm {
 namespace {
 
-// Iterations without progress -> stop. Progress is a better iterate (merit) OR mu
-// shrinking by kStallMuFactor: early on the gap often grows while the residuals and mu
-// fall steadily, and a merit-only rule stopped such runs after ~10 iterations.
+// Iterations without progress -> stop. Progress is a better iterate (merit) OR one of
+// pres, dres, |gap|, mu falling below kStallFactor times its value at the last progress.
+// The merit max(pres, dres, gap_rel) is not monotone on healthy runs (gap_rel grows when
+// |dcost| shrinks faster than the gap, and early on the gap grows while pres and mu
+// fall); a merit-only rule stopped such runs after ~10 iterations.
 constexpr int32_t kMaxStall = 10;
-constexpr double kStallMuFactor = 0.5;
+constexpr double kStallFactor = 0.5;
+
+bool made_progress(const Metrics& mt, std::array<double, 4>& ref) {
+  const std::array<double, 4> now = {mt.pres, mt.dres, mt.gap, mt.mu};
+  bool progress = false;
+  for (size_t i = 0; i < now.size(); ++i) {
+    if (now[i] <= kStallFactor * ref[i]) progress = true;
+  }
+  if (progress) {
+    for (size_t i = 0; i < now.size(); ++i) ref[i] = std::min(ref[i], now[i]);
+  }
+  return progress;
+}
 
 std::string describe(const char* what, const Metrics& mt) {
   char buf[256];
@@ -85,7 +99,7 @@ bool Solver::Impl::check_termination(const Metrics& mt, double elapsed, LoopStat
   if (st.since_best >= kMaxStall && it.kappa <= it.tau) {  // not heading to a certificate
     return stop(
         st, Status::kInsufficientProgress,
-        "insufficient progress: neither a better iterate nor a halving of mu in " +
+        "insufficient progress: no better iterate and no halving of pres, dres, gap or mu in " +
             std::to_string(kMaxStall) + " iterations");
   }
   return false;
@@ -198,9 +212,8 @@ Expected<Result> Solver::solve(const Problem& problem) {
       st.best = S.it;
       st.best_m = mt;
       st.since_best = 0;
-      st.progress_mu = std::min(st.progress_mu, mt.mu);
-    } else if (mt.mu <= kStallMuFactor * st.progress_mu) {
-      st.progress_mu = mt.mu;
+      made_progress(mt, st.progress_ref);
+    } else if (made_progress(mt, st.progress_ref)) {
       st.since_best = 0;
     } else {
       ++st.since_best;

@@ -16,8 +16,8 @@ int find_blas(dl_phdr_info* info, size_t /*size*/, void* data) {
   if (name.find("libblas") != std::string_view::npos ||
       name.find("libopenblas") != std::string_view::npos) {
     char resolved[PATH_MAX];
-    *out = realpath(info->dlpi_name, resolved) != nullptr ? std::string(resolved)
-                                                          : std::string(name);
+    *out =
+        realpath(info->dlpi_name, resolved) != nullptr ? std::string(resolved) : std::string(name);
     return 1;
   }
   return 0;

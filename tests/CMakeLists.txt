@@ -47,3 +47,6 @@ endif()
 # Repository checks that are tests too.
 add_test(NAME repo:layering COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layering.sh)
 set_tests_properties(repo:layering PROPERTIES LABELS repo)
+# clang-format 14 (.clang-format) on every tracked source; skipped without clang-format.
+add_test(NAME repo:format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
+set_tests_properties(repo:format PROPERTIES LABELS repo SKIP_RETURN_CODE 2)

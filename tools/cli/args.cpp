@@ -38,7 +38,9 @@ std::optional<long> Args::get_int(const std::string& name, std::string* error) c
   return x;
 }
 
-bool parse_args(const std::vector<std::string>& argv, const ArgSpec& spec, Args* out,
+bool parse_args(const std::vector<std::string>& argv,
+                const ArgSpec& spec,
+                Args* out,
                 std::string* error) {
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];

@@ -31,7 +31,9 @@ struct Args {
 };
 
 // Returns false and fills *error on an unknown option or a missing value.
-bool parse_args(const std::vector<std::string>& argv, const ArgSpec& spec, Args* out,
+bool parse_args(const std::vector<std::string>& argv,
+                const ArgSpec& spec,
+                Args* out,
                 std::string* error);
 
 }  // namespace bdflat::cli
