@@ -71,6 +71,25 @@ void KktSystem::assemble(const NtScaling& W) {
   }
 }
 
+// Schur complement of the border (dense columns, then equality rows) after the sparse
+// factor with shift beta: S = C - B' H^{-1} B, C with +beta on the dense-column diagonal
+// and -static_reg on the equality diagonal.
+kernels::FactorStatus KktSystem::factor_border(const Eigen::MatrixXd& C0, double beta, Timings& t) {
+  const int32_t kd = num_dense_columns(), kb = kd + p_;
+  if (kb == 0) return kernels::FactorStatus::kOk;
+  C_ = C0;
+  for (int32_t d = 0; d < kd; ++d) C_(d, d) += beta;
+  for (int32_t r = 0; r < p_; ++r) C_(kd + r, kd + r) -= settings_.static_reg;
+  if (nr_ > 0) {
+    t.sparse_solves += B_.cols();
+    if (sparse_solve(B_, Z_) != kernels::FactorStatus::kOk) return kernels::FactorStatus::kFailed;
+    C_.noalias() -= B_.transpose() * Z_;
+  }
+  S_lu_.compute(C_);
+  if (!S_lu_.isInvertible() || !C_.allFinite()) return kernels::FactorStatus::kNotPositiveDefinite;
+  return kernels::FactorStatus::kOk;
+}
+
 kernels::FactorStatus KktSystem::factor(const NtScaling& W, Timings& t, int32_t& retries) {
   W_ = &W;
   retries = 0;
@@ -84,35 +103,33 @@ kernels::FactorStatus KktSystem::factor(const NtScaling& W, Timings& t, int32_t&
     max_diag =
         std::max(max_diag, H_.valuePtr()[H_.outerIndexPtr()[j + 1] - 1]);  // diagonal is last
   }
-  const int32_t kd = num_dense_columns(), kb = kd + p_;
+  const int32_t kd = num_dense_columns();
   for (int32_t d = 0; d < kd; ++d) max_diag = std::max(max_diag, C_(d, d));
   delta_ = settings_.static_reg + settings_.static_reg_proportional * max_diag;
   double beta = delta_;
   double dynamic = 0.0;
-  while (nr_ > 0) {
-    const kernels::FactorStatus fs = factor_sparse(beta);
-    ++t.factorizations;
+  // Shift-and-retry covers both the sparse factor (CHOLMOD not positive definite at
+  // L->minor) and the small Schur complement of the dense columns / equality border,
+  // which can lose definiteness in the last iterations even when the sparse part factors.
+  const Eigen::MatrixXd C0 = C_;
+  for (;;) {
+    kernels::FactorStatus fs = kernels::FactorStatus::kOk;
+    if (nr_ > 0) {
+      fs = factor_sparse(beta);
+      ++t.factorizations;
+    }
+    if (fs == kernels::FactorStatus::kOk) fs = factor_border(C0, beta, t);
     if (fs == kernels::FactorStatus::kOk) break;
     if (fs != kernels::FactorStatus::kNotPositiveDefinite ||
-        retries >= settings_.max_factor_retries)
+        retries >= settings_.max_factor_retries) {
       return fs;
+    }
     dynamic = dynamic == 0.0 ? settings_.dynamic_shift_initial * std::max(1.0, max_diag)
                              : dynamic * settings_.dynamic_shift_growth;
     beta = delta_ + dynamic;
     ++retries;
   }
   delta_ = beta;
-  if (kb > 0) {
-    for (int32_t d = 0; d < kd; ++d) C_(d, d) += delta_;
-    for (int32_t r = 0; r < p_; ++r) C_(kd + r, kd + r) -= settings_.static_reg;
-    if (nr_ > 0) {
-      t.sparse_solves += B_.cols();
-      if (sparse_solve(B_, Z_) != kernels::FactorStatus::kOk) return kernels::FactorStatus::kFailed;
-      C_.noalias() -= B_.transpose() * Z_;
-    }
-    S_lu_.compute(C_);
-    if (!S_lu_.isInvertible()) return kernels::FactorStatus::kNotPositiveDefinite;
-  }
   return kernels::FactorStatus::kOk;
 }
 

@@ -100,7 +100,8 @@ class KktSystem {
   bool choose_quasidefinite(const Problem& p) const;   // resolves settings_.kkt_method
   void build_quasidefinite_pattern(const Problem& p);  // S_ from H_ and the rows [0, nl_)
   void load_quasidefinite_values(const Problem& p);    // G_l values into S_
-  kernels::FactorStatus factor_sparse(double beta);    // H_ (CHOLMOD) or S_ (MUMPS)
+  kernels::FactorStatus factor_border(const Eigen::MatrixXd& C0, double beta, Timings& t);
+  kernels::FactorStatus factor_sparse(double beta);  // H_ (CHOLMOD) or S_ (MUMPS)
   kernels::FactorStatus sparse_solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
   kernels::FactorStatus sparse_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   void assemble(const NtScaling& W);
