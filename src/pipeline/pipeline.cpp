@@ -13,18 +13,6 @@
 
 namespace bdflat::pipeline {
 
-const char* to_string(Status s) noexcept {
-  switch (s) {
-    case Status::kFlat:
-      return "flat";
-    case Status::kNotFlat:
-      return "not_flat";
-    case Status::kError:
-      return "error";
-  }
-  return "?";
-}
-
 bdflat::Status Settings::validate() const {
   if (num_threads < 0) return make_error(ErrorCode::kInvalidArgument, "num_threads must be >= 0");
   if (auto st = scp.validate(); !st) return st;

@@ -20,12 +20,11 @@
 
 namespace bdflat::pipeline {
 
-enum class Status {
-  kFlat,     // flat metric, laid out, every check passed
-  kNotFlat,  // SCP stopped before flatness; the bounded-distortion metric reached is laid out
-  kError,    // a stage failed (solver failure, or a flat metric whose layout fails a check)
-};
-const char* to_string(Status s) noexcept;  // "flat", "not_flat", "error"
+// The outcomes of the SCP stage, with stricter meaning here: kFlat = flat metric, laid out,
+// every check passed; kNotFlat = SCP stopped before flatness (the bounded-distortion
+// metric reached is laid out); kError = a stage failed (solver failure, or a flat metric
+// whose layout fails a check). to_string: "flat", "not_flat", "error".
+using Status = scp::Status;
 
 struct Settings {
   scp::Settings scp;           // SCP / variant / IPM / CETM settings

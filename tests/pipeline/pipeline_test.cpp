@@ -121,7 +121,7 @@ TEST_CASE("pipeline.not_flat_is_reported_not_hidden") {
   CHECK(r->scp.reason == scp::StopReason::kMaxIterations);
   CHECK(r->worst_angle_error > 1e-3);
   CHECK(r->layout.uvs.size() == static_cast<size_t>(r->cut.cut_mesh.num_cut_vertices));
-  CHECK(std::string(pipeline::to_string(r->status)) == "not_flat");
+  CHECK(std::string(scp::to_string(r->status)) == "not_flat");
 }
 
 TEST_CASE("pipeline.threads_do_not_change_the_result") {

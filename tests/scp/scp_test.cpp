@@ -21,16 +21,7 @@ struct Disk {
   Eigen::VectorXd e0 = testing::squared_lengths(topo, mesh);
 
   variants::BuilderInput input(Variant v, variants::FaceBounds user = {}) const {
-    variants::BuilderInput in;
-    in.topology = &topo;
-    in.e0 = e0;
-    testing::flat_interior_targets(topo, &in.target_curvature, &in.constrained);
-    variants::BoundSpec spec;
-    spec.global = user;
-    in.bounds = *variants::effective_bounds(v, spec, topo.num_faces);
-    if (v == Variant::kV5)
-      in.reference.assign(static_cast<size_t>(topo.num_faces), {1.0, 0.0, 0.0});
-    return in;
+    return testing::builder_input(topo, e0, v, user, {1.0, 0.0, 0.0});
   }
 };
 

@@ -22,18 +22,9 @@ struct Fixture {
   mesh::Topology topo = *mesh::build_topology(mesh);
   Eigen::VectorXd e0 = testing::squared_lengths(topo, mesh);
 
+  // V5 reference: a mildly stretched map (A0, η0) on every face.
   variants::BuilderInput input(Variant v, variants::FaceBounds user = {}) const {
-    variants::BuilderInput in;
-    in.topology = &topo;
-    in.e0 = e0;
-    testing::flat_interior_targets(topo, &in.target_curvature, &in.constrained);
-    variants::BoundSpec spec;
-    spec.global = user;
-    in.bounds = *variants::effective_bounds(v, spec, topo.num_faces);
-    if (v == Variant::kV5) {  // reference: a mildly stretched map (A0, η0) per face
-      for (mesh::Index f = 0; f < topo.num_faces; ++f) in.reference.push_back({1.1, 0.05, -0.02});
-    }
-    return in;
+    return testing::builder_input(topo, e0, v, user, {1.1, 0.05, -0.02});
   }
   Eigen::VectorXd perturbed(unsigned seed, double amp) const {
     std::mt19937 rng(seed);

@@ -10,6 +10,7 @@
 #include "curvature/curvature.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
+#include "variants/problem_builder.h"
 
 namespace bdflat::testing {
 
@@ -92,6 +93,25 @@ inline void flat_interior_targets(const mesh::Topology& topo,
     (*constrained)[static_cast<size_t>(v)] =
         topo.vertex_on_boundary[static_cast<size_t>(v)] ? 0 : 1;
   }
+}
+
+// Builder input on (topo, e0): every interior vertex flat, the variant's default bounds
+// tightened by `user`, and for V5 the same reference (A0, eta0) on every face.
+inline variants::BuilderInput builder_input(const mesh::Topology& topo,
+                                            const Eigen::VectorXd& e0,
+                                            variants::Variant v,
+                                            variants::FaceBounds user,
+                                            metric::MetricCoords reference) {
+  variants::BuilderInput in;
+  in.topology = &topo;
+  in.e0 = e0;
+  flat_interior_targets(topo, &in.target_curvature, &in.constrained);
+  variants::BoundSpec spec;
+  spec.global = user;
+  in.bounds = *variants::effective_bounds(v, spec, topo.num_faces);
+  if (v == variants::Variant::kV5)
+    in.reference.assign(static_cast<size_t>(topo.num_faces), reference);
+  return in;
 }
 
 }  // namespace bdflat::testing

@@ -221,8 +221,7 @@ int run_param(const std::vector<std::string>& argv) {
     if (auto w = write_json(*path, j); !w) return fail(w.error().message);
   }
   if (!flat) {
-    return fail(std::string(pipeline::to_string(rep->status)) + ": " + rep->message + " -> " +
-                target);
+    return fail(std::string(scp::to_string(rep->status)) + ": " + rep->message + " -> " + target);
   }
   if (!quiet) {
     std::fprintf(stderr, "bdflat param: flat: %s -> %s (max sqrt(tau) %.6g)\n",
