@@ -125,7 +125,10 @@ void kkt_factor(benchmark::State& state, int32_t triangles, FactorPath path) {
     state.SkipWithError(s.error().message.c_str());
     return;
   }
-  kkt.load_values(p);
+  if (!kkt.load_values(p)) {
+    state.SkipWithError("KKT values do not match the setup's row grouping");
+    return;
+  }
   std::mt19937 rng(5);
   const Eigen::VectorXd s = interior_point(K, rng), z = interior_point(K, rng);
   ipm::NtScaling W;

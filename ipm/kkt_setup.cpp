@@ -68,7 +68,9 @@ void KktSystem::split_variables(const Problem& p) {
 void KktSystem::build_blocks(const Problem& p) {
   blocks_.clear();
   block_of_row_.assign(static_cast<size_t>(m_), -1);  // -1: unreduced row (qd_)
-  for (int32_t i = nl_; i < K_.nonneg(); ++i) blocks_.push_back({i, 1, -1, 0, 0, 0, 0});
+  for (int32_t i = 0; i < K_.nonneg(); ++i) {
+    if (slot_of_row_[static_cast<size_t>(i)] < 0) blocks_.push_back({i, 1, -1, 0, 0, 0, 0});
+  }
   for (int32_t k = 0; k < K_.num_soc(); ++k) {
     blocks_.push_back({K_.soc_offset(k), K_.soc_dim(k), k, 0, 0, 0, 0});
   }
@@ -152,8 +154,9 @@ void KktSystem::build_gather_map(const Problem& p) {
   m_ = static_cast<int32_t>(p.G.rows());
   p_ = static_cast<int32_t>(p.A.rows());
   split_variables(p);
-  qd_ = choose_quasidefinite(p);
-  nl_ = qd_ ? K_.nonneg() : 0;
+  build_row_groups(p);
+  qd_ = choose_quasidefinite();
+  if (!qd_) clear_row_groups();
   nr_ = ns_ + nl_;
   build_blocks(p);
   build_pattern(p);
@@ -164,7 +167,7 @@ void KktSystem::build_gather_map(const Problem& p) {
   ldl_ = kernels::QuasidefiniteLdl();
   if (nr_ > 0) {
     kernels::Timer timer;
-    const kernels::FactorStatus st = qd_ ? ldl_.analyze(S_) : chol_.analyze(H_);
+    const kernels::FactorStatus st = qd_ ? ldl_.analyze(S_, s.ordering) : chol_.analyze(H_);
     t.analyze_s += timer.seconds();
     if (st != kernels::FactorStatus::kOk) {
       return make_error(ErrorCode::kNumerical,
@@ -177,7 +180,7 @@ void KktSystem::build_gather_map(const Problem& p) {
   return ::bdflat::ok();
 }
 
-void KktSystem::load_values(const Problem& p) {
+bool KktSystem::load_values(const Problem& p) {
   G_ = p.G;
   A_ = p.A;
   const SparseMatrix Pt = p.P.transpose();
@@ -191,7 +194,7 @@ void KktSystem::load_values(const Problem& p) {
   kernels::parallel_for(n_, [&](int64_t j) {
     for (SparseMatrix::InnerIterator it(p.G, static_cast<Eigen::Index>(j)); it; ++it) {
       const int32_t b = block_of_row_[static_cast<size_t>(it.row())];
-      if (b < 0) continue;  // unreduced row: its values go to S_
+      if (b < 0) continue;  // grouped row: its values go to S_
       const Block& B = blocks_[static_cast<size_t>(b)];
       const int32_t* c = cols_.data() + B.col0;
       const auto lc = std::lower_bound(c, c + B.ncols, static_cast<int32_t>(j)) - c;
@@ -199,7 +202,7 @@ void KktSystem::load_values(const Problem& p) {
     }
   });
   std::copy(p.P.valuePtr(), p.P.valuePtr() + p.P.nonZeros(), contrib_.begin() + num_block_contrib_);
-  if (qd_) load_quasidefinite_values(p);
+  return !qd_ || load_quasidefinite_values(p);
 }
 
 }  // namespace bdflat::ipm

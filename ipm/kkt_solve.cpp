@@ -24,12 +24,12 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
                               const Eigen::MatrixXd& G,
                               Eigen::MatrixXd& DX,
                               Eigen::MatrixXd& DY,
-                              Eigen::MatrixXd& DZL) {
+                              Eigen::MatrixXd& ZETA) {
   const int32_t kd = num_dense_columns(), kb = kd + p_;
   const auto k = F.cols();
   Eigen::MatrixXd Fs(nr_, k), U;
   for (int32_t i = 0; i < ns_; ++i) Fs.row(i) = F.row(sparse_vars_[static_cast<size_t>(i)]);
-  for (int32_t i = 0; i < nl_; ++i) Fs.row(ns_ + i) = F.row(n_ + i);
+  Fs.bottomRows(nl_) = F.bottomRows(nl_);
   if (nr_ > 0) {
     (void)sparse_solve(Fs, U);
   } else {
@@ -48,25 +48,25 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
     DY = Wm.bottomRows(p_);
   }
   for (int32_t i = 0; i < ns_; ++i) DX.row(sparse_vars_[static_cast<size_t>(i)]) = U.row(i);
-  DZL = U.middleRows(ns_, nl_);
+  ZETA = U.bottomRows(nl_);
 }
 
 // dz = W^{-2}(G dx - rz) with (P + G'W^{-2}G) dx + A'dy = rx + G'W^{-2} rz, A dx = ry.
-// Quasidefinite variant: only the reduced rows (>= nl_) enter f's x part; the unreduced
-// rows carry rz_l as their own right-hand side and return dz_l directly.
+// Quasidefinite variant: the grouped rows' rz and dz go through the group unknowns
+// (group_rhs / group_dz in kkt_quasidefinite.cpp).
 void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d) {
   const auto k = static_cast<Eigen::Index>(r.size());
-  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, DZL;
+  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, ZETA;
   Eigen::VectorXd t1;
   for (Eigen::Index c = 0; c < k; ++c) {
     W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
-    t1.head(nl_).setZero();
+    for (int32_t q : slot_row_) t1[q] = 0.0;
     F.col(c).head(n_) = r[static_cast<size_t>(c)]->x;
     F.col(c).head(n_).noalias() += G_.transpose() * t1;
-    F.col(c).tail(nl_) = r[static_cast<size_t>(c)]->z.head(nl_);
+    if (nl_ > 0) group_rhs(r[static_cast<size_t>(c)]->z, F.col(c).data() + n_, F.col(c).data());
     Gm.col(c) = r[static_cast<size_t>(c)]->y;
   }
-  solve_reduced(F, Gm, DX, DY, DZL);
+  solve_reduced(F, Gm, DX, DY, ZETA);
   d.resize(r.size());
   for (Eigen::Index c = 0; c < k; ++c) {
     KktVectors& o = d[static_cast<size_t>(c)];
@@ -74,7 +74,10 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<
     o.y = DY.col(c);
     t1 = G_ * o.x - r[static_cast<size_t>(c)]->z;
     W_->apply_winv2(K_, t1, o.z);
-    o.z.head(nl_) = DZL.col(c);
+    if (nl_ > 0) {
+      const Eigen::VectorXd zc = ZETA.col(c);
+      group_dz(r[static_cast<size_t>(c)]->z, zc.data(), o.x, o.z);
+    }
   }
 }
 

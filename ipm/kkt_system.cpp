@@ -52,11 +52,7 @@ void KktSystem::assemble(const NtScaling& W) {
   for (int32_t a = 0; a < kd; ++a) {
     for (int32_t c = a; c < kd; ++c) C_(a, c) = C_(c, a) = hdd[a * kd + c];
   }
-  for (int32_t d = 0; d < kd; ++d) {  // unreduced rows: G_l(:, dense d) in the border
-    for (SparseMatrix::InnerIterator it(G_, dense_[static_cast<size_t>(d)]); it; ++it) {
-      if (it.row() < nl_) B_(ns_ + it.row(), d) = it.value();
-    }
-  }
+  if (qd_) assemble_row_groups(W);  // group rows of the border, corner correction
   for (int32_t j = 0; j < n_; ++j) {
     for (SparseMatrix::InnerIterator it(A_, j); it; ++it) {
       const auto r = static_cast<int32_t>(it.row());

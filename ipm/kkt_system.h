@@ -9,11 +9,10 @@
 // border of width k: with B = [H_sd, A_s'], C = [[H_dd + delta, A_d'], [A_d, -delta]] the
 // Schur complement S = C - B' H_ss^{-1} B (k x k, dense LU) needs k extra solves per
 // factorization. Every solve is refined against the unregularized KKT residual.
-// Quasidefinite variant (Settings::kkt_method): the orthant rows l stay unreduced,
-//   [ H0   G_l' ] [dx  ]   [rx + G_q'W_q^{-2} rz_q]
-//   [ G_l -W_l^2] [dz_l] = [rz_l                  ],  H0 = P + G_q'W_q^{-2}G_q + delta I,
-// factored by MUMPS LDL' without pivoting (same border for dense columns / A rows).
-// Invariant: values are refilled through a GatherMap computed once per pattern.
+// Quasidefinite variant (Settings::kkt_method, kkt_quasidefinite.cpp): long orthant rows that
+// are multiples of each other on the sparse columns are grouped and each group's rank-one term of H
+// stays as one unreduced row of a quasidefinite matrix factored by MUMPS LDL' without pivoting
+// (same border). Invariant: values are refilled through a GatherMap computed once per pattern.
 #pragma once
 
 #include <Eigen/Core>
@@ -44,7 +43,8 @@ class KktSystem {
                                        const Settings& s,
                                        Timings& t);
   // Copies the values of P, A, G (same pattern as in setup) into the per-block storage.
-  void load_values(const Problem& p);
+  // false: the values break the row grouping of the quasidefinite variant (set up again).
+  [[nodiscard]] bool load_values(const Problem& p);
   // Assembles H for scaling W and factors it (static + bounded dynamic regularization).
   // Returns kOk or the last failure status; `retries` counts refactorizations.
   [[nodiscard]] kernels::FactorStatus factor(const NtScaling& W, Timings& t, int32_t& retries);
@@ -79,7 +79,7 @@ class KktSystem {
   [[nodiscard]] KktMethod method() const noexcept {
     return qd_ ? KktMethod::kQuasidefiniteMumps : KktMethod::kNormalCholmod;
   }
-  // Unreduced (orthant) rows of the quasidefinite variant; 0 for the normal equations.
+  // Unreduced rows (row groups) of the quasidefinite variant; 0 for the normal equations.
   [[nodiscard]] int32_t num_unreduced_rows() const noexcept { return nl_; }
   // Last solve's final relative residual ||K d - r||_inf / (1 + ||r||_inf).
   [[nodiscard]] double last_residual() const noexcept { return last_residual_; }
@@ -97,20 +97,30 @@ class KktSystem {
   void build_blocks(const Problem& p);
   void build_pattern(const Problem& p);
   void build_gather_map(const Problem& p);
-  bool choose_quasidefinite(const Problem& p) const;   // resolves settings_.kkt_method
-  void build_quasidefinite_pattern(const Problem& p);  // S_ from H_ and the rows [0, nl_)
-  void load_quasidefinite_values(const Problem& p);    // G_l values into S_
+  bool choose_quasidefinite() const;        // resolves settings_.kkt_method
+  void build_row_groups(const Problem& p);  // slots / groups of unreduced rows
+  void clear_row_groups();                  // no unreduced rows (normal equations)
+  int32_t group_of_slot(int32_t slot) const;
+  static double multiple_of(const double* v, const double* a, int32_t k);
+  void build_quasidefinite_pattern(const Problem& p);  // S_ from H_ and the groups' a_g
+  bool load_quasidefinite_values(const Problem& p);    // a_g into S_; false: grouping broken
+  void assemble_row_groups(const NtScaling& W);        // omega_, border rows, corner term
+  void group_rhs(const Eigen::VectorXd& rz, double* rho, double* fx) const;
+  void group_dz(const Eigen::VectorXd& rz,
+                const double* zeta,
+                const Eigen::VectorXd& dx,
+                Eigen::VectorXd& dz) const;
   kernels::FactorStatus factor_border(const Eigen::MatrixXd& C0, double beta, Timings& t);
   kernels::FactorStatus factor_sparse(double beta);  // H_ (CHOLMOD) or S_ (MUMPS)
   kernels::FactorStatus sparse_solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
   kernels::FactorStatus sparse_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   void assemble(const NtScaling& W);
-  // Columns of F = [x part (n); unreduced z part (nl_)], G = equality parts -> solutions.
+  // Columns of F = [x part (n); group rows (nl_)], G = equality parts -> dx, dy, ζ.
   void solve_reduced(const Eigen::MatrixXd& F,
                      const Eigen::MatrixXd& G,
                      Eigen::MatrixXd& DX,
                      Eigen::MatrixXd& DY,
-                     Eigen::MatrixXd& DZL);
+                     Eigen::MatrixXd& ZETA);
   // One unrefined solve of every column of r (one pass through the factor).
   void solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d);
   void residual(const KktVectors& r, const KktVectors& d, KktVectors& e) const;
@@ -119,7 +129,7 @@ class KktSystem {
   ConeSet K_;
   int32_t n_ = 0, m_ = 0, p_ = 0, ns_ = 0;
   bool qd_ = false;                    // quasidefinite variant
-  int32_t nl_ = 0;                     // unreduced orthant rows [0, nl_) (qd_ only)
+  int32_t nl_ = 0;                     // row groups = unreduced rows of S_ (qd_ only)
   int32_t nr_ = 0;                     // rows of the sparse factor: ns_ + nl_
   std::vector<int32_t> dense_;         // global indices of dense columns (sorted)
   std::vector<int32_t> sparse_index_;  // global -> sparse index or -1
@@ -134,8 +144,15 @@ class KktSystem {
   kernels::GatherMap gather_;
   std::vector<double> values_;   // [H_ss values | H_sd (ns x kd) | H_dd (kd x kd)]
   SparseMatrix H_;               // upper, ns x ns
-  SparseMatrix S_;               // upper, nr x nr: H_ columns, then one column per row in nl_
-  std::vector<int64_t> gl_pos_;  // G's stored entry q (row < nl_, sparse column) -> S_ value, or -1
+  SparseMatrix S_;               // upper, nr x nr: H_ columns, then one column per group
+  std::vector<int64_t> gl_pos_;  // G's stored entry (grouped row, sparse column) -> S_ value, or -1
+  std::vector<int32_t> slot_of_row_;  // G row -> slot (grouped orthant rows) or -1
+  std::vector<int32_t> slot_row_;     // slot -> G row; slots of group g: [group_ptr_[g], [g+1])
+  std::vector<double> slot_alpha_;    // α_r: row r's sparse part is α_r a_g (first row: 1)
+  std::vector<int32_t> group_ptr_;
+  Eigen::MatrixXd dense_coef_;   // slot x dense column: v_r = G(r, dense d) / α_r
+  std::vector<double> omega_;    // per group: sum of W_r^{-2} over its rows
+  std::vector<double> slot_mu_;  // per slot: μ_r = α_r² W_r^{-2} of the last factor()
   Eigen::MatrixXd B_, C_, Z_;    // border nr x k, corner k x k, Z = H_ss^{-1} B
   Eigen::FullPivLU<Eigen::MatrixXd> S_lu_;
   SparseMatrix P_full_, A_, G_;  // current values (P symmetric full)

@@ -13,9 +13,11 @@ namespace bdflat::ipm {
 
 // How the KKT system of each iteration is factored (see kkt_system.h).
 enum class KktMethod {
-  kAuto,                // currently kNormalCholmod (measured faster on the V1 problem)
+  kAuto,                // quasidefinite when there are row groups and >= quasidefinite_min_size
+                        // sparse variables, else normal equations (kkt_quasidefinite.cpp)
   kNormalCholmod,       // every block reduced into H = P + G'W^{-2}G, CHOLMOD supernodal LL'
-  kQuasidefiniteMumps,  // orthant rows kept unreduced in [[H0, G_l'], [G_l, -W_l^2]], MUMPS LDL'
+  kQuasidefiniteMumps,  // long orthant rows grouped by sign-equal sparse parts, one unreduced
+                        // row per group in a quasidefinite matrix, MUMPS LDL'
 };
 const char* to_string(KktMethod m) noexcept;
 // "auto", "cholmod", "mumps" (the to_string names are accepted too).
@@ -58,6 +60,10 @@ struct Settings {
   double refine_abstol = 1e-12;    // absolute part of the refinement stopping test
   double refine_stop_ratio = 5.0;  // stop when the residual falls by less than this factor
   KktMethod kkt_method = KktMethod::kAuto;  // KKT factorization (kAuto: kkt_quasidefinite.cpp)
+  int32_t unreduced_row_min_nnz = 4;        // quasidefinite: orthant rows with >= this many
+                                            // sparse entries stay unreduced (grouped)
+  int32_t quasidefinite_min_size = 5000;    // kAuto: quasidefinite from this many sparse variables
+                                            // (MUMPS's per-solve overhead loses below ~3K tri)
   kernels::Ordering ordering = kernels::Ordering::kMetis;  // CHOLMOD fill-reducing ordering
   bool dense_columns = true;          // keep dense columns out of the factor (bordered solve)
   int32_t dense_column_min_nnz = 40;  // a column of G is dense if nnz > max(this,

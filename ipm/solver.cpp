@@ -28,12 +28,7 @@ namespace bdflat::ipm {
 ::bdflat::Status Solver::Impl::prepare(const Problem& p) {
   kernels::Timer timer;
   const bool reuse = pattern.has_value() && p.same_pattern(*pattern);
-  if (!reuse) {
-    K = ConeSet(p.cones);
-    if (auto st = kkt.setup(p, K, settings, *timings); !st) return st;
-    total_analyses += timings->analyses;
-    pattern = p;
-  }
+  if (!reuse) K = ConeSet(p.cones);
   sp.eq = equilibrate(p, K, settings.equilibrate_passes, settings.equilibrate_min,
                       settings.equilibrate_max, sp.data);
   const SparseMatrix Pt = sp.data.P.transpose();
@@ -47,8 +42,19 @@ namespace bdflat::ipm {
   sp.norm_q = nrm(p.q);
   sp.norm_h = nrm(p.h);
   sp.norm_b = nrm(p.b);
-  kkt.load_values(sp.data);
-  timings->setup_s += timer.seconds() - (reuse ? 0.0 : timings->analyze_s);
+  // Set up (pattern analysis) on the equilibrated data: the quasidefinite row grouping
+  // depends on values; a reused setup whose grouping the new values break is redone.
+  bool analyzed = false;
+  if (!reuse || !kkt.load_values(sp.data)) {
+    if (auto st = kkt.setup(sp.data, K, settings, *timings); !st) return st;
+    total_analyses += timings->analyses;
+    pattern = p;
+    analyzed = true;
+    if (!kkt.load_values(sp.data)) {
+      return make_error(ErrorCode::kInternal, "KKT row grouping does not hold for its own data");
+    }
+  }
+  timings->setup_s += timer.seconds() - (analyzed ? timings->analyze_s : 0.0);
   return ::bdflat::ok();
 }
 

@@ -1,6 +1,6 @@
 // QuasidefiniteLdl: MUMPS 5.x sequential (libdmumps_seq) driver for a static-pivot LDL'
 // of quasidefinite matrices; see quasidefinite_ldl.h. Parameters (MUMPS users' guide):
-// SYM = 2 (general symmetric), ICNTL(7) = 4 / 2 (PORD / AMF), ICNTL(6) = 0 / ICNTL(12) = 1 (no
+// SYM = 2 (general symmetric), ICNTL(7) = 1 (given order PERM_IN), ICNTL(6) = 0 / ICNTL(12) = 1 (no
 // matching, plain ordering), ICNTL(8) = 0 (no scaling), CNTL(1) = 0 (no threshold pivoting),
 // INFOG(12) = number of negative pivots (inertia check).
 #include "kernels/quasidefinite_ldl.h"
@@ -10,17 +10,18 @@
 #include <algorithm>
 #include <vector>
 
+#include "kernels/fill_ordering.h"
+
 namespace bdflat::kernels {
 namespace {
 
 constexpr MUMPS_INT kUseCommWorld = -987654;  // the sequential MPI stub's communicator
 constexpr int kMaxMemoryRetries = 3;          // doublings of ICNTL(14) after INFO(1) = -9/-8
-// ICNTL(7) orderings. The Debian build has no METIS; SCOTCH (3) is randomized (results
-// differ run to run); PORD (4) is deterministic and gives the least fill here (1.53e6 vs
-// AMF's 2.39e6 at 10K triangles) but aborts the process on tiny graphs ("no valid number
-// of stages in multisector"), so matrices below kPordMinSize use AMF (2).
-constexpr MUMPS_INT kOrderingPord = 4, kOrderingAmf = 2;
-constexpr int32_t kPordMinSize = 2000;
+// ICNTL(7) = 1: the pivot order is ours. The Debian build of MUMPS has no METIS, SCOTCH (3) is
+// randomized (results differ run to run) and PORD (4) aborts the process on tiny graphs ("no
+// valid number of stages in multisector"); CHOLMOD's METIS order gives 2-3x less fill than
+// MUMPS's AMF on the V1 KKT matrix (notes/socp-solvers.md §6).
+constexpr MUMPS_INT kOrderingGiven = 1;
 
 FactorStatus map_error(MUMPS_INT info1) {
   if (info1 >= 0) return FactorStatus::kOk;
@@ -41,6 +42,7 @@ struct QuasidefiniteLdl::Impl {
   std::vector<MUMPS_INT> irn, jcn;
   std::vector<double> values;
   std::vector<int32_t> outer_copy;  // the analyzed pattern (column pointers)
+  std::vector<MUMPS_INT> perm_in;   // PERM_IN(i): 1-based position of variable i in the order
 
   Impl() {
     id.job = -1;
@@ -80,7 +82,7 @@ QuasidefiniteLdl::~QuasidefiniteLdl() = default;
 QuasidefiniteLdl::QuasidefiniteLdl(QuasidefiniteLdl&&) noexcept = default;
 QuasidefiniteLdl& QuasidefiniteLdl::operator=(QuasidefiniteLdl&&) noexcept = default;
 
-FactorStatus QuasidefiniteLdl::analyze(const SparseMatrix& upper) {
+FactorStatus QuasidefiniteLdl::analyze(const SparseMatrix& upper, Ordering ordering) {
   Impl& s = *impl_;
   s.have_analysis = s.have_factor = false;
   if (!s.initialized) return FactorStatus::kFailed;
@@ -102,8 +104,14 @@ FactorStatus QuasidefiniteLdl::analyze(const SparseMatrix& upper) {
     s.have_analysis = true;
     return FactorStatus::kOk;
   }
+  auto order = fill_reducing_order(upper, ordering);
+  if (!order) return FactorStatus::kFailed;
+  s.perm_in.resize(static_cast<size_t>(s.n));
+  for (int32_t k = 0; k < s.n; ++k)
+    s.perm_in[static_cast<size_t>((*order)[static_cast<size_t>(k)])] = k + 1;
   s.bind();
-  s.id.icntl[6] = s.n >= kPordMinSize ? kOrderingPord : kOrderingAmf;  // ICNTL(7)
+  s.id.perm_in = s.perm_in.data();
+  s.id.icntl[6] = kOrderingGiven;  // ICNTL(7)
   s.id.job = 1;
   dmumps_c(&s.id);
   if (s.id.infog[0] < 0) return map_error(s.id.infog[0]);

@@ -1,7 +1,8 @@
 // QuasidefiniteLdl: RAII wrapper of MUMPS (sequential, double) LDL' of a sparse symmetric
 // quasidefinite matrix [[H, B'], [B, -D]] (H, D positive definite) given by its upper
-// triangle (CSC). No numerical pivoting (CNTL(1) = 0): the static pivot order from the
-// analysis (PORD; AMF below 2000 rows) is kept, which is stable for quasidefinite matrices
+// triangle (CSC). No numerical pivoting (CNTL(1) = 0): the static pivot order given to the
+// analysis (our own METIS / nested-dissection / AMD order, kernels/fill_ordering.h, passed as
+// ICNTL(7) = 1) is kept, which is stable for quasidefinite matrices
 // (Vanderbei 1995). Contract: analyze(pattern) once, factorize(values, expected negative pivots)
 // per iteration with the SAME pattern, then solve(). Inertia is checked: a factor whose number of
 // negative pivots differs from the expected count is reported kNotPositiveDefinite.
@@ -24,9 +25,11 @@ class QuasidefiniteLdl {
   QuasidefiniteLdl(QuasidefiniteLdl&&) noexcept;
   QuasidefiniteLdl& operator=(QuasidefiniteLdl&&) noexcept;
 
-  // Symbolic analysis (PORD / AMF ordering) of the pattern of `upper` (square, compressed,
-  // upper triangle incl. the full diagonal). Values are ignored. Replaces any previous one.
-  [[nodiscard]] FactorStatus analyze(const SparseMatrix& upper);
+  // Symbolic analysis of the pattern of `upper` (square, compressed, upper triangle incl. the
+  // full diagonal) in the pivot order fill_reducing_order(upper, ordering). Values are
+  // ignored. Replaces any previous one.
+  [[nodiscard]] FactorStatus analyze(const SparseMatrix& upper,
+                                     Ordering ordering = Ordering::kMetis);
   // Numeric LDL' of `upper` (same pattern as analyzed). kNotPositiveDefinite when the
   // factor has a zero pivot or a number of negative pivots != expected_negative.
   [[nodiscard]] FactorStatus factorize(const SparseMatrix& upper, int64_t expected_negative);

@@ -104,8 +104,14 @@ TEST_CASE("ipm.synthetic.kkt_methods_agree") {
   CHECK(rc->kkt_method == KktMethod::kNormalCholmod);
   CHECK(rm->kkt_method == KktMethod::kQuasidefiniteMumps);
   CHECK(rc->num_unreduced_rows == 0);
-  CHECK(rm->num_unreduced_rows == p.cones.nonneg);
-  CHECK(ra->kkt_method == KktMethod::kNormalCholmod);  // kAuto: measured faster (settings.h)
+  CHECK(rm->num_unreduced_rows == p.cones.nonneg / 2);  // the ± rows of each vertex: one group
+  CHECK(ra->kkt_method == KktMethod::kNormalCholmod);   // kAuto: below quasidefinite_min_size
+  Settings sa0;
+  sa0.quasidefinite_min_size = 0;
+  auto ra0 = Solver(sa0).solve(p);
+  REQUIRE(ra0.has_value());
+  CHECK(ra0->kkt_method == KktMethod::kQuasidefiniteMumps);  // kAuto with row groups
+  CHECK(ra0->pcost == doctest::Approx(rc->pcost).epsilon(1e-7));
   CHECK(rm->pcost == doctest::Approx(rc->pcost).epsilon(1e-7));
   CHECK(std::abs(rm->iterations - rc->iterations) <= 2);
   const double xs = 1.0 + rc->x.lpNorm<Eigen::Infinity>();

@@ -17,7 +17,8 @@ namespace bdflat::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: bdflat socp FILE.cbf [--json] [--tol X] [--max-iter N] [--threads N] [--verbose]\n"
+    "usage: bdflat socp FILE.cbf [--json] [--tol X] [--max-iter N] [--threads N] [--kkt M]\n"
+    "       [--verbose]\n"
     "  Solves the conic program in FILE.cbf (CBF v1-3: F, L+, L-, L=, Q, QR cones) with the\n"
     "  bdflat interior-point solver.\n"
     "  --json        print one JSON object (status, pcost, dcost, objective, iterations,\n"
@@ -25,6 +26,7 @@ constexpr const char* kUsage =
     "  --tol X       feasibility and gap tolerances (abs and rel), default 1e-8\n"
     "  --max-iter N  IPM iteration cap, default 100\n"
     "  --threads N   OpenMP threads (0 = runtime default)\n"
+    "  --kkt M       KKT factorization: auto (default), cholmod, mumps\n"
     "  --verbose     one line per IPM iteration (text mode only)\n"
     "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error.\n";
 
@@ -51,6 +53,11 @@ bool make_settings(const Args& args, ipm::Settings* s, std::string* error) {
     s->num_threads = static_cast<int32_t>(*th);
   } else if (!error->empty()) {
     return false;
+  }
+  if (auto m = args.get("--kkt")) {
+    auto km = ipm::parse_kkt_method(*m);
+    if (!km) return *error = "option --kkt: " + km.error().message, false;
+    s->kkt_method = *km;
   }
   if (args.has("--verbose") && !args.has("--json")) s->verbosity = 1;
   if (auto v = s->validate(); !v) return *error = v.error().message, false;
@@ -131,7 +138,8 @@ void print_text(const std::string& path,
 }
 
 int run_socp(const std::vector<std::string>& argv) {
-  const ArgSpec spec{{"--json", "--verbose", "--help", "-h"}, {"--tol", "--max-iter", "--threads"}};
+  const ArgSpec spec{{"--json", "--verbose", "--help", "-h"},
+                     {"--tol", "--max-iter", "--threads", "--kkt"}};
   Args args;
   std::string error;
   if (!parse_args(argv, spec, &args, &error)) return usage_error(error);

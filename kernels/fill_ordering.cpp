@@ -1,0 +1,65 @@
+// fill_reducing_order(): CHOLMOD's cholmod_metis / cholmod_nested_dissection / cholmod_amd on a
+// zero-copy stype = +1 view of the pattern; see fill_ordering.h.
+#include "kernels/fill_ordering.h"
+
+#include <cholmod.h>
+
+#include <numeric>
+#include <string>
+
+namespace bdflat::kernels {
+
+Expected<std::vector<int32_t>> fill_reducing_order(const SparseMatrix& upper, Ordering ordering) {
+  const auto n = static_cast<int32_t>(upper.cols());
+  if (upper.rows() != upper.cols() || !upper.isCompressed())
+    return make_error(ErrorCode::kInvalidArgument, "fill_reducing_order: matrix is not square CSC");
+  std::vector<int32_t> perm(static_cast<size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  if (ordering == Ordering::kNatural || n <= 1) return perm;
+  std::vector<double> ones(static_cast<size_t>(upper.nonZeros()), 1.0);
+  cholmod_sparse A{};
+  A.nrow = A.ncol = static_cast<size_t>(n);
+  A.nzmax = static_cast<size_t>(upper.nonZeros());
+  A.p = const_cast<int32_t*>(upper.outerIndexPtr());  // NOLINT: CHOLMOD takes non-const input
+  A.i = const_cast<int32_t*>(upper.innerIndexPtr());  // NOLINT
+  A.x = ones.data();
+  A.stype = 1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_PATTERN;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  cholmod_common c{};
+  cholmod_start(&c);
+  c.print = 0;
+  c.error_handler = nullptr;
+  int ok = 0;
+  switch (ordering) {
+    case Ordering::kMetis:
+      ok = cholmod_metis(&A, nullptr, 0, /*postorder=*/1, perm.data(), &c);
+      break;
+    case Ordering::kNesdis: {
+      std::vector<int32_t> cparent(static_cast<size_t>(n)), cmember(static_cast<size_t>(n));
+      ok = cholmod_nested_dissection(&A, nullptr, 0, perm.data(), cparent.data(), cmember.data(),
+                                     &c) >= 0;
+      break;
+    }
+    case Ordering::kAmd:
+    case Ordering::kAuto:
+      ok = cholmod_amd(&A, nullptr, 0, perm.data(), &c);
+      break;
+    case Ordering::kNatural:
+      ok = 1;
+      break;
+  }
+  const int status = c.status;
+  cholmod_finish(&c);
+  if (!ok || status < CHOLMOD_OK) {
+    return make_error(ErrorCode::kNumerical, std::string("CHOLMOD ordering '") +
+                                                 to_string(ordering) + "' failed (status " +
+                                                 std::to_string(status) + ")");
+  }
+  return perm;
+}
+
+}  // namespace bdflat::kernels
