@@ -182,6 +182,7 @@ void KktSystem::build_gather_map(const Problem& p) {
 
 bool KktSystem::load_values(const Problem& p) {
   G_ = p.G;
+  G_rows_ = p.G;
   A_ = p.A;
   const SparseMatrix Pt = p.P.transpose();
   P_full_ = p.P + Pt;

@@ -72,7 +72,7 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<
     KktVectors& o = d[static_cast<size_t>(c)];
     o.x = DX.col(c);
     o.y = DY.col(c);
-    t1 = G_ * o.x - r[static_cast<size_t>(c)]->z;
+    t1 = G_rows_ * o.x - r[static_cast<size_t>(c)]->z;
     W_->apply_winv2(K_, t1, o.z);
     if (nl_ > 0) {
       const Eigen::VectorXd zc = ZETA.col(c);
@@ -87,7 +87,7 @@ void KktSystem::residual(const KktVectors& r, const KktVectors& d, KktVectors& e
   e.y = r.y - A_ * d.x;
   Eigen::VectorXd w2;
   W_->apply_w2(K_, d.z, w2);
-  e.z = r.z - G_ * d.x + w2;
+  e.z = r.z - G_rows_ * d.x + w2;
 }
 
 std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,

@@ -156,6 +156,7 @@ class KktSystem {
   Eigen::MatrixXd B_, C_, Z_;    // border nr x k, corner k x k, Z = H_ss^{-1} B
   Eigen::FullPivLU<Eigen::MatrixXd> S_lu_;
   SparseMatrix P_full_, A_, G_;  // current values (P symmetric full)
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t> G_rows_;  // G_ row-major: G x in parallel
   const NtScaling* W_ = nullptr;
   double delta_ = 0.0;
   double last_residual_ = 0.0;

@@ -56,8 +56,9 @@ struct Settings {
   int32_t refine_max_iter = 10;         // iterative refinement steps on the unreduced KKT residual
   bool refine_affine = true;       // refine the predictor direction too (false saves ~1 solve per
                                    //   iteration; one seeded random test then ends kAlmostSolved)
-  double refine_reltol = 1e-13;    // stop when ||res|| <= reltol * ||rhs|| (+ abstol)
-  double refine_abstol = 1e-12;    // absolute part of the refinement stopping test
+  double refine_reltol = 1e-10;    // stop when ||res|| <= reltol * ||rhs|| (+ abstol); 1e-13
+                                   //   cost 30% more solves for the same iterates (V1, 10K-30K)
+  double refine_abstol = 1e-10;    // absolute part of the refinement stopping test
   double refine_stop_ratio = 5.0;  // stop when the residual falls by less than this factor
   KktMethod kkt_method = KktMethod::kAuto;  // KKT factorization (kAuto: kkt_quasidefinite.cpp)
   int32_t unreduced_row_min_nnz = 4;        // quasidefinite: orthant rows with >= this many
