@@ -46,7 +46,8 @@ struct Settings {
   int32_t verbosity = 0;            // 0 silent, 1 one line per iteration to stdout
   int32_t num_threads = 0;          // OpenMP threads for assembly/cones; 0 = runtime default
   // --- KKT linear algebra ---
-  double static_reg = 1e-8;  // delta = static_reg + static_reg_proportional * max diag(H)
+  double static_reg = 1e-10;  // delta = static_reg + static_reg_proportional * max diag(H);
+                              // 1e-8 needed ~25% more refinement solves (V1 synthetic, SCP dumps)
   double static_reg_proportional =
       1e-16;  //   added to the x diagonal (and -static_reg on the y diagonal)
   double dynamic_shift_initial =
