@@ -24,7 +24,7 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
                               const Eigen::MatrixXd& G,
                               Eigen::MatrixXd& DX,
                               Eigen::MatrixXd& DY,
-                              Eigen::MatrixXd& ZETA) {
+                              Eigen::MatrixXd& Zg) {
   const int32_t kd = num_dense_columns(), kb = kd + p_;
   const auto k = F.cols();
   Eigen::MatrixXd Fs(nr_, k), U;
@@ -48,7 +48,7 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
     DY = Wm.bottomRows(p_);
   }
   for (int32_t i = 0; i < ns_; ++i) DX.row(sparse_vars_[static_cast<size_t>(i)]) = U.row(i);
-  ZETA = U.bottomRows(nl_);
+  Zg = U.bottomRows(nl_);
 }
 
 // dz = W^{-2}(G dx - rz) with (P + G'W^{-2}G) dx + A'dy = rx + G'W^{-2} rz, A dx = ry.
@@ -56,7 +56,7 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
 // (group_rhs / group_dz in kkt_quasidefinite.cpp).
 void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d) {
   const auto k = static_cast<Eigen::Index>(r.size());
-  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, ZETA;
+  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg;
   Eigen::VectorXd t1;
   for (Eigen::Index c = 0; c < k; ++c) {
     W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
@@ -66,7 +66,7 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<
     if (nl_ > 0) group_rhs(r[static_cast<size_t>(c)]->z, F.col(c).data() + n_, F.col(c).data());
     Gm.col(c) = r[static_cast<size_t>(c)]->y;
   }
-  solve_reduced(F, Gm, DX, DY, ZETA);
+  solve_reduced(F, Gm, DX, DY, Zg);
   d.resize(r.size());
   for (Eigen::Index c = 0; c < k; ++c) {
     KktVectors& o = d[static_cast<size_t>(c)];
@@ -75,7 +75,7 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<
     t1 = G_rows_ * o.x - r[static_cast<size_t>(c)]->z;
     W_->apply_winv2(K_, t1, o.z);
     if (nl_ > 0) {
-      const Eigen::VectorXd zc = ZETA.col(c);
+      const Eigen::VectorXd zc = Zg.col(c);
       group_dz(r[static_cast<size_t>(c)]->z, zc.data(), o.x, o.z);
     }
   }

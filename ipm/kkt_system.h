@@ -120,7 +120,7 @@ class KktSystem {
                      const Eigen::MatrixXd& G,
                      Eigen::MatrixXd& DX,
                      Eigen::MatrixXd& DY,
-                     Eigen::MatrixXd& ZETA);
+                     Eigen::MatrixXd& Zg);
   // One unrefined solve of every column of r (one pass through the factor).
   void solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d);
   void residual(const KktVectors& r, const KktVectors& d, KktVectors& e) const;

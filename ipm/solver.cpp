@@ -198,6 +198,28 @@ Solver::~Solver() = default;
 Solver::Solver(Solver&&) noexcept = default;
 Solver& Solver::operator=(Solver&&) noexcept = default;
 const Settings& Solver::settings() const noexcept { return impl_->settings; }
+
+::bdflat::Status Solver::set_stopping_rules(const Settings& s) {
+  if (auto v = s.validate(); !v) return v;
+  Settings& t = impl_->settings;
+  t.tol_gap_abs = s.tol_gap_abs;
+  t.tol_gap_rel = s.tol_gap_rel;
+  t.tol_feas = s.tol_feas;
+  t.tol_infeas_abs = s.tol_infeas_abs;
+  t.tol_infeas_rel = s.tol_infeas_rel;
+  t.tol_ktratio = s.tol_ktratio;
+  t.reduced_tol_gap_abs = s.reduced_tol_gap_abs;
+  t.reduced_tol_gap_rel = s.reduced_tol_gap_rel;
+  t.reduced_tol_feas = s.reduced_tol_feas;
+  t.reduced_tol_infeas_abs = s.reduced_tol_infeas_abs;
+  t.reduced_tol_infeas_rel = s.reduced_tol_infeas_rel;
+  t.reduced_tol_ktratio = s.reduced_tol_ktratio;
+  t.max_iter = s.max_iter;
+  t.time_limit_s = s.time_limit_s;
+  t.min_step = s.min_step;
+  t.verbosity = s.verbosity;
+  return ::bdflat::ok();
+}
 int32_t Solver::num_analyses() const noexcept { return impl_->total_analyses; }
 
 }  // namespace bdflat::ipm

@@ -39,6 +39,11 @@ class Solver {
   // The analysis is reused when problem.same_pattern(previous problem).
   Expected<Result> solve(const Problem& problem);
 
+  // Takes the stopping rules of `s` (tol_*, reduced_tol_*, max_iter, time_limit_s, min_step,
+  // verbosity) for later solve() calls and keeps everything else, so the symbolic analysis is
+  // reused (an SCP loop tightening its subproblem tolerance). Error if `s` is invalid.
+  [[nodiscard]] ::bdflat::Status set_stopping_rules(const Settings& s);
+
   [[nodiscard]] const Settings& settings() const noexcept;
   // Symbolic analyses done so far by this object (for reuse checks).
   [[nodiscard]] int32_t num_analyses() const noexcept;

@@ -190,3 +190,34 @@ TEST_CASE("ipm.random.thread_count_invariance") {
 
 }  // namespace
 }  // namespace bdflat::ipm
+
+namespace bdflat::ipm {
+namespace {
+
+TEST_CASE("ipm.random.set_stopping_rules_keeps_analysis") {
+  std::mt19937 rng(21);
+  const Problem prob = test::random_socp(30, 10, {3, 3, 4, 3, 5}, 1, false, 0.3, rng);
+  Settings loose;
+  loose.tol_gap_abs = loose.tol_gap_rel = loose.tol_feas = 1e-3;
+  Solver solver(loose);
+  auto r1 = solver.solve(prob);
+  REQUIRE(r1.has_value());
+  REQUIRE(r1->status == Status::kSolved);
+  CHECK(r1->timings.analyses == 1);
+  Settings tight;                                     // defaults: 1e-8
+  tight.kkt_method = KktMethod::kQuasidefiniteMumps;  // not a stopping rule: ignored
+  REQUIRE(solver.set_stopping_rules(tight));
+  CHECK(solver.settings().tol_gap_rel == 1e-8);
+  CHECK(solver.settings().kkt_method == KktMethod::kAuto);
+  auto r2 = solver.solve(prob);
+  REQUIRE(r2.has_value());
+  CHECK(r2->timings.analyses == 0);  // same pattern, analysis reused
+  check_optimal(prob, *r2, 1e-7);
+  CHECK(r2->iterations > r1->iterations);
+  Settings bad;
+  bad.max_iter = 0;
+  CHECK_FALSE(solver.set_stopping_rules(bad));
+}
+
+}  // namespace
+}  // namespace bdflat::ipm
