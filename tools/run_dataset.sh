@@ -2,7 +2,8 @@
 # Runs `bdflat param` (V1 unless VARIANT is set) over the cone-prescribed meshes of
 # ../shared/data (penner-closed-myles, cid-mpz-examples, movingcones) and the cone-free
 # disks, smallest first, verifies each output with verify_uv.py --angle-tol 1e-8, and prints
-# a Markdown table: model, faces, SCP iterations, seconds, max sqrt(tau), status, verified.
+# a Markdown table: model, faces, SCP iterations, IPM iterations (all SCP steps), seconds,
+# max sqrt(tau), layout length error, status, verified.
 # Usage: tools/run_dataset.sh [OUT_DIR] [MAX_FACES]   (env: BDFLAT, VARIANT, TIME_LIMIT, THREADS)
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -46,8 +47,8 @@ while IFS= read -r line; do sorted+=("$line"); done < <(
     echo "$(faces_of "$mesh")|$e"
   done | sort -t'|' -k1,1n)
 
-echo "| model | faces | SCP iterations | seconds | max sqrt(tau) | status | verify_uv |"
-echo "|---|---|---|---|---|---|---|"
+echo "| model | faces | SCP iterations | IPM iterations | seconds | max sqrt(tau) | layout length err | status | verify_uv |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for e in "${sorted[@]}"; do
   IFS='|' read -r faces name mesh cones flags <<< "$e"
   (( faces > MAX_FACES )) && continue
@@ -85,9 +86,12 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 tau = r["distortion"]["sqrt_tau"]["max"]
 tau = f"{tau:.4g}" if tau is not None else "-"
-print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['scp']['iterations']} | {r['timings']['total_s']:.1f} | {tau} | {r['status']} | {sys.argv[4]} |")
+ipm = sum(h["ipm_iterations"] for h in r["iterations"] if not h["cetm"])
+lerr = r["layout"].get("max_length_error_rel")
+lerr = f"{lerr:.1e}" if lerr is not None else "-"
+print(f"| {sys.argv[2]} | {sys.argv[3]} | {r['scp']['iterations']} | {ipm} | {r['timings']['total_s']:.1f} | {tau} | {lerr} | {r['status']} | {sys.argv[4]} |")
 PY
   else
-    echo "| $name | $faces | - | - | - | error (exit $rc: $(tail -1 "$OUT/$tag.log" | cut -c1-80)) | - |"
+    echo "| $name | $faces | - | - | - | - | - | error (exit $rc: $(tail -1 "$OUT/$tag.log" | cut -c1-80)) | - |"
   fi
 done

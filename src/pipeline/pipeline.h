@@ -30,8 +30,10 @@ struct Settings {
   scp::Settings scp;           // SCP / variant / IPM / CETM settings
   variants::BoundSpec bounds;  // user bounds on top of the variant's defaults (tighter wins)
   layout::CutSettings cut;     // cut graph
-  // Layout and its checks, squared lengths reproduced to 1e-5 relative: BFS placement
-  // accumulates a few 1e-6 on sliver-rich meshes of ~5k faces (penner-closed-myles/block).
+  // Layout and its checks, squared lengths reproduced to 1e-5 relative. The position-based
+  // placement accumulated 1.7e-6 on penner-closed-myles/block (slivers); the rotation-based
+  // one reaches 2.5e-10 there and <= 1.3e-11 on the other models <= 5k faces of the data,
+  // so this could be tightened once the larger models are measured.
   layout::Settings layout{.tol_length_rel = 1e-5};
   std::vector<mesh::Vec2> reference_uvs;      // V5: reference map UVs (e.g. the input `vt`)
   std::vector<mesh::Tri> reference_face_uvs;  // V5: per face the UV index of each corner

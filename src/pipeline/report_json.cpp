@@ -33,6 +33,9 @@ nlohmann::json settings_json(const Settings& s) {
       {"cetm_threshold", c.cetm_threshold},
       {"cetm_threshold_rel", c.cetm_threshold_rel},
       {"cetm_min_iterations", c.cetm_min_iterations},
+      {"subproblem_tol_max", c.subproblem_tol_max},
+      {"subproblem_tol_factor", c.subproblem_tol_factor},
+      {"subproblem_max_iter", c.subproblem_max_iter},
       {"layout_tol_length_rel", s.layout.tol_length_rel},
       {"variant_default_bounds", bound_json(variants::default_bounds(c.builder.variant))},
       {"user_bounds", bound_json(s.bounds.global)},
@@ -58,6 +61,8 @@ nlohmann::json report_json(const Report& r) {
                   {"step", h.step},
                   {"halvings", h.halvings},
                   {"ipm_iterations", h.ipm_iterations},
+                  {"ipm_tol", h.ipm_tol},
+                  {"pulled_to_bounds", h.pulled_to_bounds},
                   {"ipm_status", h.ipm_status},
                   {"seconds", h.seconds}});
   }
@@ -78,7 +83,8 @@ nlohmann::json report_json(const Report& r) {
         {"final_energy", num(r.scp.final_energy)},
         {"cetm_accepted", r.scp.cetm_accepted},
         {"cetm_attempts", r.scp.cetm_attempts},
-        {"ipm_analyses", r.scp.ipm_analyses}}},
+        {"ipm_analyses", r.scp.ipm_analyses},
+        {"ipm_iterations", r.scp.ipm_iterations}}},
       {"distortion",
        {{"sqrt_tau", stat_json(r.distortion.sqrt_tau)},
         {"sigma_a", stat_json(r.distortion.sigma_a)},

@@ -55,6 +55,13 @@ bdflat::Status Settings::validate() const {
     return bad("scp.cetm_retry_factor must be in (0, 1)");
   }
   if (!(bound_tol_rel >= 0.0)) return bad("scp.bound_tol_rel must be >= 0");
+  if (!(subproblem_tol_max > 0.0 && subproblem_tol_max <= 0.1)) {
+    return bad("scp.subproblem_tol_max must be in (0, 0.1]");
+  }
+  if (!(subproblem_tol_factor >= 0.0) || !std::isfinite(subproblem_tol_factor)) {
+    return bad("scp.subproblem_tol_factor must be >= 0 and finite");
+  }
+  if (subproblem_max_iter < 0) return bad("scp.subproblem_max_iter must be >= 0");
   if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
   if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
   if (auto st = builder.validate(); !st) return st;
@@ -88,12 +95,70 @@ std::string fmt(double x) {
 struct Loop {
   const Settings& s;
   variants::ProblemBuilder& builder;
-  ipm::Solver& solver;
   const ProgressCallback& progress;
   Summary& sum;
   const mesh::Topology& topo;
-  Eigen::VectorXd e;  // current iterate e_l
-  double err = 0.0;   // ‖K(e_l) − K0‖∞
+  const kernels::Timer& timer;        // started with minimize(): the time budget
+  Eigen::VectorXd e;                  // current iterate e_l
+  double err = 0.0;                   // ‖K(e_l) − K0‖∞
+  std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
+  Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
+
+  // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max), the iteration cap
+  // and the remaining wall-clock budget, so --time-limit also stops inside an SOCP.
+  ipm::Settings subproblem_settings() const {
+    ipm::Settings is = s.ipm;
+    const double tight = std::max({is.tol_gap_rel, is.tol_gap_abs, is.tol_feas});
+    double tol =
+        std::clamp(s.subproblem_tol_factor * err, tight, std::max(tight, s.subproblem_tol_max));
+    if (tol > tight) {
+      tol = std::min(std::pow(10.0, std::ceil(std::log10(tol) - 1e-9)), s.subproblem_tol_max);
+      is.tol_gap_abs = std::max(is.tol_gap_abs, tol);
+      is.tol_gap_rel = std::max(is.tol_gap_rel, tol);
+      is.tol_feas = std::max(is.tol_feas, tol);
+      // The reduced ("almost solved") tolerances stay looser than the full ones.
+      is.reduced_tol_gap_abs = std::max(is.reduced_tol_gap_abs, 10.0 * tol);
+      is.reduced_tol_gap_rel = std::max(is.reduced_tol_gap_rel, 10.0 * tol);
+      is.reduced_tol_feas = std::max(is.reduced_tol_feas, 10.0 * tol);
+    }
+    if (s.subproblem_max_iter > 0) is.max_iter = std::min(is.max_iter, s.subproblem_max_iter);
+    if (std::isfinite(s.time_limit_s)) {
+      is.time_limit_s = std::min(is.time_limit_s, std::max(1e-3, s.time_limit_s - timer.seconds()));
+    }
+    return is;
+  }
+
+  // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
+  // symbolic analysis of the first subproblem is reused by every later one.
+  ipm::Solver& solver_for(const ipm::Settings& is) {
+    if (!solver) {
+      solver.emplace(is);
+    } else {
+      (void)solver->set_stopping_rules(is);  // `is` derives from the validated s.ipm
+    }
+    return *solver;
+  }
+
+  // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
+  // or, rarely, with a triangle whose lengths just fail the triangle inequality (violation
+  // +inf; e.g. penner-closed-myles/helmet in V1).
+  // The bounded set is convex [§4.2]: move e* toward the interior anchor to the last point
+  // of the segment inside the bounds (bisection on θ in anchor + θ(e* − anchor)), so every
+  // trial point of the line search can be inside. Without an anchor e* is returned as is
+  // and the line search's bound check rejects what is outside.
+  Eigen::VectorXd into_bounds(const Eigen::VectorXd& e_star, IterationRecord& rec) const {
+    if (anchor.size() == 0 || builder.max_bound_violation(e_star) <= s.bound_tol_rel) {
+      return e_star;
+    }
+    double lo = 0.0, hi = 1.0;  // anchor + lo(e* − anchor) is inside, hi is outside
+    for (int k = 0; k < 40; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const Eigen::VectorXd p = anchor + mid * (e_star - anchor);
+      (builder.max_bound_violation(p) <= 0.0 ? lo : hi) = mid;
+    }
+    rec.pulled_to_bounds = 1.0 - lo;
+    return anchor + lo * (e_star - anchor);
+  }
 
   double error_of(const Eigen::VectorXd& x) const {
     const auto& in = builder.input();
@@ -151,6 +216,46 @@ struct Loop {
     return accepted;
   }
 
+  // Infeasibility certificates are not points; any other outcome returns the best iterate,
+  // which is tried like a solution (a numerical error late in the IPM often leaves a good
+  // point, and a loose or capped solve is still a descent direction). Bounds are re-checked
+  // on every trial, so a poor point cannot leave the set. An unconverged point is used only
+  // if it is primal feasible to the reduced tolerance and its duality gap is within 1%
+  // (else it may be far outside the cones: garbage).
+  static bool usable(const ipm::Result& r, const ipm::Settings& is) {
+    const bool converged =
+        r.status == ipm::Status::kSolved || r.status == ipm::Status::kAlmostSolved;
+    const bool near =
+        r.pres <= is.reduced_tol_feas && r.gap <= 1e-2 * std::max(1.0, std::abs(r.pcost));
+    return r.status != ipm::Status::kPrimalInfeasible && r.status != ipm::Status::kDualInfeasible &&
+           (converged || near) && r.x.allFinite();
+  }
+
+  // Halving line search [§7.2]: e_l + s(e* − e_l), s = 1, ½, ¼, …, the first trial that is a
+  // metric inside the bounds and lowers ‖K − K0‖∞. Returns whether a step was accepted.
+  // (Measured and dropped: halving on while the error falls and taking the best s gives
+  // 2x fewer SCP iterations but up to 2% higher max √τ: the slow phase is where E drops.)
+  bool line_search(const Eigen::VectorXd& e_star, IterationRecord& rec) {
+    double step_len = 1.0;
+    for (int32_t k = 0; k <= s.max_halvings; ++k, step_len *= 0.5) {
+      const Eigen::VectorXd trial = e + step_len * (e_star - e);
+      if (!curvature::check_metric(topo, trial) ||
+          builder.max_bound_violation(trial) > s.bound_tol_rel) {
+        continue;
+      }
+      const double err_t = error_of(trial);
+      if (err_t < err) {
+        e = trial;
+        err = err_t;
+        rec.step = step_len;
+        rec.halvings = k;
+        if (s.record_iterates) sum.iterates.push_back(e);
+        return true;
+      }
+    }
+    return false;
+  }
+
   // One SCP iteration. Returns false with sum.reason / message set when it cannot go on.
   Expected<bool> step() {
     kernels::Timer t;
@@ -163,48 +268,28 @@ struct Loop {
       const std::string path = s.dump_cbf_prefix + std::to_string(sum.iterations) + ".cbf";
       if (auto st = ipm::write_cbf(builder.problem(), path); !st) return st.error();
     }
-    auto res = solver.solve(builder.problem());
+    const ipm::Settings is = subproblem_settings();
+    auto res = solver_for(is).solve(builder.problem());
     if (!res) return res.error();
     sum.ipm_seconds += res->timings.total_s;
-    sum.ipm_analyses = res->timings.total_analyses;
+    sum.ipm_analyses += res->timings.analyses;
+    sum.ipm_iterations += res->iterations;
     rec.ipm_iterations = res->iterations;
     rec.ipm_status = ipm::to_string(res->status);
-    // Infeasibility certificates are not points; any other outcome returns the best iterate,
-    // which is tried like a solution (a numerical error late in the IPM often leaves a good
-    // point). Bounds are re-checked on every trial, so a poor point cannot leave the set.
-    // An unconverged point is used only if it is primal feasible to the reduced tolerance
-    // and its duality gap is within 1% (else it may be far outside the cones: garbage).
-    const bool converged =
-        res->status == ipm::Status::kSolved || res->status == ipm::Status::kAlmostSolved;
-    const bool near = res->pres <= s.ipm.reduced_tol_feas &&
-                      res->gap <= 1e-2 * std::max(1.0, std::abs(res->pcost));
-    const bool usable = res->status != ipm::Status::kPrimalInfeasible &&
-                        res->status != ipm::Status::kDualInfeasible && (converged || near);
-    bool accepted = false;
-    if (usable && res->x.allFinite()) {
-      const Eigen::VectorXd e_star = builder.edge_lengths(res->x);
-      double step_len = 1.0;
-      for (int32_t k = 0; k <= s.max_halvings && !accepted; ++k, step_len *= 0.5) {
-        const Eigen::VectorXd trial = e + step_len * (e_star - e);
-        if (curvature::check_metric(topo, trial) &&
-            builder.max_bound_violation(trial) <= s.bound_tol_rel) {
-          const double err_t = error_of(trial);
-          if (err_t < err) {
-            accepted = true;
-            e = trial;
-            err = err_t;
-            rec.step = step_len;
-            rec.halvings = k;
-            if (s.record_iterates) sum.iterates.push_back(e);
-          }
-        }
-      }
-    }
+    rec.ipm_tol = is.tol_gap_rel;
+    const bool use = usable(*res, is);
+    const bool accepted = use && line_search(into_bounds(builder.edge_lengths(res->x), rec), rec);
     rec.curvature_error = err;
     rec.energy = builder.energy(e);
     rec.seconds = t.seconds();
     emit(std::move(rec));
-    if (!usable) {
+    if (res->status == ipm::Status::kMaxTime && !accepted) {
+      sum.reason = StopReason::kTimeLimit;
+      sum.message = "time limit " + fmt(s.time_limit_s) + " s reached inside SCP iteration " +
+                    std::to_string(sum.iterations) + " (IPM " + ipm::to_string(res->status) + ")";
+      return false;
+    }
+    if (!use) {
       sum.reason = StopReason::kSolverFailure;
       sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": IPM " +
                     ipm::to_string(res->status) + " (pres " + fmt(res->pres) + ", gap " +
@@ -221,6 +306,23 @@ struct Loop {
     }
     return true;
   }
+
+  // c·e0 strictly inside every bound, c from the uniform-scale range of e0 [§7.1]; empty
+  // if there is none (e.g. per-face bounds that no single scale satisfies).
+  void find_anchor() {
+    const Eigen::VectorXd& e0 = builder.input().e0;
+    const auto [lo, hi] = builder.feasible_scale_range(e0);
+    if (!(lo < hi)) return;
+    double c = 1.0;
+    if (lo > 0.0 && std::isfinite(hi)) {
+      c = std::sqrt(lo * hi);
+    } else if (std::isfinite(hi)) {
+      c = std::min(1.0, 0.5 * hi);
+    } else if (lo > 0.0) {
+      c = std::max(1.0, 2.0 * lo);
+    }
+    if (builder.max_bound_violation(c * e0) < 0.0) anchor = c * e0;
+  }
 };
 
 }  // namespace
@@ -232,12 +334,20 @@ Expected<Summary> minimize(variants::BuilderInput input,
   auto built = variants::ProblemBuilder::create(std::move(input), settings.builder);
   if (!built) return built.error();
   variants::ProblemBuilder& builder = *built;
-  ipm::Solver solver(settings.ipm);
   kernels::Timer timer;
   Summary sum;
-  Loop loop{settings,          builder, solver, progress, sum, *builder.input().topology,
-            builder.input().e0};
+  Loop loop{settings,
+            builder,
+            progress,
+            sum,
+            *builder.input().topology,
+            timer,
+            builder.input().e0,
+            0.0,
+            std::nullopt,
+            Eigen::VectorXd()};
   loop.err = loop.error_of(loop.e);
+  loop.find_anchor();
   if (settings.record_iterates) sum.iterates.push_back(loop.e);
   sum.initial_curvature_error = loop.err;
   sum.initial_energy = builder.energy(loop.e);

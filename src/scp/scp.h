@@ -1,9 +1,12 @@
 // Sequential convex programming for bounded-distortion cone metrics [CLW16 §7, §8.2]:
 // linearize K at e_l, solve the SOCP of variants::ProblemBuilder, backtrack by halving the
 // step from e_l toward the SOCP solution e* until ‖K(e) − K0‖∞ decreases, repeat until flat;
-// once the error is below 1° hand over to the CETM Newton finisher [SSP08].
+// once the error is below 1° hand over to the CETM Newton finisher [SSP08]. Subproblems are
+// solved inexactly while the error is large (Settings::subproblem_tol_*).
 // Invariant: every accepted SCP iterate lies in the bounded set (it is a convex combination
-// of e_l and e*, both in the convex set [§7.2]); a CETM result that leaves it is rejected.
+// of e_l and e*, both in the convex set [§7.2]; an inexact e* slightly outside is first
+// pulled in toward c·e0, and every trial is re-checked); a CETM result that leaves it is
+// rejected.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,9 +54,18 @@ struct Settings {
                                      // already, and CETM alone would skip the optimization
   int32_t cetm_min_iterations = 1;   // SCP iterations before CETM may run (same reason)
   double cetm_retry_factor = 0.1;    // after a failed CETM, retry once the error < factor × then
-  double bound_tol_rel = 1e-6;   // relative bound slack accepted for a trial point / CETM result
-  bool record_iterates = false;  // keep every accepted iterate in Summary::iterates (tests)
-  std::string dump_cbf_prefix;   // if set: subproblem l is written to <prefix><l>.cbf (replay)
+  double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
+  // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
+  //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),
+  // rounded up to a power of ten (ipm::Solver::set_stopping_rules: one analysis per run). The
+  // line search only needs a descent direction; the tolerance tightens as the error falls.
+  // Defaults measured on 6 models (see tools/run_dataset.sh notes): -27% IPM iterations at
+  // equal max √τ; 1e-3 / 1e-3 saves 68% but costs up to 1.4% in max √τ.
+  double subproblem_tol_max = 1e-4;     // loosest IPM tolerance (1e-8 = exact solves)
+  double subproblem_tol_factor = 1e-4;  // tol_l per radian of curvature error
+  int32_t subproblem_max_iter = 0;      // IPM iteration cap per SCP step (0: ipm.max_iter)
+  bool record_iterates = false;         // keep every accepted iterate in Summary::iterates (tests)
+  std::string dump_cbf_prefix;        // if set: subproblem l is written to <prefix><l>.cbf (replay)
   variants::BuilderSettings builder;  // variant, soft/hard curvature, λ rule
   ipm::Settings ipm;                  // interior-point solver settings for every subproblem
   cetm::Settings cetm;                // finisher settings
@@ -62,16 +74,18 @@ struct Settings {
 };
 
 struct IterationRecord {
-  int32_t iteration = 0;       // 1-based SCP iteration (CETM records carry the next number)
-  bool cetm = false;           // true for the CETM finisher step
-  double curvature_error = 0;  // ‖K − K0‖∞ after the step (radians)
-  double energy = 0;           // E(e) of the variant after the step
-  double lambda = 0;           // λ_l of the subproblem (0 for CETM)
-  double step = 0;             // accepted step s (1, 1/2, ...; 0 if rejected)
-  int32_t halvings = 0;        // backtracking halvings
-  int32_t ipm_iterations = 0;  // IPM iterations (CETM: Newton iterations)
-  std::string ipm_status;      // ipm::to_string(status) or cetm::to_string(status)
-  double seconds = 0;          // wall time of this iteration
+  int32_t iteration = 0;        // 1-based SCP iteration (CETM records carry the next number)
+  bool cetm = false;            // true for the CETM finisher step
+  double curvature_error = 0;   // ‖K − K0‖∞ after the step (radians)
+  double energy = 0;            // E(e) of the variant after the step
+  double lambda = 0;            // λ_l of the subproblem (0 for CETM)
+  double step = 0;              // accepted step s (1, 1/2, ...; 0 if rejected)
+  int32_t halvings = 0;         // backtracking halvings
+  int32_t ipm_iterations = 0;   // IPM iterations (CETM: Newton iterations)
+  double ipm_tol = 0;           // gap/feasibility tolerance of the subproblem (0 for CETM)
+  double pulled_to_bounds = 0;  // e* was outside the bounds: 1 − θ of the pull toward c·e0
+  std::string ipm_status;       // ipm::to_string(status) or cetm::to_string(status)
+  double seconds = 0;           // wall time of this iteration
 };
 
 struct Summary {
@@ -89,7 +103,8 @@ struct Summary {
   double seconds = 0;                     // total wall time
   double ipm_seconds = 0;                 // time inside ipm::Solver::solve
   double cetm_seconds = 0;                // time inside cetm::solve
-  int32_t ipm_analyses = 0;               // symbolic analyses (1 when the pattern is reused)
+  int32_t ipm_analyses = 0;               // symbolic analyses (1: one solver per run)
+  int32_t ipm_iterations = 0;             // IPM iterations over all SCP steps
   Eigen::VectorXd e;                      // final squared lengths (original units)
   std::vector<Eigen::VectorXd> iterates;  // e_0, e_1, ... if Settings::record_iterates
 };

@@ -152,3 +152,63 @@ TEST_CASE("cli.param.usage_errors") {
   // A closed sphere without cones has no flat metric: rejected before any work.
   CHECK(run(kExe + " param " + mesh + " -o " + scratch("x.obj").string()) == 1);
 }
+
+TEST_CASE("cli.param.block_slivers_verified") {
+  // penner-closed-myles/block has slivers down to 0.05°: the position-based layout
+  // reproduced its lengths only to 1.7e-6 and verify_uv.py failed 3 seam vertices at
+  // --angle-tol 1e-8 (UV angle error 8.8e-8); with face rotations propagated instead it
+  // passes (5.7e-13).
+  const std::string mesh = kShared + "/penner-closed-myles/block.obj";
+  if (!fs::exists(mesh)) {
+    MESSAGE("shared data absent: " << mesh << " skipped");
+    return;
+  }
+  param_and_verify(mesh, kShared + "/penner-closed-myles/block_Th_hat", "block");
+  auto j = nlohmann::json::parse(slurp(scratch("block.json").string()));
+  CHECK(j["layout"]["max_length_error_rel"].get<double>() < 1e-8);
+}
+
+TEST_CASE("cli.param.subproblem_accuracy_options") {
+  const std::string base =
+      kExe + " param " + kData + "/torus2.obj --cones " + kData + "/torus2_Th_hat --quiet ";
+  const std::string rep = scratch("acc.json").string();
+  REQUIRE(run(base + "--subproblem-tol 1e-8 -o " + scratch("acc.obj").string() + " --report " +
+              rep) == 0);
+  auto exact = nlohmann::json::parse(slurp(rep));
+  CHECK(exact["settings"]["subproblem_tol_max"].get<double>() == 1e-8);
+  for (const auto& it : exact["iterations"]) {
+    if (!it["cetm"].get<bool>()) CHECK(it["ipm_tol"].get<double>() == 1e-8);
+  }
+  REQUIRE(run(base + "-o " + scratch("acc.obj").string() + " --report " + rep) == 0);
+  auto loose = nlohmann::json::parse(slurp(rep));
+  CHECK(loose["status"] == "flat");
+  CHECK(loose["settings"]["subproblem_tol_max"].get<double>() == 1e-4);
+  CHECK(loose["iterations"][0]["ipm_tol"].get<double>() > 1e-8);
+  CHECK(loose["scp"]["ipm_iterations"].get<int>() > 0);
+  CHECK(run(base + "-o x.obj --subproblem-tol 0.5") == 2);         // > 0.1
+  CHECK(run(base + "-o x.obj --subproblem-max-iter -1") == 2);     // < 0
+  CHECK(run(base + "-o x.obj --subproblem-tol-factor nan") == 2);  // not finite
+}
+
+TEST_CASE("cli.param.openmp_waits_passively") {
+  // libgomp reads OMP_WAIT_POLICY before main; the CLI re-executes itself with it set to
+  // passive (spinning OpenMP threads made block.obj 8x slower at the default thread count
+  // on a loaded machine). libgomp's own report of its settings must end with spin count 0.
+  const std::string log = scratch("omp_env.txt").string();
+  std::system(("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=verbose " + kExe + " info --version > " +
+               log + " 2>&1")
+                  .c_str());
+  const std::string text = slurp(log);
+  const size_t at = text.rfind("GOMP_SPINCOUNT");
+  if (at == std::string::npos) {
+    MESSAGE("OpenMP runtime does not print GOMP_SPINCOUNT (not libgomp?): check skipped");
+    return;
+  }
+  CHECK(text.substr(at, text.find('\n', at) - at).find("'0'") != std::string::npos);
+  // A user's own choice is kept (no re-exec, no override).
+  std::system(("OMP_WAIT_POLICY=active OMP_DISPLAY_ENV=verbose " + kExe + " info --version > " +
+               log + " 2>&1")
+                  .c_str());
+  const std::string active = slurp(log);
+  CHECK(active.find("OMP_WAIT_POLICY = 'ACTIVE'") != std::string::npos);
+}

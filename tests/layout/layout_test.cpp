@@ -198,17 +198,10 @@ TEST_CASE("layout.layout.detects_non_flat_vertex") {
   CHECK(rep.status == LayoutStatus::kLengthMismatch);
   CHECK(rep.max_length_error_rel > 1e-3);
   CHECK(max_length_error(r) == doctest::Approx(rep.max_length_error_rel));
+  // Where the mismatch lands is not local: each new vertex is placed from both ends of the
+  // shared side (see layout.cpp), so the fan that cannot close spreads its error over the
+  // faces developed after it. The check names some edge.
   REQUIRE(rep.worst_length_edge != mesh::kInvalid);
-  const auto ev = t->edge_vertices[static_cast<size_t>(rep.worst_length_edge)];
-  bool near_12 = ev[0] == 12 || ev[1] == 12;  // the bad edge belongs to a face around 12
-  for (size_t f = 0; f < t->faces.size(); ++f) {
-    const auto& tri = t->faces[f];
-    const bool has12 = tri[0] == 12 || tri[1] == 12 || tri[2] == 12;
-    const bool has_e = (tri[0] == ev[0] || tri[1] == ev[0] || tri[2] == ev[0]) &&
-                       (tri[0] == ev[1] || tri[1] == ev[1] || tri[2] == ev[1]);
-    near_12 = near_12 || (has12 && has_e);
-  }
-  CHECK(near_12);
   // The UV angle sums still close to 2π (the ring around 12 winds once): that check sees
   // only fold-overs, the length check sees the curvature.
   CHECK(rep.max_angle_sum_error < 1e-9);
@@ -377,6 +370,63 @@ TEST_CASE("layout.layout.real_seamless_metric") {
     check_valid(r, 1e-8);
     MESSAGE(name << ": " << r.layout.report.message);
     check_with_verify_uv(name, obj, th, *m, r);
+  }
+}
+
+// Needles: a planar grid of 1 x 1e-3 cells (corner angles down to 0.057°, like the
+// slivers of penner-closed-myles/block), rotated so that rounding is generic. Developing
+// positions across the short edges multiplies the endpoints' errors by |long|/|short| per
+// crossing, which compounds along the tree: the position-based placement reproduced the
+// lengths only to 1.6e-7 (aspect 1e-3) / 1.3e-5 (1e-4) and the corner angles to 4.1e-9 /
+// 6.4e-8. Propagating face rotations: 3.1e-9 / 2.4e-7 and 4.9e-11 / 4.3e-10; what is left
+// is the closure of the double-rounded metric itself (its angle defects, printed).
+TEST_CASE("layout.layout.needle_grid_keeps_its_digits") {
+  struct Case {
+    double aspect, max_length_rel, max_corner_angle;
+  };
+  for (const Case& cs : {Case{1e-3, 2e-8, 5e-10}, Case{1e-4, 2e-6, 5e-9}}) {
+    CAPTURE(cs.aspect);
+    FlatMesh fm = testing::planar_grid(24, 24, 0.3);
+    const double c = std::cos(0.3), sn = std::sin(0.3);  // generic rounding: no axis alignment
+    for (auto& p : fm.mesh.positions) {
+      p = {c * p[0] - sn * cs.aspect * p[1], sn * p[0] + c * cs.aspect * p[1], 0.0};
+    }
+    const Run r = run(fm.mesh);
+    MESSAGE(r.layout.report.message);
+    CHECK(r.layout.report.num_flipped == 0);
+    CHECK(max_length_error(r) < cs.max_length_rel);
+    // Every UV corner angle (atan2 of the UVs) against the metric's corner angle (law of
+    // cosines in long double): at a vertex on a seam the angle sum that verify_uv.py checks
+    // at --angle-tol 1e-8 is a sum of these, not fixed by the winding.
+    double worst = 0.0;
+    std::vector<long double> defect(static_cast<size_t>(r.topo.num_vertices), 0.0L);
+    for (size_t f = 0; f < r.topo.faces.size(); ++f) {
+      const auto& t = r.cut.cut_mesh.face_cut_vertices[f];
+      for (size_t k = 0; k < 3; ++k) {
+        const auto& p = r.layout.uvs[static_cast<size_t>(t[k])];
+        const auto& q = r.layout.uvs[static_cast<size_t>(t[(k + 1) % 3])];
+        const auto& w = r.layout.uvs[static_cast<size_t>(t[(k + 2) % 3])];
+        const double ux = q[0] - p[0], uy = q[1] - p[1], vx = w[0] - p[0], vy = w[1] - p[1];
+        const double uv_angle = std::atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+        const auto& fe = r.topo.face_edges[f];
+        const long double lk = r.ell_sq[static_cast<size_t>(fe[k])],
+                          l1 = r.ell_sq[static_cast<size_t>(fe[(k + 1) % 3])],
+                          l2 = r.ell_sq[static_cast<size_t>(fe[(k + 2) % 3])];
+        const long double alpha = std::acos((l1 + l2 - lk) / (2.0L * std::sqrt(l1 * l2)));
+        defect[static_cast<size_t>(r.topo.faces[f][k])] += alpha;
+        worst = std::max(worst, std::abs(uv_angle - static_cast<double>(alpha)));
+      }
+    }
+    long double max_defect = 0.0L;
+    for (Index v = 0; v < r.topo.num_vertices; ++v) {
+      if (!r.topo.vertex_on_boundary[static_cast<size_t>(v)]) {
+        max_defect = std::max(max_defect, std::abs(defect[static_cast<size_t>(v)] -
+                                                   2.0L * std::numbers::pi_v<long double>));
+      }
+    }
+    MESSAGE("max corner angle error " << worst << ", max angle defect of the metric "
+                                      << static_cast<double>(max_defect));
+    CHECK(worst < cs.max_corner_angle);
   }
 }
 

@@ -5,7 +5,10 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "metric/triangle_metric.h"
 #include "variants/test_meshes.h"
@@ -56,7 +59,7 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
       s.use_cetm = cetm;
       s.record_iterates = true;
       // A K bound on top of every variant's defaults (loose enough to stay feasible).
-      const variants::FaceBounds user{variants::kNoUpperBound, 0.0, 2.0 * 2.0};
+      const variants::FaceBounds user{variants::kNoUpperBound, 0.0, 1.5 * 1.5};
       auto in = d.input(v, user);
       const auto bounds = in.bounds;
       if (!cetm) s.max_iterations = 25;
@@ -78,7 +81,15 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
         CHECK(err <= 1e-3);
       }
       CHECK(sum->history.size() >= 1);
-      CHECK(sum->ipm_analyses <= 1);  // one symbolic analysis for the whole run
+      // One symbolic analysis for the whole run, although the subproblem accuracy changes.
+      std::vector<double> levels;
+      for (const auto& h : sum->history) {
+        if (!h.cetm && std::find(levels.begin(), levels.end(), h.ipm_tol) == levels.end()) {
+          levels.push_back(h.ipm_tol);
+        }
+      }
+      INFO("accuracy levels " << levels.size());
+      CHECK(sum->ipm_analyses == 1);
       REQUIRE(sum->iterates.size() >= 2);
       // Every SCP iterate inside the bounds (convexity, §7.2); the CETM result too.
       for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
@@ -217,4 +228,119 @@ TEST_CASE("scp.cetm_gate") {
   scp::Settings bad;
   bad.cetm_threshold_rel = 0.0;
   CHECK(!bad.validate());
+}
+
+TEST_CASE("scp.inexact_subproblems") {
+  // Loose SOCP solves while the curvature error is large: tol_l = clamp(factor·err, 1e-8,
+  // max) rounded up to a power of ten, recorded per iteration and never looser than max; the
+  // run still ends flat, and with fewer IPM iterations than exact solves. V2 has σ and K
+  // bounds, so loose e* (outside the bounds by ~tol) are pulled back inside: every iterate
+  // is checked against the bounds independently (metric::distortion).
+  Disk d;
+  for (Variant v : {Variant::kV1, Variant::kV2}) {
+    const std::string name = variants::to_string(v);
+    CAPTURE(name);
+    scp::Settings exact, loose;
+    exact.builder.variant = loose.builder.variant = v;
+    exact.subproblem_tol_max = 1e-8;
+    loose.subproblem_tol_max = 1e-3;
+    loose.subproblem_tol_factor = 1e-2;
+    loose.record_iterates = true;
+    const variants::FaceBounds user{variants::kNoUpperBound, 0.0, 1.5 * 1.5};
+    auto in = d.input(v, user);
+    const auto bounds = in.bounds;
+    auto a = scp::minimize(in, exact);
+    auto b = scp::minimize(in, loose);
+    REQUIRE(a);
+    REQUIRE(b);
+    INFO(b->message);
+    CHECK(a->status == scp::Status::kFlat);
+    CHECK(b->status == scp::Status::kFlat);
+    double prev_err = b->initial_curvature_error;
+    for (const auto& h : b->history) {
+      if (h.cetm) continue;
+      const double want = std::clamp(1e-2 * prev_err, 1e-8, 1e-3);
+      CHECK(h.ipm_tol >= want * (1 - 1e-12));
+      CHECK(h.ipm_tol <= 1e-3);
+      CHECK(h.ipm_tol < 10.0 * want * (1 + 1e-12));
+      prev_err = h.curvature_error;
+    }
+    for (const auto& h : a->history) CHECK((h.cetm || h.ipm_tol == 1e-8));
+    CHECK(b->history.front().ipm_tol == 1e-3);
+    CHECK(b->ipm_iterations < a->ipm_iterations);
+    for (const auto& e : b->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
+    double pulled = 0.0;
+    for (const auto& h : b->history) pulled = std::max(pulled, h.pulled_to_bounds);
+    MESSAGE(name << ": largest pull of a loose e* into the bounds " << pulled);
+    CHECK(pulled < 1e-2);  // a loose solve is only slightly outside
+    // Same optimum up to the looser solves (V1: max τ; V2: area-weighted β).
+    CHECK(b->final_energy == doctest::Approx(a->final_energy).epsilon(0.02));
+  }
+  scp::Settings bad;
+  bad.subproblem_tol_max = 0.5;
+  CHECK(!bad.validate());
+  bad = {};
+  bad.subproblem_max_iter = -1;
+  CHECK(!bad.validate());
+}
+
+TEST_CASE("scp.loose_solutions_are_pulled_into_the_bounds") {
+  // K <= 1.1 on the bumpy disk: too tight to flatten, the bound is active and a loose (1e-3)
+  // SOCP solution lands slightly outside it. It is moved toward c·e0 (strictly inside) until
+  // it is inside, so every accepted iterate still satisfies the bounds (checked with
+  // metric::distortion); the run stops not flat, never with an error.
+  Disk d;
+  scp::Settings s;
+  s.subproblem_tol_max = 1e-3;
+  s.subproblem_tol_factor = 1e-2;
+  s.max_iterations = 15;
+  s.record_iterates = true;
+  auto in = d.input(Variant::kV1, {variants::kNoUpperBound, 0.0, 1.1 * 1.1});
+  const auto bounds = in.bounds;
+  auto sum = scp::minimize(in, s);
+  REQUIRE(sum);
+  INFO(sum->message);
+  CHECK(sum->status == scp::Status::kNotFlat);
+  double pulled = 0.0;
+  for (const auto& h : sum->history) pulled = std::max(pulled, h.pulled_to_bounds);
+  CHECK(pulled > 0.0);
+  CHECK(pulled < 0.1);
+  REQUIRE(sum->iterates.size() >= 2);
+  for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
+}
+
+TEST_CASE("scp.iteration_cap_per_subproblem") {
+  // An IPM iteration cap per SCP step: capped results with a usable point are directions.
+  Disk d;
+  scp::Settings s;
+  s.subproblem_max_iter = 14;
+  auto sum = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(sum);
+  INFO(sum->message);
+  CHECK(sum->status == scp::Status::kFlat);
+  bool capped = false;
+  for (const auto& h : sum->history) {
+    if (h.cetm) continue;
+    CHECK(h.ipm_iterations <= 14);
+    capped = capped || h.ipm_status == "max_iterations";
+  }
+  CHECK(capped);
+}
+
+TEST_CASE("scp.time_limit_reaches_inside_the_socp") {
+  // 7200 faces: one exact SOCP takes seconds. With a 0.3 s budget the IPM itself stops
+  // (status max_time, its time_limit_s is the remaining budget) instead of finishing the
+  // solve and only then noticing the limit. No timing is asserted, only who stopped.
+  const mesh::Mesh m = testing::bumpy_disk(60, 0.35);
+  const mesh::Topology topo = *mesh::build_topology(m);
+  const Eigen::VectorXd e0 = testing::squared_lengths(topo, m);
+  scp::Settings s;
+  s.time_limit_s = 0.3;
+  auto sum = scp::minimize(testing::builder_input(topo, e0, Variant::kV1, {}, {1.0, 0.0, 0.0}), s);
+  REQUIRE(sum);
+  INFO(sum->message);
+  CHECK(sum->status == scp::Status::kNotFlat);
+  CHECK(sum->reason == scp::StopReason::kTimeLimit);
+  REQUIRE(sum->history.size() <= 1);
+  if (!sum->history.empty()) CHECK(sum->history.front().ipm_status == "max_time");
 }

@@ -46,6 +46,11 @@ constexpr const char* kUsage =
     "  --no-cetm             no CETM finisher [§8.2]\n"
     "  --quiet               no per-iteration progress on stderr\n"
     "  --dump-socp PREFIX    write SCP subproblem l as PREFIX<l>.cbf (for solver replay)\n"
+    "  --subproblem-tol X    loosest IPM gap/feasibility tolerance of an SCP step (default 1e-4;\n"
+    "                        step l uses clamp(F * |K-K0|, 1e-8, X); 1e-8 = exact solves)\n"
+    "  --subproblem-tol-factor F  (default 1e-4)\n"
+    "  --subproblem-max-iter N    IPM iteration cap per SCP step (default: none)\n"
+    "  --cetm-threshold DEG  CETM once |K-K0| < DEG degrees (default 1) [§8.2]\n"
     "  Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
 
 int usage_error(const std::string& msg) {
@@ -94,6 +99,13 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   if (auto n = a.get_int("--max-iterations", &err))
     s->scp.max_iterations = static_cast<int32_t>(*n);
   if (auto t = a.get_double("--time-limit", &err)) s->scp.time_limit_s = *t;
+  if (auto x = a.get_double("--subproblem-tol", &err)) s->scp.subproblem_tol_max = *x;
+  if (auto x = a.get_double("--subproblem-tol-factor", &err)) s->scp.subproblem_tol_factor = *x;
+  if (auto n = a.get_int("--subproblem-max-iter", &err))
+    s->scp.subproblem_max_iter = static_cast<int32_t>(*n);
+  if (auto x = a.get_double("--cetm-threshold", &err)) {
+    s->scp.cetm_threshold = *x * std::acos(-1.0) / 180.0;
+  }
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
@@ -152,10 +164,23 @@ int run_param(const std::vector<std::string>& argv) {
   spec.flags = {
       "--help",    "-h",      "--cones-one-based", "--cones-curvature", "--cones-renormalize",
       "--no-cetm", "--quiet", "--hard-curvature"};
-  spec.options = {"--cones",     "--variant", "--reference",       "--max-sigma",
-                  "--min-sigma", "--max-k",   "--bounds-per-face", "-o",
-                  "--report",    "--threads", "--max-iterations",  "--time-limit",
-                  "--dump-socp"};
+  spec.options = {"--cones",
+                  "--variant",
+                  "--reference",
+                  "--max-sigma",
+                  "--min-sigma",
+                  "--max-k",
+                  "--bounds-per-face",
+                  "-o",
+                  "--report",
+                  "--threads",
+                  "--max-iterations",
+                  "--time-limit",
+                  "--dump-socp",
+                  "--subproblem-tol",
+                  "--subproblem-tol-factor",
+                  "--subproblem-max-iter",
+                  "--cetm-threshold"};
   Args a;
   std::string err;
   if (!parse_args(argv, spec, &a, &err)) return usage_error(err);
@@ -191,9 +216,11 @@ int run_param(const std::vector<std::string>& argv) {
   const bool quiet = a.has("--quiet");
   auto progress = [quiet](const scp::IterationRecord& r) {
     if (quiet) return;
-    std::fprintf(stderr, "%s %4d  |K-K0| %.3e  E %.6g  lambda %.3g  step %.4g  ipm %d %s  %.2fs\n",
+    std::fprintf(stderr,
+                 "%s %4d  |K-K0| %.3e  E %.6g  lambda %.3g  step %.4g  ipm %d %s (tol %.0e)  "
+                 "%.2fs\n",
                  r.cetm ? "cetm" : "scp ", r.iteration, r.curvature_error, r.energy, r.lambda,
-                 r.step, r.ipm_iterations, r.ipm_status.c_str(), r.seconds);
+                 r.step, r.ipm_iterations, r.ipm_status.c_str(), r.ipm_tol, r.seconds);
   };
   auto rep = pipeline::parametrize(loaded->mesh, topo, *theta, s, progress);
   if (!rep) return fail(rep.error().message);
