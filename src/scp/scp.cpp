@@ -268,17 +268,31 @@ struct Loop {
       const std::string path = s.dump_cbf_prefix + std::to_string(sum.iterations) + ".cbf";
       if (auto st = ipm::write_cbf(builder.problem(), path); !st) return st.error();
     }
-    const ipm::Settings is = subproblem_settings();
-    auto res = solver_for(is).solve(builder.problem());
-    if (!res) return res.error();
-    sum.ipm_seconds += res->timings.total_s;
-    sum.ipm_analyses += res->timings.analyses;
-    sum.ipm_iterations += res->iterations;
-    rec.ipm_iterations = res->iterations;
-    rec.ipm_status = ipm::to_string(res->status);
-    rec.ipm_tol = is.tol_gap_rel;
-    const bool use = usable(*res, is);
-    const bool accepted = use && line_search(into_bounds(builder.edge_lengths(res->x), rec), rec);
+    // A loose subproblem whose point gives no descent is solved again exactly (once): an
+    // inexact direction must not end the run (e.g. helmet's 11π cone, far from flat).
+    ipm::Settings is = subproblem_settings();
+    Expected<ipm::Result> res = make_error(ErrorCode::kInternal, "no subproblem solved");
+    bool use = false, accepted = false;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      res = solver_for(is).solve(builder.problem());
+      if (!res) return res.error();
+      sum.ipm_seconds += res->timings.total_s;
+      sum.ipm_analyses += res->timings.analyses;
+      sum.ipm_iterations += res->iterations;
+      rec.ipm_iterations += res->iterations;
+      rec.ipm_status = ipm::to_string(res->status);
+      rec.ipm_tol = is.tol_gap_rel;
+      use = usable(*res, is);
+      accepted = use && line_search(into_bounds(builder.edge_lengths(res->x), rec), rec);
+      const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
+      if (accepted || !loose || res->status == ipm::Status::kMaxTime) break;
+      const double time_left = is.time_limit_s;
+      is = s.ipm;
+      if (s.subproblem_max_iter > 0) is.max_iter = std::min(is.max_iter, s.subproblem_max_iter);
+      if (std::isfinite(s.time_limit_s)) {
+        is.time_limit_s = std::min(time_left, std::max(1e-3, s.time_limit_s - timer.seconds()));
+      }
+    }
     rec.curvature_error = err;
     rec.energy = builder.energy(e);
     rec.seconds = t.seconds();
