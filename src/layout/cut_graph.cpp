@@ -6,6 +6,7 @@
 // T with every boundary loop contracted to one node is a tree.
 #include "layout/cut_graph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <numbers>
@@ -192,6 +193,106 @@ void prune(const mesh::Topology& topo,
   }
 }
 
+// A cone of a whole number k >= 2 of turns (θ̂ = 2πk, is_cone == kFullTurnCone) must not be a
+// leaf of the cut: the seam across a leaf's cut edge is the rotation by θ̂ about it, here the
+// identity, so both sides of the edge land on each other and the cone's angle wraps one point
+// k times (not locally injective). For each such leaf v of a closed component: P = a shortest
+// path over uncut vertices from v to a cut vertex t beyond v's leaf branch (v ... x, x its
+// first anchor = cone or branch vertex); with Q the cut path t -> v, the cycle P ∪ Q loses
+// the cut segment from t to the first anchor after t. V − E and connectivity of the cut are
+// unchanged, so its complement stays one disk; v gets cut degree 2.
+void split_full_turn_leaves(const mesh::Topology& topo,
+                            const Adjacency& adj,
+                            const std::vector<uint8_t>& is_cone,
+                            std::vector<uint8_t>& cut) {
+  const auto nv = static_cast<size_t>(topo.num_vertices);
+  std::vector<Index> degree(nv, 0);
+  for (Index e = 0; e < topo.num_edges; ++e) {
+    if (at(cut, e) == 0) continue;
+    for (Index v : at(topo.edge_vertices, e)) ++at(degree, v);
+  }
+  auto anchor = [&](Index w) { return at(is_cone, w) != 0 || at(degree, w) >= 3; };
+  auto cut_neighbour = [&](Index w, Index not_this) {
+    for (Index p = at(adj.off, w); p < at(adj.off, w + 1); ++p) {
+      if (at(cut, at(adj.edge, p)) != 0 && at(adj.nbr, p) != not_this) return at(adj.nbr, p);
+    }
+    return kInvalid;
+  };
+  // Path from `from` to the first vertex with stop(w) over edges with use(e), not entering
+  // vertices with skip(w); returns the vertices [from, ..., to] and the edges between them.
+  auto bfs_path = [&](Index from, auto use, auto skip, auto stop, std::vector<Index>& path,
+                      std::vector<Index>& edges) {
+    std::vector<Index> par(nv, kInvalid), par_edge(nv, kInvalid);
+    std::deque<Index> queue{from};
+    at(par, from) = from;
+    Index to = kInvalid;
+    while (!queue.empty() && to == kInvalid) {
+      const Index u = queue.front();
+      queue.pop_front();
+      for (Index p = at(adj.off, u); p < at(adj.off, u + 1) && to == kInvalid; ++p) {
+        const Index w = at(adj.nbr, p), e = at(adj.edge, p);
+        if (at(par, w) != kInvalid || !use(e) || skip(w)) continue;
+        at(par, w) = u;
+        at(par_edge, w) = e;
+        if (stop(w))
+          to = w;
+        else
+          queue.push_back(w);
+      }
+    }
+    path.clear();
+    edges.clear();
+    if (to == kInvalid) return false;
+    for (Index w = to; w != from; w = at(par, w)) {
+      path.push_back(w);
+      edges.push_back(at(par_edge, w));
+    }
+    path.push_back(from);
+    std::reverse(path.begin(), path.end());
+    std::reverse(edges.begin(), edges.end());
+    return true;
+  };
+  std::vector<uint8_t> in_branch(nv, 0);
+  std::vector<Index> p_path, p_edges, q_path, q_edges;
+  for (Index v = 0; v < topo.num_vertices; ++v) {
+    const Index h = at(topo.vertex_halfedge, v);
+    if (at(is_cone, v) != kFullTurnCone || at(degree, v) != 1 || h == kInvalid ||
+        at(topo.component_boundary_loops, at(topo.face_component, mesh::halfedge_face(h))) != 0)
+      continue;
+    std::vector<Index> branch{v};  // v's leaf branch up to and including its first anchor x
+    for (Index prev = v, cur = cut_neighbour(v, kInvalid); cur != kInvalid;) {
+      branch.push_back(cur);
+      if (anchor(cur)) break;
+      const Index nxt = cut_neighbour(cur, prev);
+      prev = cur;
+      cur = nxt;
+    }
+    for (Index w : branch) at(in_branch, w) = 1;
+    const bool found = bfs_path(
+        v, [&](Index e) { return at(cut, e) == 0; }, [&](Index w) { return at(in_branch, w) != 0; },
+        [&](Index w) { return at(degree, w) > 0; }, p_path, p_edges);
+    for (Index w : branch) at(in_branch, w) = 0;
+    if (!found) continue;  // no such path: leave the cut as it is
+    const Index t = p_path.back();
+    if (!bfs_path(
+            t, [&](Index e) { return at(cut, e) != 0; }, [](Index) { return false; },
+            [&](Index w) { return w == v; }, q_path, q_edges))
+      continue;
+    for (size_t i = 0; i < p_edges.size(); ++i) {  // add P
+      at(cut, p_edges[i]) = 1;
+      ++at(degree, p_path[i]);
+      ++at(degree, p_path[i + 1]);
+    }
+    // Q runs t -> v: drop its segment from t to the first anchor (x at the latest).
+    for (size_t i = 0; i < q_edges.size(); ++i) {
+      at(cut, q_edges[i]) = 0;
+      --at(degree, q_path[i]);
+      --at(degree, q_path[i + 1]);
+      if (at(is_cone, q_path[i + 1]) != 0 || at(degree, q_path[i + 1]) >= 2) break;
+    }
+  }
+}
+
 }  // namespace
 
 Expected<std::vector<uint8_t>> cone_flags(const mesh::Topology& topo,
@@ -209,6 +310,7 @@ Expected<std::vector<uint8_t>> cone_flags(const mesh::Topology& topo,
     const double th = theta_hat[v];
     cone[v] = topo.vertex_on_boundary[v] == 0 && !std::isnan(th) &&
               !(std::abs(th - 2.0 * std::numbers::pi) <= tol_abs);
+    if (cone[v] != 0) cone[v] = full_turn_flag(th, tol_abs);
   }
   return cone;
 }
@@ -240,6 +342,7 @@ Expected<CutGraph> compute_cut_graph(const mesh::Topology& topo,
     if (at(in_tree, e) == 0) ++at(g.component_leftover_edges, edge_component(topo, e));
   }
   if (settings.prune_dangling) prune(topo, adj, is_cone, cut);
+  split_full_turn_leaves(topo, adj, is_cone, cut);
   for (uint8_t c : cut) g.num_cut_edges += c;
 
   Expected<CutMesh> cm = build_cut_mesh(topo, cut);

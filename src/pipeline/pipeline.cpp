@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "curvature/curvature.h"
@@ -120,6 +121,9 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
   for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
     const auto vs = static_cast<size_t>(v);
     is_cone[vs] = in.constrained[vs] && std::abs(in.target_curvature[v]) > 1e-9;
+    if (is_cone[vs] != 0) {  // θ̂ = 2π − K0 (interior vertex)
+      is_cone[vs] = layout::full_turn_flag(2.0 * std::numbers::pi - in.target_curvature[v]);
+    }
   }
   {  // Stage 1: SCP + CETM.
     kernels::ScopedTimer t(&r.timings.scp_s);

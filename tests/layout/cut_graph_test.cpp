@@ -145,6 +145,47 @@ TEST_CASE("layout.cut.subdivided_cube_cuts_through_its_corners") {
   check_cut_is_disk(m, topo, *g);
 }
 
+// Cut degree of every vertex (cut edges only).
+std::vector<int> cut_degree(const Topology& topo, const CutGraph& g) {
+  std::vector<int> deg(static_cast<size_t>(topo.num_vertices), 0);
+  for (Index e = 0; e < topo.num_edges; ++e) {
+    if (g.cut_mesh.edge_is_cut[static_cast<size_t>(e)] == 0) continue;
+    for (Index v : topo.edge_vertices[static_cast<size_t>(e)]) ++deg[static_cast<size_t>(v)];
+  }
+  return deg;
+}
+
+TEST_CASE("layout.cut.full_turn_cone_is_never_a_leaf") {
+  // A cone of 2πk (k >= 2) at a leaf of the cut would keep one copy whose seam is the identity.
+  // Each corner of a subdivided cube in turn is made such a cone (the flags only; the cut is
+  // combinatorial): its cut degree becomes >= 2, the cut stays a disk through every cone.
+  const mesh::Mesh m = testing::voxel_surface({{0, 0, 0}}, 4);
+  const Topology topo = topo_of(m);
+  const auto base = testing::cones_from_lengths(topo, testing::lengths_3d(topo, m));
+  auto plain = compute_cut_graph(topo, base);
+  REQUIRE(plain.has_value());
+  const std::vector<int> deg0 = cut_degree(topo, *plain);
+  int leaves = 0;
+  for (size_t v = 0; v < base.size(); ++v) {
+    if (base[v] == 0) continue;
+    INFO("corner " << v << ", plain cut degree " << deg0[v]);
+    leaves += deg0[v] == 1 ? 1 : 0;
+    std::vector<uint8_t> cone = base;
+    cone[v] = kFullTurnCone;
+    auto g = compute_cut_graph(topo, cone);
+    REQUIRE(g.has_value());
+    CHECK(cut_degree(topo, *g)[v] >= 2);
+    CHECK(g->cut_mesh.vertex_num_copies[v] >= 2);
+    check_cones_and_no_dangling(topo, *g, cone);
+    check_cut_is_disk(m, topo, *g);
+  }
+  CHECK(leaves >= 2);  // the plain cut has leaf corners, so the rule was exercised
+  CHECK(full_turn_flag(4.0 * std::numbers::pi) == kFullTurnCone);
+  CHECK(full_turn_flag(6.0 * std::numbers::pi) == kFullTurnCone);
+  CHECK(full_turn_flag(2.5 * std::numbers::pi) == kCone);
+  CHECK(full_turn_flag(1.5 * std::numbers::pi) == kCone);
+}
+
 TEST_CASE("layout.cut.genus_two_voxel_ring") {
   std::vector<std::array<int, 3>> vox;
   for (int x = 0; x < 5; ++x) {
