@@ -63,6 +63,9 @@ bdflat::Status Settings::validate() const {
   }
   if (subproblem_max_iter < 0) return bad("scp.subproblem_max_iter must be >= 0");
   if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
+  if (!(cetm_stall_step > 0.0 && cetm_stall_step <= 1.0)) {
+    return bad("scp.cetm_stall_step must be in (0, 1]");
+  }
   if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
   if (auto st = builder.validate(); !st) return st;
   if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);
@@ -367,6 +370,8 @@ Expected<Summary> minimize(variants::BuilderInput input,
   sum.initial_energy = builder.energy(loop.e);
   double cetm_gate =
       std::min(settings.cetm_threshold, settings.cetm_threshold_rel * sum.initial_curvature_error);
+  // Stalling SCP (accepted steps <= cetm_stall_step) opens the gate below cetm_threshold too.
+  double stall_gate = settings.cetm_threshold;
   bool running = true;
   while (running) {
     if (loop.err <= settings.flat_tol_abs) {
@@ -374,10 +379,13 @@ Expected<Summary> minimize(variants::BuilderInput input,
       sum.message = "curvature error " + fmt(loop.err) + " <= " + fmt(settings.flat_tol_abs);
       break;
     }
-    if (settings.use_cetm && loop.err < cetm_gate &&
+    const bool stalled = !sum.history.empty() && !sum.history.back().cetm &&
+                         sum.history.back().step > 0.0 &&
+                         sum.history.back().step <= settings.cetm_stall_step;
+    if (settings.use_cetm && (loop.err < cetm_gate || (stalled && loop.err < stall_gate)) &&
         sum.iterations >= settings.cetm_min_iterations) {
       if (loop.try_cetm()) continue;
-      cetm_gate = loop.err * settings.cetm_retry_factor;
+      cetm_gate = stall_gate = loop.err * settings.cetm_retry_factor;
     }
     if (sum.iterations >= settings.max_iterations) {
       sum.reason = StopReason::kMaxIterations;

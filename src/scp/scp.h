@@ -49,11 +49,14 @@ struct Settings {
   int32_t max_halvings = 30;    // backtracking halvings of s in e_l + s(e* − e_l)
   bool use_cetm = true;         // CETM finisher once the error < cetm_threshold [§8.2]
   double cetm_threshold = 0.017453292519943295;  // 1° in radians [§8.2]
-  double cetm_threshold_rel = 0.05;  // and only once the error < this × the error at e0: on
-                                     // fine meshes the per-vertex error of e0 is often < 1°
-                                     // already, and CETM alone would skip the optimization
-  int32_t cetm_min_iterations = 1;   // SCP iterations before CETM may run (same reason)
-  double cetm_retry_factor = 0.1;    // after a failed CETM, retry once the error < factor × then
+  double cetm_threshold_rel = 0.05;   // and only once the error < this × the error at e0: on
+                                      // fine meshes the per-vertex error of e0 is often < 1°
+                                      // already, and CETM alone would skip the optimization
+  int32_t cetm_min_iterations = 1;    // SCP iterations before CETM may run (same reason)
+  double cetm_retry_factor = 0.1;     // after a failed CETM, retry once the error < factor × then
+  double cetm_stall_step = 1.0 / 16;  // also try CETM below cetm_threshold once an accepted SCP
+                                      // step is <= this (SCP stalls: bff-input/maze starts at
+                                      // 6e-6 rad and SCP crawls at 3.8e-6 with λ ~ 3e7)
   double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
   // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
   //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),
