@@ -230,6 +230,29 @@ TEST_CASE("scp.cetm_gate") {
   CHECK(!bad.validate());
 }
 
+TEST_CASE("scp.cetm_when_scp_stalls") {
+  // With the relative gate shut (5% -> 1e-9 of the initial error), CETM still runs below 1° once
+  // an accepted SCP step is <= cetm_stall_step; stall_step = 1 makes every step count.
+  Disk d;
+  scp::Settings stall, never;
+  stall.cetm_threshold_rel = never.cetm_threshold_rel = 1e-9;
+  stall.max_iterations = never.max_iterations = 5;
+  stall.cetm_stall_step = 1.0;
+  never.cetm_stall_step = 1e-12;
+  auto a = scp::minimize(d.input(Variant::kV1), stall);
+  auto b = scp::minimize(d.input(Variant::kV1), never);
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a->status == scp::Status::kFlat);
+  CHECK(a->cetm_accepted);
+  CHECK(a->iterations <= 2);
+  CHECK(b->status == scp::Status::kNotFlat);  // SCP alone: not flat in 5 iterations
+  CHECK(b->cetm_attempts == 0);
+  scp::Settings bad;
+  bad.cetm_stall_step = 0.0;
+  CHECK(!bad.validate());
+}
+
 TEST_CASE("scp.inexact_subproblems") {
   // Loose SOCP solves while the curvature error is large: tol_l = clamp(factor·err, 1e-8,
   // max) rounded up to a power of ten, recorded per iteration and never looser than max; the
