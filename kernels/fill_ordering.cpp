@@ -2,10 +2,10 @@
 // zero-copy stype = +1 view of the pattern; see fill_ordering.h.
 #include "kernels/fill_ordering.h"
 
-#include <cholmod.h>
-
 #include <numeric>
 #include <string>
+
+#include "kernels/cholmod_view.h"
 
 namespace bdflat::kernels {
 
@@ -16,19 +16,7 @@ Expected<std::vector<int32_t>> fill_reducing_order(const SparseMatrix& upper, Or
   std::vector<int32_t> perm(static_cast<size_t>(n));
   std::iota(perm.begin(), perm.end(), 0);
   if (ordering == Ordering::kNatural || n <= 1) return perm;
-  std::vector<double> ones(static_cast<size_t>(upper.nonZeros()), 1.0);
-  cholmod_sparse A{};
-  A.nrow = A.ncol = static_cast<size_t>(n);
-  A.nzmax = static_cast<size_t>(upper.nonZeros());
-  A.p = const_cast<int32_t*>(upper.outerIndexPtr());  // NOLINT: CHOLMOD takes non-const input
-  A.i = const_cast<int32_t*>(upper.innerIndexPtr());  // NOLINT
-  A.x = ones.data();
-  A.stype = 1;
-  A.itype = CHOLMOD_INT;
-  A.xtype = CHOLMOD_PATTERN;
-  A.dtype = CHOLMOD_DOUBLE;
-  A.sorted = 1;
-  A.packed = 1;
+  cholmod_sparse A = detail::cholmod_upper_view(upper);  // the orderings read the pattern only
   cholmod_common c{};
   cholmod_start(&c);
   c.print = 0;

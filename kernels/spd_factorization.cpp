@@ -2,10 +2,10 @@
 // Zero-copy: the Eigen CSC arrays are viewed as a cholmod_sparse (stype = +1, upper).
 #include "kernels/spd_factorization.h"
 
-#include <cholmod.h>
-
 #include <algorithm>
 #include <cstring>
+
+#include "kernels/cholmod_view.h"
 
 namespace bdflat::kernels {
 
@@ -120,23 +120,7 @@ struct SpdFactorization::Impl {
     }
   }
 
-  // Zero-copy view; CHOLMOD only reads it (the const_cast is never written through).
-  static cholmod_sparse view(const SparseMatrix& A) {
-    cholmod_sparse s{};
-    s.nrow = static_cast<size_t>(A.rows());
-    s.ncol = static_cast<size_t>(A.cols());
-    s.nzmax = static_cast<size_t>(A.nonZeros());
-    s.p = const_cast<int32_t*>(A.outerIndexPtr());
-    s.i = const_cast<int32_t*>(A.innerIndexPtr());
-    s.x = const_cast<double*>(A.valuePtr());
-    s.stype = 1;
-    s.itype = CHOLMOD_INT;
-    s.xtype = CHOLMOD_REAL;
-    s.dtype = CHOLMOD_DOUBLE;
-    s.sorted = 1;
-    s.packed = 1;
-    return s;
-  }
+  static cholmod_sparse view(const SparseMatrix& A) { return detail::cholmod_upper_view(A); }
 
   bool same_pattern(const SparseMatrix& A) const {
     if (A.rows() != n || A.cols() != n || A.nonZeros() != nnz) return false;
