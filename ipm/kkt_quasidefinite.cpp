@@ -31,7 +31,8 @@ constexpr double kGroupTol = 1e-13;  // relative mismatch accepted in a row grou
 
 }  // namespace
 
-// kAuto: the quasidefinite path when it has groups (see choose_quasidefinite in settings.h).
+// kAuto: the quasidefinite path when there are row groups and >= quasidefinite_min_size
+// sparse variables (Settings::quasidefinite_min_size: MUMPS's per-solve overhead, measured).
 bool KktSystem::choose_quasidefinite() const {
   switch (settings_.kkt_method) {
     case KktMethod::kNormalCholmod:
@@ -47,11 +48,11 @@ bool KktSystem::choose_quasidefinite() const {
 // Groups of orthant rows with at least unreduced_row_min_nnz stored sparse entries whose
 // sparse parts are multiples of each other (up to kGroupTol, relative: equilibration rounds
 // each entry separately), numbered by their first row; slots list the rows group by group.
-void KktSystem::build_row_groups(const Problem& p) {
+void KktSystem::build_row_groups() {
   slot_of_row_.assign(static_cast<size_t>(m_), -1);
   clear_row_groups();
   if (settings_.kkt_method == KktMethod::kNormalCholmod) return;
-  const RowMajor Gr = p.G;
+  const auto& Gr = G_rows_;  // setup() has set it from p.G
   std::map<std::vector<int32_t>, std::vector<int32_t>> groups_of_pattern;
   std::vector<std::vector<int32_t>> members;  // rows per group; members[g][0] defines a_g
   std::vector<int32_t> cols;
@@ -121,10 +122,10 @@ void KktSystem::clear_row_groups() {
   nl_ = 0;
 }
 
-// S_ columns [0, ns_) are H_'s; column ns_ + g holds a_g at rows sparse(j), then the diagonal.
-// gl_pos_ maps each stored entry of a grouped row (sparse column) to its S_ value, else -1.
-void KktSystem::build_quasidefinite_pattern(const Problem& p) {
-  const RowMajor Gr = p.G;
+// S_ columns [0, ns_) are H_'s; column ns_ + g holds a_g at rows sparse(j) (the first row's
+// sparse entries in column order), then the diagonal.
+void KktSystem::build_quasidefinite_pattern() {
+  const auto& Gr = G_rows_;
   const int64_t nh = H_.nonZeros();
   int64_t nnz = nh;
   for (int32_t g = 0; g < nl_; ++g) {
@@ -148,28 +149,13 @@ void KktSystem::build_quasidefinite_pattern(const Problem& p) {
     S_.outerIndexPtr()[ns_ + g + 1] = static_cast<int32_t>(q);
   }
   std::fill(S_.valuePtr(), S_.valuePtr() + nnz, 0.0);
-  gl_pos_.assign(static_cast<size_t>(p.G.nonZeros()), -1);
-  for (int32_t j = 0; j < n_; ++j) {
-    const int32_t sj = sparse_index_[static_cast<size_t>(j)];
-    if (sj < 0) continue;
-    for (int32_t e = p.G.outerIndexPtr()[j]; e < p.G.outerIndexPtr()[j + 1]; ++e) {
-      const int32_t slot = slot_of_row_[static_cast<size_t>(p.G.innerIndexPtr()[e])];
-      if (slot < 0) continue;
-      gl_pos_[static_cast<size_t>(e)] = kernels::value_position(S_, sj, ns_ + group_of_slot(slot));
-    }
-  }
-}
-
-int32_t KktSystem::group_of_slot(int32_t slot) const {
-  const auto it = std::upper_bound(group_ptr_.begin(), group_ptr_.end(), slot);
-  return static_cast<int32_t>(it - group_ptr_.begin()) - 1;
 }
 
 // a_g from each group's first row, α_r of the others (kGroupTol); false if a row is no longer
 // a multiple of its a_g (new values broke the grouping: the caller sets up again). The dense
 // parts go to dense_coef_ as v_r = c_r / α_r.
 bool KktSystem::load_quasidefinite_values(const Problem& p) {
-  const RowMajor Gr = p.G;
+  const auto& Gr = G_rows_;  // load_values() has set it from p.G
   std::vector<double> a, v;
   for (int32_t g = 0; g < nl_; ++g) {
     const int32_t q0 = group_ptr_[static_cast<size_t>(g)],
@@ -179,22 +165,15 @@ bool KktSystem::load_quasidefinite_values(const Problem& p) {
       for (RowMajor::InnerIterator it(Gr, slot_row_[static_cast<size_t>(q)]); it; ++it) {
         if (sparse_index_[static_cast<size_t>(it.col())] >= 0) v.push_back(it.value());
       }
-      if (q == q0) {
+      if (q == q0) {  // a_g: the values of S_'s column ns_ + g, in order
         a = v;
+        std::copy(a.begin(), a.end(), S_.valuePtr() + S_.outerIndexPtr()[ns_ + g]);
         continue;
       }
       const double alpha = multiple_of(v.data(), a.data(), static_cast<int32_t>(v.size()));
       if (alpha == 0.0) return false;
       slot_alpha_[static_cast<size_t>(q)] = alpha;
     }
-  }
-  const double* gv = p.G.valuePtr();
-  const int32_t* row = p.G.innerIndexPtr();
-  for (size_t e = 0; e < gl_pos_.size(); ++e) {  // a_g: the first row of each group
-    if (gl_pos_[e] < 0) continue;
-    const int32_t slot = slot_of_row_[static_cast<size_t>(row[e])];
-    if (group_ptr_[static_cast<size_t>(group_of_slot(slot))] == slot)
-      S_.valuePtr()[gl_pos_[e]] = gv[e];
   }
   const int32_t kd = num_dense_columns();
   dense_coef_.setZero(static_cast<Eigen::Index>(slot_row_.size()), kd);

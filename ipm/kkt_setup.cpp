@@ -154,14 +154,15 @@ void KktSystem::build_gather_map(const Problem& p) {
   m_ = static_cast<int32_t>(p.G.rows());
   p_ = static_cast<int32_t>(p.A.rows());
   split_variables(p);
-  build_row_groups(p);
+  G_rows_ = p.G;
+  build_row_groups();
   qd_ = choose_quasidefinite();
   if (!qd_) clear_row_groups();
   nr_ = ns_ + nl_;
   build_blocks(p);
   build_pattern(p);
   build_gather_map(p);
-  if (qd_) build_quasidefinite_pattern(p);
+  if (qd_) build_quasidefinite_pattern();
   // Symbolic analysis, once per pattern.
   chol_ = kernels::SpdFactorization(kernels::FactorSettings{s.ordering, true});
   ldl_ = kernels::QuasidefiniteLdl();

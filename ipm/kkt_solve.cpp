@@ -74,10 +74,7 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<
     o.y = DY.col(c);
     t1 = G_rows_ * o.x - r[static_cast<size_t>(c)]->z;
     W_->apply_winv2(K_, t1, o.z);
-    if (nl_ > 0) {
-      const Eigen::VectorXd zc = Zg.col(c);
-      group_dz(r[static_cast<size_t>(c)]->z, zc.data(), o.x, o.z);
-    }
+    if (nl_ > 0) group_dz(r[static_cast<size_t>(c)]->z, Zg.col(c).data(), o.x, o.z);
   }
 }
 

@@ -97,14 +97,13 @@ class KktSystem {
   void build_blocks(const Problem& p);
   void build_pattern(const Problem& p);
   void build_gather_map(const Problem& p);
-  bool choose_quasidefinite() const;        // resolves settings_.kkt_method
-  void build_row_groups(const Problem& p);  // slots / groups of unreduced rows
-  void clear_row_groups();                  // no unreduced rows (normal equations)
-  int32_t group_of_slot(int32_t slot) const;
+  bool choose_quasidefinite() const;  // resolves settings_.kkt_method
+  void build_row_groups();            // slots / groups of unreduced rows
+  void clear_row_groups();            // no unreduced rows (normal equations)
   static double multiple_of(const double* v, const double* a, int32_t k);
-  void build_quasidefinite_pattern(const Problem& p);  // S_ from H_ and the groups' a_g
-  bool load_quasidefinite_values(const Problem& p);    // a_g into S_; false: grouping broken
-  void assemble_row_groups(const NtScaling& W);        // omega_, border rows, corner term
+  void build_quasidefinite_pattern();                // S_ from H_ and the groups' a_g
+  bool load_quasidefinite_values(const Problem& p);  // a_g into S_; false: grouping broken
+  void assemble_row_groups(const NtScaling& W);      // omega_, border rows, corner term
   void group_rhs(const Eigen::VectorXd& rz, double* rho, double* fx) const;
   void group_dz(const Eigen::VectorXd& rz,
                 const double* zeta,
@@ -142,10 +141,9 @@ class KktSystem {
   std::vector<double> contrib_;  // block contributions, then P values
   int64_t num_block_contrib_ = 0;
   kernels::GatherMap gather_;
-  std::vector<double> values_;   // [H_ss values | H_sd (ns x kd) | H_dd (kd x kd)]
-  SparseMatrix H_;               // upper, ns x ns
-  SparseMatrix S_;               // upper, nr x nr: H_ columns, then one column per group
-  std::vector<int64_t> gl_pos_;  // G's stored entry (grouped row, sparse column) -> S_ value, or -1
+  std::vector<double> values_;        // [H_ss values | H_sd (ns x kd) | H_dd (kd x kd)]
+  SparseMatrix H_;                    // upper, ns x ns
+  SparseMatrix S_;                    // upper, nr x nr: H_ columns, then one column per group
   std::vector<int32_t> slot_of_row_;  // G row -> slot (grouped orthant rows) or -1
   std::vector<int32_t> slot_row_;     // slot -> G row; slots of group g: [group_ptr_[g], [g+1])
   std::vector<double> slot_alpha_;    // α_r: row r's sparse part is α_r a_g (first row: 1)

@@ -121,7 +121,7 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
   for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
     const auto vs = static_cast<size_t>(v);
     is_cone[vs] = in.constrained[vs] && std::abs(in.target_curvature[v]) > 1e-9;
-    if (is_cone[vs] != 0) {  // θ̂ = 2π − K0 (interior vertex)
+    if (is_cone[vs] != 0 && topo.vertex_on_boundary[vs] == 0) {  // θ̂ = 2π − K0
       is_cone[vs] = layout::full_turn_flag(2.0 * std::numbers::pi - in.target_curvature[v]);
     }
   }

@@ -107,13 +107,15 @@ struct Loop {
   std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
   Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
 
-  // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max), the iteration cap
-  // and the remaining wall-clock budget, so --time-limit also stops inside an SOCP.
-  ipm::Settings subproblem_settings() const {
+  // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
+  // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
+  // --time-limit also stops inside an SOCP.
+  ipm::Settings subproblem_settings(bool exact) const {
     ipm::Settings is = s.ipm;
     const double tight = std::max({is.tol_gap_rel, is.tol_gap_abs, is.tol_feas});
-    double tol =
-        std::clamp(s.subproblem_tol_factor * err, tight, std::max(tight, s.subproblem_tol_max));
+    double tol = exact ? tight
+                       : std::clamp(s.subproblem_tol_factor * err, tight,
+                                    std::max(tight, s.subproblem_tol_max));
     if (tol > tight) {
       tol = std::min(std::pow(10.0, std::ceil(std::log10(tol) - 1e-9)), s.subproblem_tol_max);
       is.tol_gap_abs = std::max(is.tol_gap_abs, tol);
@@ -273,7 +275,7 @@ struct Loop {
     }
     // A loose subproblem whose point gives no descent is solved again exactly (once): an
     // inexact direction must not end the run (e.g. helmet's 11π cone, far from flat).
-    ipm::Settings is = subproblem_settings();
+    ipm::Settings is = subproblem_settings(false);
     Expected<ipm::Result> res = make_error(ErrorCode::kInternal, "no subproblem solved");
     bool use = false, accepted = false;
     for (int attempt = 0; attempt < 2; ++attempt) {
@@ -289,12 +291,7 @@ struct Loop {
       accepted = use && line_search(into_bounds(builder.edge_lengths(res->x), rec), rec);
       const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
       if (accepted || !loose || res->status == ipm::Status::kMaxTime) break;
-      const double time_left = is.time_limit_s;
-      is = s.ipm;
-      if (s.subproblem_max_iter > 0) is.max_iter = std::min(is.max_iter, s.subproblem_max_iter);
-      if (std::isfinite(s.time_limit_s)) {
-        is.time_limit_s = std::min(time_left, std::max(1e-3, s.time_limit_s - timer.seconds()));
-      }
+      is = subproblem_settings(true);
     }
     rec.curvature_error = err;
     rec.energy = builder.energy(e);
