@@ -110,6 +110,8 @@ constexpr FactorPath kPaths[] = {
      ipm::KktMethod::kNormalCholmod},
     {"quasidefinite_mumps", bdflat::kernels::Ordering::kMetis, true,
      ipm::KktMethod::kQuasidefiniteMumps},
+    {"quasidefinite_ldl", bdflat::kernels::Ordering::kMetis, true,
+     ipm::KktMethod::kQuasidefiniteSupernodal},
 };
 
 void kkt_factor(benchmark::State& state, int32_t triangles, FactorPath path) {
@@ -156,6 +158,40 @@ void kkt_factor(benchmark::State& state, int32_t triangles, FactorPath path) {
   state.counters["factor_retries"] = total_retries;
 }
 
+// One refinement-free KKT solve of `cols` right-hand sides (one multi-column pass through the
+// factor plus the G products and NT applications around it), after one factorization.
+void kkt_solve(benchmark::State& state, int32_t triangles, int32_t cols, ipm::KktMethod method) {
+  const ipm::Problem& p = synthetic(triangles);
+  ipm::Settings settings;
+  settings.kkt_method = method;
+  const ipm::ConeSet K(p.cones);
+  ipm::KktSystem kkt;
+  ipm::Timings t;
+  if (auto s = kkt.setup(p, K, settings, t); !s || !kkt.load_values(p)) {
+    state.SkipWithError("KKT setup failed");
+    return;
+  }
+  std::mt19937 rng(5);
+  const Eigen::VectorXd s = interior_point(K, rng), z = interior_point(K, rng);
+  ipm::NtScaling W;
+  int32_t retries = 0;
+  if (!W.compute(K, s, z) || kkt.factor(W, t, retries) != bdflat::kernels::FactorStatus::kOk) {
+    state.SkipWithError("NT scaling or factorization failed");
+    return;
+  }
+  std::vector<ipm::KktVectors> rhs(static_cast<size_t>(cols)), sol;
+  for (auto& r : rhs) {
+    r = {interior_point(K, rng).head(p.num_variables()), Eigen::VectorXd::Zero(p.A.rows()),
+         interior_point(K, rng)};
+  }
+  const std::vector<int32_t> no_refine(static_cast<size_t>(cols), 0);
+  t = ipm::Timings{};
+  for (auto _ : state) kkt.solve_many(rhs, sol, no_refine, t);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["solve_s"] = t.solve_s / n;
+  state.counters["solve_s_per_rhs"] = t.solve_s / n / cols;
+}
+
 void register_kkt_benchmarks() {
   for (int32_t tri : {10000, 100000}) {
     for (const FactorPath& path : kPaths) {
@@ -166,6 +202,17 @@ void register_kkt_benchmarks() {
           ->MeasureProcessCPUTime()
           ->UseRealTime();
     }
+    for (const auto m :
+         {ipm::KktMethod::kQuasidefiniteMumps, ipm::KktMethod::kQuasidefiniteSupernodal})
+      for (int32_t cols : {1, 2, 4}) {
+        const std::string name = "BM_Ipm_KktSolve/" + std::to_string(tri) + "/" +
+                                 ipm::to_string(m) + "/rhs:" + std::to_string(cols);
+        benchmark::RegisterBenchmark(name.c_str(), kkt_solve, tri, cols, m)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(tri > 20000 ? 30 : 100)
+            ->MeasureProcessCPUTime()
+            ->UseRealTime();
+      }
   }
 }
 

@@ -31,13 +31,15 @@ constexpr double kGroupTol = 1e-13;  // relative mismatch accepted in a row grou
 
 }  // namespace
 
-// kAuto: the quasidefinite path when there are row groups and >= quasidefinite_min_size
-// sparse variables (Settings::quasidefinite_min_size: MUMPS's per-solve overhead, measured).
+// kAuto: the quasidefinite path (our supernodal LDL') when there are row groups and >=
+// quasidefinite_min_size sparse variables (default 0: measured faster than the normal
+// equations from 1K triangles up: 0.061 vs 0.123 s at 1K, 1.52 vs 3.68 s at 10K).
 bool KktSystem::choose_quasidefinite() const {
   switch (settings_.kkt_method) {
     case KktMethod::kNormalCholmod:
       return false;
     case KktMethod::kQuasidefiniteMumps:
+    case KktMethod::kQuasidefiniteSupernodal:
       return true;
     case KktMethod::kAuto:
       return nl_ > 0 && ns_ >= settings_.quasidefinite_min_size;
@@ -281,17 +283,19 @@ kernels::FactorStatus KktSystem::factor_sparse(double beta) {
   for (int32_t g = 0; g < nl_; ++g) {
     v[outer[ns_ + g + 1] - 1] = -(1.0 / omega_[static_cast<size_t>(g)] + settings_.static_reg);
   }
-  return ldl_.factorize(S_, nl_);
+  return own_ldl_ ? sldl_.factorize(S_, nl_) : ldl_.factorize(S_, nl_);
 }
 
 kernels::FactorStatus KktSystem::sparse_solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) {
   num_solves_ += B.cols();
-  return qd_ ? ldl_.solve(B, X) : chol_.solve(B, X);
+  if (!qd_) return chol_.solve(B, X);
+  return own_ldl_ ? sldl_.solve(B, X) : ldl_.solve(B, X);
 }
 
 kernels::FactorStatus KktSystem::sparse_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   ++num_solves_;
-  return qd_ ? ldl_.solve(b, x) : chol_.solve(b, x);
+  if (!qd_) return chol_.solve(b, x);
+  return own_ldl_ ? sldl_.solve(b, x) : ldl_.solve(b, x);
 }
 
 }  // namespace bdflat::ipm

@@ -27,6 +27,7 @@
 #include "kernels/fixed_pattern_assembly.h"
 #include "kernels/quasidefinite_ldl.h"
 #include "kernels/spd_factorization.h"
+#include "kernels/supernodal_ldl.h"
 
 namespace bdflat::ipm {
 
@@ -70,14 +71,17 @@ class KktSystem {
     return static_cast<int32_t>(dense_.size());
   }
   [[nodiscard]] double factor_nonzeros() const {
-    return qd_ ? ldl_.factor_nonzeros() : chol_.factor_nonzeros();
+    if (!qd_) return chol_.factor_nonzeros();
+    return own_ldl_ ? sldl_.factor_nonzeros() : ldl_.factor_nonzeros();
   }
   [[nodiscard]] int32_t num_analyses() const {
-    return qd_ ? ldl_.num_analyses() : chol_.num_analyses();
+    if (!qd_) return chol_.num_analyses();
+    return own_ldl_ ? sldl_.num_analyses() : ldl_.num_analyses();
   }
   // The method setup() resolved kAuto to.
   [[nodiscard]] KktMethod method() const noexcept {
-    return qd_ ? KktMethod::kQuasidefiniteMumps : KktMethod::kNormalCholmod;
+    if (!qd_) return KktMethod::kNormalCholmod;
+    return own_ldl_ ? KktMethod::kQuasidefiniteSupernodal : KktMethod::kQuasidefiniteMumps;
   }
   // Unreduced rows (row groups) of the quasidefinite variant; 0 for the normal equations.
   [[nodiscard]] int32_t num_unreduced_rows() const noexcept { return nl_; }
@@ -128,6 +132,7 @@ class KktSystem {
   ConeSet K_;
   int32_t n_ = 0, m_ = 0, p_ = 0, ns_ = 0;
   bool qd_ = false;                    // quasidefinite variant
+  bool own_ldl_ = false;               // ... factored by sldl_ (else MUMPS, ldl_)
   int32_t nl_ = 0;                     // row groups = unreduced rows of S_ (qd_ only)
   int32_t nr_ = 0;                     // rows of the sparse factor: ns_ + nl_
   std::vector<int32_t> dense_;         // global indices of dense columns (sorted)
@@ -161,6 +166,7 @@ class KktSystem {
   int64_t num_solves_ = 0;  // right-hand sides through sparse_solve()
   kernels::SpdFactorization chol_;
   kernels::QuasidefiniteLdl ldl_;
+  kernels::SupernodalLdl sldl_;
 };
 
 }  // namespace bdflat::ipm

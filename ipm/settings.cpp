@@ -21,19 +21,21 @@ const char* to_string(KktMethod m) noexcept {
       return "cholmod";
     case KktMethod::kQuasidefiniteMumps:
       return "mumps";
+    case KktMethod::kQuasidefiniteSupernodal:
+      return "ldl";
   }
   return "?";
 }
 
 ::bdflat::Expected<KktMethod> parse_kkt_method(std::string_view name) {
-  for (KktMethod m :
-       {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps}) {
+  for (KktMethod m : {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps,
+                      KktMethod::kQuasidefiniteSupernodal}) {
     if (name == to_string(m)) return m;
   }
   if (name == "normal") return KktMethod::kNormalCholmod;
   if (name == "quasidefinite") return KktMethod::kQuasidefiniteMumps;
   return make_error(ErrorCode::kInvalidArgument, "unknown KKT method '" + std::string(name) +
-                                                     "' (expected auto, cholmod or mumps)");
+                                                     "' (expected auto, cholmod, mumps or ldl)");
 }
 
 ::bdflat::Status Settings::validate() const {

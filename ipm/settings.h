@@ -13,14 +13,16 @@ namespace bdflat::ipm {
 
 // How the KKT system of each iteration is factored (see kkt_system.h).
 enum class KktMethod {
-  kAuto,                // quasidefinite when there are row groups and >= quasidefinite_min_size
-                        // sparse variables, else normal equations (kkt_quasidefinite.cpp)
-  kNormalCholmod,       // every block reduced into H = P + G'W^{-2}G, CHOLMOD supernodal LL'
-  kQuasidefiniteMumps,  // long orthant rows grouped by sign-equal sparse parts, one unreduced
-                        // row per group in a quasidefinite matrix, MUMPS LDL'
+  kAuto,           // quasidefinite (ours) when there are row groups and >= quasidefinite_min_size
+                   // sparse variables, else normal equations (kkt_quasidefinite.cpp)
+  kNormalCholmod,  // every block reduced into H = P + G'W^{-2}G, CHOLMOD supernodal LL'
+  kQuasidefiniteMumps,       // long orthant rows grouped by multiple sparse parts, one unreduced
+                             // row per group in a quasidefinite matrix, MUMPS LDL'
+  kQuasidefiniteSupernodal,  // the same quasidefinite matrix, our supernodal LDL'
+                             // (kernels/supernodal_ldl.h, tree-parallel)
 };
 const char* to_string(KktMethod m) noexcept;
-// "auto", "cholmod", "mumps" (the to_string names are accepted too).
+// "auto", "cholmod", "mumps", "ldl" (the to_string names are accepted too).
 [[nodiscard]] ::bdflat::Expected<KktMethod> parse_kkt_method(std::string_view name);
 
 struct Settings {
@@ -64,7 +66,7 @@ struct Settings {
   KktMethod kkt_method = KktMethod::kAuto;  // KKT factorization (kAuto: kkt_quasidefinite.cpp)
   int32_t unreduced_row_min_nnz = 4;        // quasidefinite: orthant rows with >= this many
                                             // sparse entries stay unreduced (grouped)
-  int32_t quasidefinite_min_size = 5000;    // kAuto: quasidefinite from this many sparse variables
+  int32_t quasidefinite_min_size = 0;       // kAuto: quasidefinite from this many sparse variables
                                             // (MUMPS's per-solve overhead loses below ~3K tri)
   kernels::Ordering ordering = kernels::Ordering::kMetis;  // CHOLMOD fill-reducing ordering
   bool dense_columns = true;          // keep dense columns out of the factor (bordered solve)

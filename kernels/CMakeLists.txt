@@ -4,6 +4,10 @@ add_library(bdflat::kernels ALIAS bdflat_kernels)
 target_include_directories(bdflat_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bdflat_kernels PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
   PRIVATE bdflat_warnings)
+# BLAS (dgemm) for our supernodal LDL' (supernodal_ldl_numeric.cpp); the same libblas.so.3
+# CHOLMOD uses (OpenBLAS through Debian's alternatives, tools/setup.sh).
+find_package(BLAS REQUIRED)
+target_link_libraries(bdflat_kernels PUBLIC BLAS::BLAS)
 # MUMPS (Debian libmumps-seq-dev): sequential LDL' for the quasidefinite KKT path.
 find_path(BDFLAT_MUMPS_INCLUDE dmumps_c.h REQUIRED)
 find_library(BDFLAT_DMUMPS_LIB dmumps_seq REQUIRED)

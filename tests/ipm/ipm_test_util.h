@@ -17,12 +17,13 @@
 
 namespace bdflat::ipm::test {
 
-// Runs the enclosing TEST_CASE once per KKT method (doctest SUBCASEs "kkt cholmod" and
-// "kkt mumps"); call it once, at the top of the test case, and start from its Settings.
+// Runs the enclosing TEST_CASE once per KKT method (doctest SUBCASEs "kkt cholmod", "kkt mumps"
+// and "kkt ldl"); call it once, at the top of the test case, and start from its Settings.
 inline Settings kkt_method_subcase() {
   Settings s;
   SUBCASE("kkt cholmod") { s.kkt_method = KktMethod::kNormalCholmod; }
   SUBCASE("kkt mumps") { s.kkt_method = KktMethod::kQuasidefiniteMumps; }
+  SUBCASE("kkt ldl") { s.kkt_method = KktMethod::kQuasidefiniteSupernodal; }
   return s;
 }
 

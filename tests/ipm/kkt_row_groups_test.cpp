@@ -78,13 +78,15 @@ TEST_CASE("ipm.kkt_groups.pairs_and_triples_with_dense_column") {
     INFO("seed " << seed);
     std::mt19937 rng(seed);
     const GroupedProblem g = grouped_problem(24, 18, rng);
-    Solver qd(grouped_settings(KktMethod::kQuasidefiniteMumps));
+    const KktMethod qd_method =
+        seed % 2 == 0 ? KktMethod::kQuasidefiniteMumps : KktMethod::kQuasidefiniteSupernodal;
+    Solver qd(grouped_settings(qd_method));
     Solver ne(grouped_settings(KktMethod::kNormalCholmod));
     auto rq = qd.solve(g.p);
     auto rn = ne.solve(g.p);
     REQUIRE(rq.has_value());
     REQUIRE(rn.has_value());
-    CHECK(rq->kkt_method == KktMethod::kQuasidefiniteMumps);
+    CHECK(rq->kkt_method == qd_method);
     CHECK(rq->num_dense_columns == 1);
     CHECK(rq->num_unreduced_rows == g.groups);  // one row per group, not per G row
     check_solution(g.p, *rq);

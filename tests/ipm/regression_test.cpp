@@ -15,7 +15,8 @@ TEST_CASE("ipm.regression.stall_cap_disk_v1") {
   auto problem =
       ipm::read_cbf(std::string(BDFLAT_TEST_DATA_DIR) + "/cbf/regression_stall_cap_disk_v1.cbf");
   REQUIRE(problem.has_value());
-  for (const auto method : {ipm::KktMethod::kNormalCholmod, ipm::KktMethod::kQuasidefiniteMumps}) {
+  for (const auto method : {ipm::KktMethod::kNormalCholmod, ipm::KktMethod::kQuasidefiniteMumps,
+                            ipm::KktMethod::kQuasidefiniteSupernodal}) {
     CAPTURE(ipm::to_string(method));
     ipm::Settings settings;
     settings.kkt_method = method;

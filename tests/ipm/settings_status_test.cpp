@@ -40,16 +40,16 @@ TEST_CASE("ipm.status.round_trip") {
 }
 
 TEST_CASE("ipm.settings.kkt_method_round_trip") {
-  for (KktMethod m :
-       {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps}) {
+  for (KktMethod m : {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps,
+                      KktMethod::kQuasidefiniteSupernodal}) {
     const auto p = parse_kkt_method(to_string(m));
     REQUIRE(p.has_value());
     CHECK(*p == m);
   }
   CHECK(*parse_kkt_method("quasidefinite") == KktMethod::kQuasidefiniteMumps);
-  const auto bad = parse_kkt_method("ldl");
+  const auto bad = parse_kkt_method("lu");
   REQUIRE_FALSE(bad.has_value());
-  CHECK(bad.error().message.find("ldl") != std::string::npos);
+  CHECK(bad.error().message.find("lu") != std::string::npos);
 }
 
 }  // namespace

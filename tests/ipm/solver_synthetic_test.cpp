@@ -84,8 +84,9 @@ TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
 }
 
 TEST_CASE("ipm.synthetic.kkt_methods_agree") {
-  // The quasidefinite (MUMPS) and normal-equation (CHOLMOD) paths solve the same Newton
-  // systems: same optimum, same iterate up to the solve accuracy; kAuto's choice is reported.
+  // The quasidefinite (MUMPS; ours through kAuto) and normal-equation (CHOLMOD) paths solve
+  // the same Newton systems: same optimum, same iterate up to the solve accuracy; kAuto's
+  // choice is reported.
   bench::SyntheticSettings ss;
   ss.triangles = 3000;
   const Problem p = bench::make_synthetic_socp(ss);
@@ -105,13 +106,16 @@ TEST_CASE("ipm.synthetic.kkt_methods_agree") {
   CHECK(rm->kkt_method == KktMethod::kQuasidefiniteMumps);
   CHECK(rc->num_unreduced_rows == 0);
   CHECK(rm->num_unreduced_rows == p.cones.nonneg / 2);  // the ± rows of each vertex: one group
-  CHECK(ra->kkt_method == KktMethod::kNormalCholmod);   // kAuto: below quasidefinite_min_size
+  CHECK(ra->kkt_method == KktMethod::kQuasidefiniteSupernodal);  // kAuto with row groups
+  CHECK(ra->pcost == doctest::Approx(rc->pcost).epsilon(1e-7));
+  CHECK(std::abs(ra->iterations - rc->iterations) <= 2);
+  CHECK((ra->x - rc->x).lpNorm<Eigen::Infinity>() <=
+        1e-4 * (1.0 + rc->x.lpNorm<Eigen::Infinity>()));
   Settings sa0;
-  sa0.quasidefinite_min_size = 0;
+  sa0.quasidefinite_min_size = 1000000;
   auto ra0 = Solver(sa0).solve(p);
   REQUIRE(ra0.has_value());
-  CHECK(ra0->kkt_method == KktMethod::kQuasidefiniteMumps);  // kAuto with row groups
-  CHECK(ra0->pcost == doctest::Approx(rc->pcost).epsilon(1e-7));
+  CHECK(ra0->kkt_method == KktMethod::kNormalCholmod);  // kAuto below quasidefinite_min_size
   CHECK(rm->pcost == doctest::Approx(rc->pcost).epsilon(1e-7));
   CHECK(std::abs(rm->iterations - rc->iterations) <= 2);
   const double xs = 1.0 + rc->x.lpNorm<Eigen::Infinity>();

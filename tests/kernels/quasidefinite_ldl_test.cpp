@@ -1,14 +1,21 @@
-// QuasidefiniteLdl (MUMPS static-pivot LDL'): solutions of seeded random quasidefinite
-// systems [[H, B'], [B, -D]] against a dense LU, refactorization with new values of the
-// same pattern, multiple right-hand sides, the inertia check (negative pivot count), and
-// input checks (pattern change, lower-triangle entries, calls out of order).
+// The static-pivot LDL' factorizations of quasidefinite matrices, QuasidefiniteLdl (MUMPS) and
+// SupernodalLdl (ours, on CHOLMOD's symbolic analysis), through the same tests: solutions of
+// seeded random quasidefinite systems [[H, B'], [B, -D]] against a dense LU, refactorization
+// with new values of the same pattern, multiple right-hand sides, the inertia check (negative
+// pivot count), and input checks (pattern change, lower-triangle entries, calls out of order).
+// SupernodalLdl alone: a mesh-sized system with parallel subtrees, bit-identical at 1 and 2
+// threads and equal to MUMPS's solution.
 #include "kernels/quasidefinite_ldl.h"
 
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <random>
 #include <vector>
+
+#include "kernels/parallel_for.h"
+#include "kernels/supernodal_ldl.h"
 
 namespace bdflat::kernels {
 namespace {
@@ -42,12 +49,12 @@ SparseMatrix random_qd(
   return S;
 }
 
-TEST_CASE("kernels.qdldl.solve_matches_dense_lu") {
+TEST_CASE_TEMPLATE("kernels.qdldl.solve_matches_dense_lu", Ldl, QuasidefiniteLdl, SupernodalLdl) {
   std::mt19937 rng(7);
   Eigen::MatrixXd K;
   const int n1 = 60, n2 = 25;
   const SparseMatrix S = random_qd(n1, n2, 0.05, 3.0, rng, &K);
-  QuasidefiniteLdl f;
+  Ldl f;
   REQUIRE(f.analyze(S) == FactorStatus::kOk);
   CHECK(f.num_analyses() == 1);
   REQUIRE(f.factorize(S, n2) == FactorStatus::kOk);
@@ -78,12 +85,12 @@ TEST_CASE("kernels.qdldl.solve_matches_dense_lu") {
   CHECK(f.num_analyses() == 1);
 }
 
-TEST_CASE("kernels.qdldl.inertia_and_input_checks") {
+TEST_CASE_TEMPLATE("kernels.qdldl.inertia_and_input_checks", Ldl, QuasidefiniteLdl, SupernodalLdl) {
   std::mt19937 rng(3);
   Eigen::MatrixXd K;
   const int n1 = 30, n2 = 10;
   const SparseMatrix S = random_qd(n1, n2, 0.1, 1.0, rng, &K);
-  QuasidefiniteLdl f;
+  Ldl f;
   Eigen::VectorXd x;
   CHECK(f.factorize(S, n2) == FactorStatus::kNotAnalyzed);
   CHECK(f.solve(Eigen::VectorXd::Ones(n1 + n2), x) == FactorStatus::kNotAnalyzed);
@@ -111,6 +118,74 @@ TEST_CASE("kernels.qdldl.inertia_and_input_checks") {
   REQUIRE(f.analyze(S) == FactorStatus::kOk);
   REQUIRE(f.factorize(S, n2) == FactorStatus::kOk);
   CHECK(f.solve(Eigen::VectorXd::Ones(3), x) == FactorStatus::kInvalidInput);
+}
+
+// Upper triangle of a g x g grid quasidefinite matrix: H = 5-point Laplacian + 0.5 I on the
+// nodes, one unreduced row per cell coupling its 4 corners (weights in [0.5, 1.5)), -D on them.
+SparseMatrix grid_qd(int g, std::mt19937& rng, int* negatives) {
+  std::uniform_real_distribution<double> U(0.5, 1.5);
+  const int n1 = g * g, n2 = (g - 1) * (g - 1);
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [g](int i, int j) { return i * g + j; };
+  for (int i = 0; i < g; ++i) {
+    for (int j = 0; j < g; ++j) {
+      t.emplace_back(id(i, j), id(i, j), 4.5);
+      if (j + 1 < g) t.emplace_back(id(i, j), id(i, j + 1), -1.0);
+      if (i + 1 < g) t.emplace_back(id(i, j), id(i + 1, j), -1.0);
+    }
+  }
+  for (int i = 0; i + 1 < g; ++i) {
+    for (int j = 0; j + 1 < g; ++j) {
+      const int r = n1 + i * (g - 1) + j;
+      for (int c : {id(i, j), id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)}) {
+        t.emplace_back(c, r, U(rng));
+      }
+      t.emplace_back(r, r, -U(rng));
+    }
+  }
+  SparseMatrix S(n1 + n2, n1 + n2);
+  S.setFromTriplets(t.begin(), t.end());
+  S.makeCompressed();
+  *negatives = n2;
+  return S;
+}
+
+TEST_CASE("kernels.supernodal_ldl.grid_parallel_subtrees_match_mumps_bitwise_across_threads") {
+  std::mt19937 rng(11);
+  int neg = 0;
+  const SparseMatrix S = grid_qd(70, rng, &neg);
+  const auto n = S.rows();
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b[i] = std::cos(0.37 * static_cast<double>(i));
+  Eigen::VectorXd x1, x2, xm;
+  SupernodalLdl f;
+  REQUIRE(f.analyze(S) == FactorStatus::kOk);
+  CHECK(f.num_supernodes() > 100);
+  CHECK(f.num_parallel_subtrees() > 1);  // the schedule really splits the tree
+  {
+    ScopedNumThreads one(1);
+    REQUIRE(f.factorize(S, neg) == FactorStatus::kOk);
+    REQUIRE(f.solve(b, x1) == FactorStatus::kOk);
+  }
+  {
+    ScopedNumThreads two(2);
+    REQUIRE(f.factorize(S, neg) == FactorStatus::kOk);
+    REQUIRE(f.solve(b, x2) == FactorStatus::kOk);
+  }
+  CHECK(f.num_negative_pivots() == neg);
+  CHECK((x1.array() == x2.array()).all());  // bit-identical whatever the thread count
+  const Eigen::VectorXd r = S.selfadjointView<Eigen::Upper>() * x1 - b;
+  CHECK(r.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + b.lpNorm<Eigen::Infinity>()));
+  QuasidefiniteLdl m;
+  REQUIRE(m.analyze(S) == FactorStatus::kOk);
+  REQUIRE(m.factorize(S, neg) == FactorStatus::kOk);
+  REQUIRE(m.solve(b, xm) == FactorStatus::kOk);
+  CHECK((x1 - xm).lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + xm.lpNorm<Eigen::Infinity>()));
+  // A pivot of the wrong sign in H (a node's diagonal made strongly negative) is caught.
+  SparseMatrix Sbad = S;
+  Sbad.coeffRef(n / 3, n / 3) = -50.0;
+  CHECK(f.factorize(Sbad, neg) == FactorStatus::kNotPositiveDefinite);
+  CHECK_FALSE(f.factorized());
 }
 
 }  // namespace

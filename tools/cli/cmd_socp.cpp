@@ -26,7 +26,7 @@ constexpr const char* kUsage =
     "  --tol X       feasibility and gap tolerances (abs and rel), default 1e-8\n"
     "  --max-iter N  IPM iteration cap, default 100\n"
     "  --threads N   OpenMP threads (0 = runtime default)\n"
-    "  --kkt M       KKT factorization: auto (default), cholmod, mumps\n"
+    "  --kkt M       KKT factorization: auto (default), cholmod, mumps, ldl\n"
     "  --verbose     one line per IPM iteration (text mode only)\n"
     "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error.\n";
 

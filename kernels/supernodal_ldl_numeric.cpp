@@ -1,0 +1,236 @@
+// SupernodalLdl, numeric half: left-looking supernodal LDL' without pivoting and the
+// triangular solves. Supernode s: zero its block, add its entries of A, subtract the updates
+// L_d(r, :) D_d L_d(c, :)' of its descendants d (ascending d), then a blocked dense LDL' of the
+// ncol(s) columns over all nrow(s) rows (panels of kPanel columns, trailing update by GEMM).
+// The subtrees of the schedule run in parallel (each writes only its own blocks and reads only
+// finished descendants), then the top of the tree in ascending order. See supernodal_ldl.h.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "kernels/supernodal_ldl_impl.h"
+
+#ifdef BDFLAT_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+extern "C" void dgemm_(const char* transa, const char* transb, const int* m, const int* n,
+                       const int* k, const double* alpha, const double* a, const int* lda,
+                       const double* b, const int* ldb, const double* beta, double* c,
+                       const int* ldc);
+
+namespace bdflat::kernels {
+namespace {
+
+using Impl = SupernodalLdl::Impl;
+using ConstMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using Map = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+
+constexpr int32_t kPanel = 64;              // dense LDL' panel width (== kPanel of the analysis)
+constexpr int64_t kBlasMinFlops = 16 * 1024;  // smaller products: Eigen (no BLAS call overhead)
+
+// C (m x n, ldc) = beta C + alpha A B' with A m x k (lda), B n x k (ldb); beta is 0 or 1.
+void gemm_nt(int m, int n, int k, double alpha, const double* A, int lda, const double* B,
+             int ldb, double beta, double* C, int ldc) {
+  if (m <= 0 || n <= 0 || k <= 0) return;
+  if (static_cast<int64_t>(m) * n * k < kBlasMinFlops) {
+    const ConstMap a(A, m, k, Eigen::OuterStride<>(lda)), b(B, n, k, Eigen::OuterStride<>(ldb));
+    Map c(C, m, n, Eigen::OuterStride<>(ldc));
+    if (beta == 0.0) {
+      c.noalias() = alpha * a * b.transpose();
+    } else {
+      c.noalias() += alpha * a * b.transpose();
+    }
+    return;
+  }
+  dgemm_("N", "T", &m, &n, &k, &alpha, A, &lda, B, &ldb, &beta, C, &ldc);
+}
+
+struct Workspace {
+  std::vector<int32_t> relmap;  // row (permuted) -> local row of the current supernode
+  std::vector<double> c, w;
+  explicit Workspace(const Impl& s)
+      : relmap(static_cast<size_t>(s.n)),
+        c(static_cast<size_t>(std::max<int64_t>(s.max_c, 1))),
+        w(static_cast<size_t>(std::max<int64_t>(s.max_w, 1))) {}
+};
+
+// Subtracts descendant u.d's update from target supernode t (block Lt, nrow nt).
+void apply_update(const Impl& s, const Impl::Update& u, int32_t t, double* Lt, int32_t nt,
+                  Workspace& ws) {
+  const int32_t ncd = s.ncol(u.d), nd = s.nrow(u.d);
+  const int32_t m = nd - u.p1, k = u.p2 - u.p1;
+  const double* Ld = s.x.data() + s.px[u.d];
+  const double* Dd = s.d.data() + s.super[u.d];
+  const int32_t* rd = s.rows.data() + s.pi[u.d];
+  double* W = ws.w.data();
+  for (int32_t j = 0; j < ncd; ++j) {
+    for (int32_t i = 0; i < k; ++i) W[i + j * k] = Ld[u.p1 + i + static_cast<int64_t>(j) * nd] * Dd[j];
+  }
+  double* C = ws.c.data();
+  gemm_nt(m, k, ncd, 1.0, Ld + u.p1, nd, W, k, 0.0, C, m);
+  const int32_t c0 = s.super[t];
+  for (int32_t j = 0; j < k; ++j) {
+    double* dst = Lt + static_cast<int64_t>(rd[u.p1 + j] - c0) * nt;
+    const double* src = C + static_cast<int64_t>(j) * m;
+    for (int32_t i = j; i < m; ++i) dst[ws.relmap[static_cast<size_t>(rd[u.p1 + i])]] -= src[i];
+  }
+}
+
+// Dense LDL' (no pivoting) of the nr x nc block L (column-major, ld nr): pivots into D.
+bool dense_ldl(double* L, int32_t nr, int32_t nc, double* D, Workspace& ws) {
+  for (int32_t j0 = 0; j0 < nc; j0 += kPanel) {
+    const int32_t j1 = std::min(nc, j0 + kPanel);
+    for (int32_t j = j0; j < j1; ++j) {
+      double* cj = L + static_cast<int64_t>(j) * nr;
+      const double dj = cj[j];
+      if (!std::isfinite(dj) || std::abs(dj) < std::numeric_limits<double>::min()) return false;
+      D[j] = dj;
+      const double inv = 1.0 / dj;
+      for (int32_t i = j + 1; i < nr; ++i) cj[i] *= inv;
+      for (int32_t c = j + 1; c < j1; ++c) {  // A(i, c) -= l_ij d_j l_cj within the panel
+        const double f = cj[c] * dj;
+        double* cc = L + static_cast<int64_t>(c) * nr;
+        for (int32_t i = c; i < nr; ++i) cc[i] -= cj[i] * f;
+      }
+    }
+    if (j1 < nc) {  // A(j1:, j1:nc) -= L(j1:, j0:j1) D L(j1:nc, j0:j1)'
+      const int32_t b = j1 - j0, mt = nr - j1, ntr = nc - j1;
+      double* W = ws.w.data();
+      for (int32_t c = 0; c < b; ++c) {
+        for (int32_t i = 0; i < ntr; ++i) {
+          W[i + c * ntr] = L[j1 + i + static_cast<int64_t>(j0 + c) * nr] * D[j0 + c];
+        }
+      }
+      gemm_nt(mt, ntr, b, -1.0, L + j1 + static_cast<int64_t>(j0) * nr, nr, W, ntr, 1.0,
+              L + j1 + static_cast<int64_t>(j1) * nr, nr);
+    }
+  }
+  return true;
+}
+
+bool factor_supernode(Impl& s, const double* a, int32_t t, Workspace& ws) {
+  const int32_t nc = s.ncol(t), nr = s.nrow(t);
+  double* Lt = s.x.data() + s.px[t];
+  std::memset(Lt, 0, sizeof(double) * static_cast<size_t>(nc) * static_cast<size_t>(nr));
+  for (int64_t k = s.a_ptr[t]; k < s.a_ptr[t + 1]; ++k) {
+    const int64_t q = s.a_q[static_cast<size_t>(k)];
+    s.x[static_cast<size_t>(s.dest[static_cast<size_t>(q)])] += a[q];
+  }
+  for (int32_t i = 0; i < nr; ++i) ws.relmap[static_cast<size_t>(s.rows[s.pi[t] + i])] = i;
+  for (int64_t u = s.upd_ptr[t]; u < s.upd_ptr[t + 1]; ++u) {
+    apply_update(s, s.upd[static_cast<size_t>(u)], t, Lt, nr, ws);
+  }
+  return dense_ldl(Lt, nr, nc, s.d.data() + s.super[t], ws);
+}
+
+}  // namespace
+
+FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expected_negative) {
+  Impl& s = *impl_;
+  s.have_factor = false;
+  if (!s.have_analysis) return FactorStatus::kNotAnalyzed;
+  if (upper.cols() != s.n || upper.nonZeros() != static_cast<int64_t>(s.inner_orig.size()) ||
+      !std::equal(s.outer_orig.begin(), s.outer_orig.end(), upper.outerIndexPtr()) ||
+      !std::equal(s.inner_orig.begin(), s.inner_orig.end(), upper.innerIndexPtr())) {
+    return FactorStatus::kInvalidInput;
+  }
+  const double* a = upper.valuePtr();
+  std::atomic<bool> failed{false};
+  const auto ntasks = static_cast<int32_t>(s.task_root.size());
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp parallel if (ntasks > 1 && omp_get_max_threads() > 1)
+#endif
+  {
+    Workspace ws(s);
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (int32_t k = 0; k < ntasks; ++k) {
+      const int32_t r = s.task_root[static_cast<size_t>(k)];
+      for (int32_t t = s.first_desc[static_cast<size_t>(r)]; t <= r && !failed.load(); ++t) {
+        if (!factor_supernode(s, a, t, ws)) failed = true;
+      }
+    }
+  }
+  if (failed) return FactorStatus::kNotPositiveDefinite;
+  Workspace ws(s);
+  for (int32_t t : s.top) {
+    if (!factor_supernode(s, a, t, ws)) return FactorStatus::kNotPositiveDefinite;
+  }
+  s.negative = std::count_if(s.d.begin(), s.d.end(), [](double v) { return v < 0.0; });
+  if (s.negative != expected_negative) return FactorStatus::kNotPositiveDefinite;
+  s.have_factor = true;
+  return FactorStatus::kOk;
+}
+
+namespace {
+
+// Y (n x k, permuted order) := L^{-1} Y, D^{-1}, L^{-T} in place.
+void solve_permuted(const Impl& s, double* Y, int64_t k) {
+  const int64_t n = s.n;
+  for (int32_t t = 0; t < s.nsuper; ++t) {
+    const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+    const double* Lt = s.x.data() + s.px[t];
+    const int32_t* rt = s.rows.data() + s.pi[t];
+    for (int32_t j = 0; j < nc; ++j) {
+      const double* lj = Lt + static_cast<int64_t>(j) * nr;
+      for (int64_t r = 0; r < k; ++r) {
+        double* y = Y + r * n;
+        const double yj = y[c0 + j];
+        if (yj == 0.0) continue;
+        for (int32_t i = j + 1; i < nc; ++i) y[c0 + i] -= lj[i] * yj;
+        for (int32_t i = nc; i < nr; ++i) y[rt[i]] -= lj[i] * yj;
+      }
+    }
+  }
+  for (int64_t r = 0; r < k; ++r) {
+    for (int64_t i = 0; i < n; ++i) Y[r * n + i] /= s.d[static_cast<size_t>(i)];
+  }
+  for (int32_t t = s.nsuper - 1; t >= 0; --t) {
+    const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+    const double* Lt = s.x.data() + s.px[t];
+    const int32_t* rt = s.rows.data() + s.pi[t];
+    for (int32_t j = nc - 1; j >= 0; --j) {
+      const double* lj = Lt + static_cast<int64_t>(j) * nr;
+      for (int64_t r = 0; r < k; ++r) {
+        const double* y = Y + r * n;
+        double acc = y[c0 + j];
+        for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
+        for (int32_t i = nc; i < nr; ++i) acc -= lj[i] * y[rt[i]];
+        Y[r * n + c0 + j] = acc;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+FactorStatus SupernodalLdl::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const {
+  const Impl& s = *impl_;
+  if (!s.have_factor) return FactorStatus::kNotAnalyzed;
+  if (B.rows() != s.n) return FactorStatus::kInvalidInput;
+  const int64_t n = s.n, k = B.cols();
+  Eigen::MatrixXd Y(n, k);
+  for (int64_t r = 0; r < k; ++r) {
+    for (int64_t i = 0; i < n; ++i) Y(i, r) = B(s.perm[static_cast<size_t>(i)], r);
+  }
+  solve_permuted(s, Y.data(), k);
+  X.resize(n, k);
+  for (int64_t r = 0; r < k; ++r) {
+    for (int64_t i = 0; i < n; ++i) X(s.perm[static_cast<size_t>(i)], r) = Y(i, r);
+  }
+  return FactorStatus::kOk;
+}
+
+FactorStatus SupernodalLdl::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  Eigen::MatrixXd X;
+  const FactorStatus st = solve(Eigen::MatrixXd(b), X);
+  if (st == FactorStatus::kOk) x = X.col(0);
+  return st;
+}
+
+}  // namespace bdflat::kernels
