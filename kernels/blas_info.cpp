@@ -23,7 +23,38 @@ int find_blas(dl_phdr_info* info, size_t /*size*/, void* data) {
   return 0;
 }
 
+using SetThreadsFn = void (*)(int);
+using GetThreadsFn = int (*)();
+
+// OpenBLAS's thread-count functions if the loaded BLAS has them (resolved once).
+struct OpenBlasThreads {
+  SetThreadsFn set = nullptr;
+  GetThreadsFn get = nullptr;
+  OpenBlasThreads() {
+    set = reinterpret_cast<SetThreadsFn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    get = reinterpret_cast<GetThreadsFn>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    if (set == nullptr || get == nullptr) set = nullptr, get = nullptr;
+  }
+};
+
+const OpenBlasThreads& openblas_threads() {
+  static const OpenBlasThreads f;
+  return f;
+}
+
 }  // namespace
+
+ScopedBlasThreads::ScopedBlasThreads(int threads) {
+  const OpenBlasThreads& f = openblas_threads();
+  if (f.set == nullptr || threads <= 0) return;
+  previous_ = f.get();
+  if (previous_ != threads) f.set(threads);
+}
+
+ScopedBlasThreads::~ScopedBlasThreads() {
+  const OpenBlasThreads& f = openblas_threads();
+  if (f.set != nullptr && previous_ > 0 && f.get() != previous_) f.set(previous_);
+}
 
 BlasInfo loaded_blas() {
   BlasInfo info;

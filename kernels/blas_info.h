@@ -14,4 +14,18 @@ struct BlasInfo {
 
 BlasInfo loaded_blas();
 
+// Sets OpenBLAS's own thread count for the lifetime of the object and restores it after
+// (no effect with another BLAS). Our OpenMP-parallel kernels call BLAS from several threads:
+// OpenBLAS's threads would then compete with ours (measured: spinning in sched_yield).
+class ScopedBlasThreads {
+ public:
+  explicit ScopedBlasThreads(int threads);
+  ~ScopedBlasThreads();
+  ScopedBlasThreads(const ScopedBlasThreads&) = delete;
+  ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
+
+ private:
+  int previous_ = 0;  // 0: nothing to restore
+};
+
 }  // namespace bdflat::kernels

@@ -7,7 +7,6 @@
 
 #include <cholmod.h>
 
-
 #include <algorithm>
 #include <numeric>
 #include <vector>
@@ -54,7 +53,8 @@ FactorStatus cholmod_symbolic(const SparseMatrix& upper, std::vector<int32_t>& o
     s.pi.assign(lpi, lpi + ns + 1);
     s.rows.assign(ls, ls + lpi[ns]);
     s.perm.assign(perm, perm + s.n);
-    for (int32_t k = 0; k < ns; ++k) std::sort(s.rows.begin() + lpi[k], s.rows.begin() + lpi[k + 1]);
+    for (int32_t k = 0; k < ns; ++k)
+      std::sort(s.rows.begin() + lpi[k], s.rows.begin() + lpi[k + 1]);
   }
   cholmod_free_factor(&L, &c);
   cholmod_finish(&c);
@@ -153,6 +153,9 @@ void build_schedule(Impl& s) {
   if (!contiguous) {
     s.top.resize(ns);
     std::iota(s.top.begin(), s.top.end(), 0);
+    s.top_pos.resize(static_cast<size_t>(s.n));
+    std::iota(s.top_pos.begin(), s.top_pos.end(), 0);
+    s.top_cols = s.top_pos;
     return;
   }
   std::vector<std::vector<int32_t>> children(ns);
@@ -180,6 +183,14 @@ void build_schedule(Impl& s) {
   std::sort(s.top.begin(), s.top.end());
   std::stable_sort(s.task_root.begin(), s.task_root.end(),
                    [&](int32_t a, int32_t b) { return work[a] > work[b]; });
+  s.top_pos.assign(static_cast<size_t>(s.n), -1);
+  s.top_cols.clear();
+  for (int32_t t : s.top) {
+    for (int32_t c = s.super[t]; c < s.super[t + 1]; ++c) {
+      s.top_pos[static_cast<size_t>(c)] = static_cast<int32_t>(s.top_cols.size());
+      s.top_cols.push_back(c);
+    }
+  }
 }
 
 // Where each input entry (upper CSC, original indices) goes in the block storage.
@@ -243,6 +254,8 @@ FactorStatus SupernodalLdl::analyze(const SparseMatrix& upper, Ordering ordering
     s.upd.clear();
     s.task_root.clear();
     s.top.clear();
+    s.top_pos.clear();
+    s.top_cols.clear();
     s.x.clear();
     s.d.clear();
     s.nnz_l = s.flops = 0.0;

@@ -35,6 +35,8 @@ struct SupernodalLdl::Impl {
   std::vector<int32_t> first_desc;  // subtree of s = supernodes [first_desc[s], s] (postorder)
   std::vector<int32_t> task_root;   // roots of the subtrees factored in parallel
   std::vector<int32_t> top;         // the other supernodes, ascending (factored serially)
+  std::vector<int32_t> top_pos;     // column -> index among the top supernodes' columns, or -1
+  std::vector<int32_t> top_cols;    // index -> column (inverse of top_pos)
   std::vector<double> x, d;         // factor values and the pivots D (permuted order)
   int64_t max_c = 0, max_w = 0;     // workspace sizes of one update / trailing update
 

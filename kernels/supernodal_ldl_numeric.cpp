@@ -11,15 +11,26 @@
 #include <limits>
 #include <vector>
 
+#include "kernels/blas_info.h"
+#include "kernels/parallel_for.h"
 #include "kernels/supernodal_ldl_impl.h"
 
 #ifdef BDFLAT_HAVE_OPENMP
 #include <omp.h>
 #endif
 
-extern "C" void dgemm_(const char* transa, const char* transb, const int* m, const int* n,
-                       const int* k, const double* alpha, const double* a, const int* lda,
-                       const double* b, const int* ldb, const double* beta, double* c,
+extern "C" void dgemm_(const char* transa,
+                       const char* transb,
+                       const int* m,
+                       const int* n,
+                       const int* k,
+                       const double* alpha,
+                       const double* a,
+                       const int* lda,
+                       const double* b,
+                       const int* ldb,
+                       const double* beta,
+                       double* c,
                        const int* ldc);
 
 namespace bdflat::kernels {
@@ -29,12 +40,21 @@ using Impl = SupernodalLdl::Impl;
 using ConstMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using Map = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
-constexpr int32_t kPanel = 64;              // dense LDL' panel width (== kPanel of the analysis)
+constexpr int32_t kPanel = 64;                // dense LDL' panel width (== kPanel of the analysis)
 constexpr int64_t kBlasMinFlops = 16 * 1024;  // smaller products: Eigen (no BLAS call overhead)
 
 // C (m x n, ldc) = beta C + alpha A B' with A m x k (lda), B n x k (ldb); beta is 0 or 1.
-void gemm_nt(int m, int n, int k, double alpha, const double* A, int lda, const double* B,
-             int ldb, double beta, double* C, int ldc) {
+void gemm_nt(int m,
+             int n,
+             int k,
+             double alpha,
+             const double* A,
+             int lda,
+             const double* B,
+             int ldb,
+             double beta,
+             double* C,
+             int ldc) {
   if (m <= 0 || n <= 0 || k <= 0) return;
   if (static_cast<int64_t>(m) * n * k < kBlasMinFlops) {
     const ConstMap a(A, m, k, Eigen::OuterStride<>(lda)), b(B, n, k, Eigen::OuterStride<>(ldb));
@@ -59,8 +79,8 @@ struct Workspace {
 };
 
 // Subtracts descendant u.d's update from target supernode t (block Lt, nrow nt).
-void apply_update(const Impl& s, const Impl::Update& u, int32_t t, double* Lt, int32_t nt,
-                  Workspace& ws) {
+void apply_update(
+    const Impl& s, const Impl::Update& u, int32_t t, double* Lt, int32_t nt, Workspace& ws) {
   const int32_t ncd = s.ncol(u.d), nd = s.nrow(u.d);
   const int32_t m = nd - u.p1, k = u.p2 - u.p1;
   const double* Ld = s.x.data() + s.px[u.d];
@@ -68,7 +88,8 @@ void apply_update(const Impl& s, const Impl::Update& u, int32_t t, double* Lt, i
   const int32_t* rd = s.rows.data() + s.pi[u.d];
   double* W = ws.w.data();
   for (int32_t j = 0; j < ncd; ++j) {
-    for (int32_t i = 0; i < k; ++i) W[i + j * k] = Ld[u.p1 + i + static_cast<int64_t>(j) * nd] * Dd[j];
+    for (int32_t i = 0; i < k; ++i)
+      W[i + j * k] = Ld[u.p1 + i + static_cast<int64_t>(j) * nd] * Dd[j];
   }
   double* C = ws.c.data();
   gemm_nt(m, k, ncd, 1.0, Ld + u.p1, nd, W, k, 0.0, C, m);
@@ -141,6 +162,11 @@ FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expecte
   const double* a = upper.valuePtr();
   std::atomic<bool> failed{false};
   const auto ntasks = static_cast<int32_t>(s.task_root.size());
+  // BLAS single-threaded throughout: in the parallel phase our threads own the cores, and
+  // OpenBLAS's threads woken for the top fronts spin ~0.1 s after each call (sched_yield),
+  // slowing the solves that follow (measured at 100K triangles: IPM 20.0 s with BLAS threads
+  // in the top phase, 18.4 s without).
+  const ScopedBlasThreads one_blas_thread(1);
 #ifdef BDFLAT_HAVE_OPENMP
 #pragma omp parallel if (ntasks > 1 && omp_get_max_threads() > 1)
 #endif
@@ -169,41 +195,89 @@ FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expecte
 
 namespace {
 
-// Y (n x k, permuted order) := L^{-1} Y, D^{-1}, L^{-T} in place.
-void solve_permuted(const Impl& s, double* Y, int64_t k) {
+// Forward substitution of supernode t on Y (n x k, permuted order). Rows at or beyond `split`
+// (the end of t's parallel subtree) belong to top supernodes: their updates go to buf (indexed
+// by top_pos, ntop per right-hand side) instead, so that concurrent subtrees never write the
+// same entry. split = n: no buffer (the top itself).
+void forward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, int32_t split, double* buf) {
+  const int64_t n = s.n, ntop = static_cast<int64_t>(s.top_cols.size());
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+  const double* Lt = s.x.data() + s.px[t];
+  const int32_t* rt = s.rows.data() + s.pi[t];
+  const int32_t mid = static_cast<int32_t>(std::lower_bound(rt + nc, rt + nr, split) - rt);
+  for (int32_t j = 0; j < nc; ++j) {
+    const double* lj = Lt + static_cast<int64_t>(j) * nr;
+    for (int64_t r = 0; r < k; ++r) {
+      double* y = Y + r * n;
+      const double yj = y[c0 + j];
+      if (yj == 0.0) continue;
+      for (int32_t i = j + 1; i < nc; ++i) y[c0 + i] -= lj[i] * yj;
+      for (int32_t i = nc; i < mid; ++i) y[rt[i]] -= lj[i] * yj;
+      if (mid == nr) continue;
+      double* b = buf + r * ntop;
+      for (int32_t i = mid; i < nr; ++i) b[s.top_pos[static_cast<size_t>(rt[i])]] -= lj[i] * yj;
+    }
+  }
+}
+
+void backward_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
   const int64_t n = s.n;
-  for (int32_t t = 0; t < s.nsuper; ++t) {
-    const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
-    const double* Lt = s.x.data() + s.px[t];
-    const int32_t* rt = s.rows.data() + s.pi[t];
-    for (int32_t j = 0; j < nc; ++j) {
-      const double* lj = Lt + static_cast<int64_t>(j) * nr;
-      for (int64_t r = 0; r < k; ++r) {
-        double* y = Y + r * n;
-        const double yj = y[c0 + j];
-        if (yj == 0.0) continue;
-        for (int32_t i = j + 1; i < nc; ++i) y[c0 + i] -= lj[i] * yj;
-        for (int32_t i = nc; i < nr; ++i) y[rt[i]] -= lj[i] * yj;
-      }
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+  const double* Lt = s.x.data() + s.px[t];
+  const int32_t* rt = s.rows.data() + s.pi[t];
+  for (int32_t j = nc - 1; j >= 0; --j) {
+    const double* lj = Lt + static_cast<int64_t>(j) * nr;
+    for (int64_t r = 0; r < k; ++r) {
+      const double* y = Y + r * n;
+      double acc = y[c0 + j];
+      for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
+      for (int32_t i = nc; i < nr; ++i) acc -= lj[i] * y[rt[i]];
+      Y[r * n + c0 + j] = acc;
     }
   }
-  for (int64_t r = 0; r < k; ++r) {
-    for (int64_t i = 0; i < n; ++i) Y[r * n + i] /= s.d[static_cast<size_t>(i)];
+}
+
+// Y (n x k, permuted order) := L^{-T} D^{-1} L^{-1} Y in place. The subtrees of the schedule
+// run in parallel (forward: their updates of top rows are buffered per subtree and added in
+// subtree order; backward: each reads only finished ancestors), then / before the top, so the
+// arithmetic is the same at any thread count.
+void solve_permuted(const Impl& s, double* Y, int64_t k) {
+  const int64_t n = s.n, ntop = static_cast<int64_t>(s.top_cols.size());
+  const auto ntasks = static_cast<int32_t>(s.task_root.size());
+  std::vector<double> buf(static_cast<size_t>(ntasks * ntop * k), 0.0);
+  auto range = [&](int32_t task, int32_t& lo, int32_t& hi) {
+    hi = s.task_root[static_cast<size_t>(task)];
+    lo = s.first_desc[static_cast<size_t>(hi)];
+  };
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (ntasks > 1 && omp_get_max_threads() > 1)
+#endif
+  for (int32_t task = 0; task < ntasks; ++task) {
+    int32_t lo = 0, hi = 0;
+    range(task, lo, hi);
+    double* b = buf.data() + static_cast<int64_t>(task) * ntop * k;
+    for (int32_t t = lo; t <= hi; ++t) forward_supernode(s, t, Y, k, s.super[hi + 1], b);
   }
-  for (int32_t t = s.nsuper - 1; t >= 0; --t) {
-    const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
-    const double* Lt = s.x.data() + s.px[t];
-    const int32_t* rt = s.rows.data() + s.pi[t];
-    for (int32_t j = nc - 1; j >= 0; --j) {
-      const double* lj = Lt + static_cast<int64_t>(j) * nr;
-      for (int64_t r = 0; r < k; ++r) {
-        const double* y = Y + r * n;
-        double acc = y[c0 + j];
-        for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
-        for (int32_t i = nc; i < nr; ++i) acc -= lj[i] * y[rt[i]];
-        Y[r * n + c0 + j] = acc;
-      }
+  for (int32_t task = 0; task < ntasks; ++task) {
+    const double* b = buf.data() + static_cast<int64_t>(task) * ntop * k;
+    for (int64_t r = 0; r < k; ++r) {
+      for (int64_t p = 0; p < ntop; ++p)
+        Y[r * n + s.top_cols[static_cast<size_t>(p)]] += b[r * ntop + p];
     }
+  }
+  for (int32_t t : s.top) forward_supernode(s, t, Y, k, s.n, nullptr);
+  parallel_for(n, [&](int64_t i) {
+    const double inv = 1.0 / s.d[static_cast<size_t>(i)];
+    for (int64_t r = 0; r < k; ++r) Y[r * n + i] *= inv;
+  });
+  for (auto it = s.top.rbegin(); it != s.top.rend(); ++it) backward_supernode(s, *it, Y, k);
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (ntasks > 1 && omp_get_max_threads() > 1)
+#endif
+  for (int32_t task = 0; task < ntasks; ++task) {
+    int32_t lo = 0, hi = 0;
+    range(task, lo, hi);
+    for (int32_t t = hi; t >= lo; --t) backward_supernode(s, t, Y, k);
   }
 }
 
@@ -215,14 +289,14 @@ FactorStatus SupernodalLdl::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) 
   if (B.rows() != s.n) return FactorStatus::kInvalidInput;
   const int64_t n = s.n, k = B.cols();
   Eigen::MatrixXd Y(n, k);
-  for (int64_t r = 0; r < k; ++r) {
-    for (int64_t i = 0; i < n; ++i) Y(i, r) = B(s.perm[static_cast<size_t>(i)], r);
-  }
+  parallel_for(n, [&](int64_t i) {
+    for (int64_t r = 0; r < k; ++r) Y(i, r) = B(s.perm[static_cast<size_t>(i)], r);
+  });
   solve_permuted(s, Y.data(), k);
   X.resize(n, k);
-  for (int64_t r = 0; r < k; ++r) {
-    for (int64_t i = 0; i < n; ++i) X(s.perm[static_cast<size_t>(i)], r) = Y(i, r);
-  }
+  parallel_for(n, [&](int64_t i) {
+    for (int64_t r = 0; r < k; ++r) X(s.perm[static_cast<size_t>(i)], r) = Y(i, r);
+  });
   return FactorStatus::kOk;
 }
 

@@ -87,10 +87,16 @@ nlohmann::json to_json(const std::string& path,
                {"soc", p.cones.soc.size()}, {"nnz_G", p.G.nonZeros()},
                {"nnz_A", p.A.nonZeros()},   {"rotated_cones_mapped", info.num_rotated}};
   const ipm::Timings& t = r.timings;
-  j["timings"] = {{"setup_s", t.setup_s},       {"analyze_s", t.analyze_s},
-                  {"assembly_s", t.assembly_s}, {"factor_s", t.factor_s},
-                  {"solve_s", t.solve_s},       {"cones_s", t.cones_s},
-                  {"total_s", t.total_s},       {"factorizations", t.factorizations}};
+  j["timings"] = {{"setup_s", t.setup_s},
+                  {"analyze_s", t.analyze_s},
+                  {"assembly_s", t.assembly_s},
+                  {"factor_s", t.factor_s},
+                  {"solve_s", t.solve_s},
+                  {"cones_s", t.cones_s},
+                  {"total_s", t.total_s},
+                  {"factorizations", t.factorizations},
+                  {"sparse_solves", t.sparse_solves}};
+  j["kkt_method"] = ipm::to_string(r.kkt_method);
   j["factor_nonzeros"] = r.factor_nonzeros;
   j["dense_columns"] = r.num_dense_columns;
   j["message"] = r.message;
