@@ -32,8 +32,9 @@ constexpr double kGroupTol = 1e-13;  // relative mismatch accepted in a row grou
 }  // namespace
 
 // kAuto: the quasidefinite path (our supernodal LDL') when there are row groups and >=
-// quasidefinite_min_size sparse variables (default 0: measured faster than the normal
-// equations from 1K triangles up: 0.061 vs 0.123 s at 1K, 1.52 vs 3.68 s at 10K).
+// quasidefinite_min_size sparse variables (default 5000). It is faster from 1K triangles up
+// (0.061 vs 0.123 s at 1K, 1.52 vs 3.68 s at 10K), but on small SCP subproblems (V5 on the
+// test disk) its IPM stalls where the normal equations converge: kept for large sizes only.
 bool KktSystem::choose_quasidefinite() const {
   switch (settings_.kkt_method) {
     case KktMethod::kNormalCholmod:

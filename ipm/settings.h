@@ -66,7 +66,7 @@ struct Settings {
   KktMethod kkt_method = KktMethod::kAuto;  // KKT factorization (kAuto: kkt_quasidefinite.cpp)
   int32_t unreduced_row_min_nnz = 4;        // quasidefinite: orthant rows with >= this many
                                             // sparse entries stay unreduced (grouped)
-  int32_t quasidefinite_min_size = 0;       // kAuto: quasidefinite from this many sparse variables
+  int32_t quasidefinite_min_size = 5000;    // kAuto: quasidefinite from this many sparse variables
                                             // (MUMPS's per-solve overhead loses below ~3K tri)
   kernels::Ordering ordering = kernels::Ordering::kMetis;  // CHOLMOD fill-reducing ordering
   bool dense_columns = true;          // keep dense columns out of the factor (bordered solve)

@@ -23,6 +23,7 @@ using Impl = SupernodalLdl::Impl;
 constexpr size_t kMaxTasks = 16;     // subtrees factored in parallel, at most
 constexpr double kTaskShare = 0.08;  // split a subtree heavier than this share of all work
 constexpr int64_t kPanel = 64;       // panel width of the dense LDL' (supernodal_ldl_numeric.cpp)
+constexpr double kSplitWork = 4e6;   // top supernodes with more update + panel flops: 2 threads
 
 // CHOLMOD's symbolic supernodal factor of `upper` in the given order; copies the supernode
 // partition, the row patterns (sorted) and the final permutation into s.
@@ -151,6 +152,7 @@ void build_schedule(Impl& s) {
   s.task_root.clear();
   s.top.clear();
   if (!contiguous) {
+    s.split_mid.assign(ns, -1);
     s.top.resize(ns);
     std::iota(s.top.begin(), s.top.end(), 0);
     s.top_pos.resize(static_cast<size_t>(s.n));
@@ -183,6 +185,23 @@ void build_schedule(Impl& s) {
   std::sort(s.top.begin(), s.top.end());
   std::stable_sort(s.task_root.begin(), s.task_root.end(),
                    [&](int32_t a, int32_t b) { return work[a] > work[b]; });
+  s.split_mid.assign(ns, -1);
+  auto work_of = [&](int64_t u) {
+    const Impl::Update& up = s.upd[static_cast<size_t>(u)];
+    return static_cast<double>(s.nrow(up.d) - up.p1) * (up.p2 - up.p1) * s.ncol(up.d);
+  };
+  for (int32_t t : s.top) {  // two halves of equal update work
+    double update_work = 0.0;
+    for (int64_t u = s.upd_ptr[t]; u < s.upd_ptr[t + 1]; ++u) update_work += work_of(u);
+    if (update_work + static_cast<double>(s.ncol(t)) * s.nrow(t) * s.ncol(t) < kSplitWork) {
+      continue;
+    }
+    int64_t um = s.upd_ptr[t];
+    for (double acc = 0.0; um < s.upd_ptr[t + 1] && acc < 0.5 * update_work; ++um) {
+      acc += work_of(um);
+    }
+    s.split_mid[static_cast<size_t>(t)] = um;
+  }
   s.top_pos.assign(static_cast<size_t>(s.n), -1);
   s.top_cols.clear();
   for (int32_t t : s.top) {
@@ -256,6 +275,7 @@ FactorStatus SupernodalLdl::analyze(const SparseMatrix& upper, Ordering ordering
     s.top.clear();
     s.top_pos.clear();
     s.top_cols.clear();
+    s.split_mid.clear();
     s.x.clear();
     s.d.clear();
     s.nnz_l = s.flops = 0.0;
@@ -287,6 +307,10 @@ int32_t SupernodalLdl::num_analyses() const noexcept { return impl_->analyses; }
 int32_t SupernodalLdl::num_supernodes() const noexcept { return impl_->nsuper; }
 int32_t SupernodalLdl::num_parallel_subtrees() const noexcept {
   return static_cast<int32_t>(impl_->task_root.size());
+}
+int32_t SupernodalLdl::num_split_supernodes() const noexcept {
+  return static_cast<int32_t>(std::count_if(impl_->split_mid.begin(), impl_->split_mid.end(),
+                                            [](int64_t v) { return v >= 0; }));
 }
 
 }  // namespace bdflat::kernels

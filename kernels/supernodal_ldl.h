@@ -48,6 +48,8 @@ class SupernodalLdl {
   [[nodiscard]] int32_t num_supernodes() const noexcept;
   // Subtrees factored concurrently before the serial top of the tree (0 before analyze).
   [[nodiscard]] int32_t num_parallel_subtrees() const noexcept;
+  // Supernodes of the top factored on two threads (updates and trailing GEMMs in fixed halves).
+  [[nodiscard]] int32_t num_split_supernodes() const noexcept;
 
   struct Impl;
 

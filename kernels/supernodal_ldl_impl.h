@@ -37,8 +37,11 @@ struct SupernodalLdl::Impl {
   std::vector<int32_t> top;         // the other supernodes, ascending (factored serially)
   std::vector<int32_t> top_pos;     // column -> index among the top supernodes' columns, or -1
   std::vector<int32_t> top_cols;    // index -> column (inverse of top_pos)
-  std::vector<double> x, d;         // factor values and the pivots D (permuted order)
-  int64_t max_c = 0, max_w = 0;     // workspace sizes of one update / trailing update
+  // Top supernode t is factored on two threads when split_mid[t] >= 0: its updates
+  // [upd_ptr[t], split_mid[t]) and [split_mid[t], upd_ptr[t+1]) go to two blocks (numeric.cpp).
+  std::vector<int64_t> split_mid;
+  std::vector<double> x, d;      // factor values and the pivots D (permuted order)
+  int64_t max_c = 0, max_w = 0;  // workspace sizes of one update / trailing update
 
   [[nodiscard]] int32_t ncol(int32_t s) const { return super[s + 1] - super[s]; }
   [[nodiscard]] int32_t nrow(int32_t s) const { return static_cast<int32_t>(pi[s + 1] - pi[s]); }

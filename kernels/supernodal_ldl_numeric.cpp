@@ -101,8 +101,26 @@ void apply_update(
   }
 }
 
-// Dense LDL' (no pivoting) of the nr x nc block L (column-major, ld nr): pivots into D.
-bool dense_ldl(double* L, int32_t nr, int32_t nc, double* D, Workspace& ws) {
+// A(j1 + c0 :, j1 + c0 : j1 + c1) -= L(j1 + c0 :, j0 : j0 + b) W(c0 : c1, :)' (the lower part of
+// the trailing update's column range [c0, c1), W = L(j1:nc, j0:j0+b) D, ld ntr).
+void trailing_piece(double* L,
+                    int32_t nr,
+                    int32_t j0,
+                    int32_t j1,
+                    int32_t b,
+                    const double* W,
+                    int32_t ntr,
+                    int32_t c0,
+                    int32_t c1) {
+  const int32_t r0 = j1 + c0;
+  gemm_nt(nr - r0, c1 - c0, b, -1.0, L + r0 + static_cast<int64_t>(j0) * nr, nr, W + c0, ntr, 1.0,
+          L + r0 + static_cast<int64_t>(j1 + c0) * nr, nr);
+}
+
+// Dense LDL' (no pivoting) of the nr x nc block L (column-major, ld nr): pivots into D. With
+// split, each trailing update is two fixed column pieces run by two threads when there are
+// (the same two GEMM calls at any thread count, so the same result).
+bool dense_ldl(double* L, int32_t nr, int32_t nc, double* D, Workspace& ws, bool split = false) {
   for (int32_t j0 = 0; j0 < nc; j0 += kPanel) {
     const int32_t j1 = std::min(nc, j0 + kPanel);
     for (int32_t j = j0; j < j1; ++j) {
@@ -126,26 +144,73 @@ bool dense_ldl(double* L, int32_t nr, int32_t nc, double* D, Workspace& ws) {
           W[i + c * ntr] = L[j1 + i + static_cast<int64_t>(j0 + c) * nr] * D[j0 + c];
         }
       }
-      gemm_nt(mt, ntr, b, -1.0, L + j1 + static_cast<int64_t>(j0) * nr, nr, W, ntr, 1.0,
-              L + j1 + static_cast<int64_t>(j1) * nr, nr);
+      if (!split || ntr < 2 * kPanel) {
+        gemm_nt(mt, ntr, b, -1.0, L + j1 + static_cast<int64_t>(j0) * nr, nr, W, ntr, 1.0,
+                L + j1 + static_cast<int64_t>(j1) * nr, nr);
+        continue;
+      }
+      const int32_t h = ntr / 2;
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp parallel for num_threads(2) schedule(static, 1) if (omp_get_max_threads() > 1)
+#endif
+      for (int32_t piece = 0; piece < 2; ++piece) {
+        trailing_piece(L, nr, j0, j1, b, W, ntr, piece == 0 ? 0 : h, piece == 0 ? h : ntr);
+      }
     }
   }
   return true;
 }
 
-bool factor_supernode(Impl& s, const double* a, int32_t t, Workspace& ws) {
-  const int32_t nc = s.ncol(t), nr = s.nrow(t);
+// Zeroes supernode t's block and adds its entries of A.
+double* gather_block(Impl& s, const double* a, int32_t t) {
   double* Lt = s.x.data() + s.px[t];
-  std::memset(Lt, 0, sizeof(double) * static_cast<size_t>(nc) * static_cast<size_t>(nr));
+  std::memset(Lt, 0,
+              sizeof(double) * static_cast<size_t>(s.ncol(t)) * static_cast<size_t>(s.nrow(t)));
   for (int64_t k = s.a_ptr[t]; k < s.a_ptr[t + 1]; ++k) {
     const int64_t q = s.a_q[static_cast<size_t>(k)];
     s.x[static_cast<size_t>(s.dest[static_cast<size_t>(q)])] += a[q];
   }
-  for (int32_t i = 0; i < nr; ++i) ws.relmap[static_cast<size_t>(s.rows[s.pi[t] + i])] = i;
+  return Lt;
+}
+
+void set_relmap(const Impl& s, int32_t t, Workspace& ws) {
+  for (int32_t i = 0; i < s.nrow(t); ++i) ws.relmap[static_cast<size_t>(s.rows[s.pi[t] + i])] = i;
+}
+
+bool factor_supernode(Impl& s, const double* a, int32_t t, Workspace& ws) {
+  double* Lt = gather_block(s, a, t);
+  set_relmap(s, t, ws);
   for (int64_t u = s.upd_ptr[t]; u < s.upd_ptr[t + 1]; ++u) {
-    apply_update(s, s.upd[static_cast<size_t>(u)], t, Lt, nr, ws);
+    apply_update(s, s.upd[static_cast<size_t>(u)], t, Lt, s.nrow(t), ws);
   }
-  return dense_ldl(Lt, nr, nc, s.d.data() + s.super[t], ws);
+  return dense_ldl(Lt, s.nrow(t), s.ncol(t), s.d.data() + s.super[t], ws);
+}
+
+// A top supernode (factored after the parallel phase) on two threads: its updates in two fixed
+// halves (the second into a scratch block added afterwards) and split trailing updates. The
+// partition depends only on the structure, so the result is the same at any thread count.
+bool factor_top_supernode(
+    Impl& s, const double* a, int32_t t, Workspace (&ws)[2], std::vector<double>& scratch) {
+  const int32_t nc = s.ncol(t), nr = s.nrow(t);
+  const int64_t u0 = s.upd_ptr[t], u1 = s.upd_ptr[t + 1];
+  const int64_t um = s.split_mid[static_cast<size_t>(t)];
+  if (um < 0) return factor_supernode(s, a, t, ws[0]);
+  double* Lt = gather_block(s, a, t);
+  const size_t block = static_cast<size_t>(nc) * static_cast<size_t>(nr);
+  scratch.assign(block, 0.0);
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp parallel for num_threads(2) schedule(static, 1) if (omp_get_max_threads() > 1)
+#endif
+  for (int32_t piece = 0; piece < 2; ++piece) {
+    Workspace& w = ws[piece];
+    set_relmap(s, t, w);
+    double* dst = piece == 0 ? Lt : scratch.data();
+    for (int64_t u = piece == 0 ? u0 : um; u < (piece == 0 ? um : u1); ++u) {
+      apply_update(s, s.upd[static_cast<size_t>(u)], t, dst, nr, w);
+    }
+  }
+  for (size_t i = 0; i < block; ++i) Lt[i] += scratch[i];
+  return dense_ldl(Lt, nr, nc, s.d.data() + s.super[t], ws[0], true);
 }
 
 }  // namespace
@@ -183,9 +248,10 @@ FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expecte
     }
   }
   if (failed) return FactorStatus::kNotPositiveDefinite;
-  Workspace ws(s);
+  Workspace ws[2] = {Workspace(s), Workspace(s)};
+  std::vector<double> scratch;
   for (int32_t t : s.top) {
-    if (!factor_supernode(s, a, t, ws)) return FactorStatus::kNotPositiveDefinite;
+    if (!factor_top_supernode(s, a, t, ws, scratch)) return FactorStatus::kNotPositiveDefinite;
   }
   s.negative = std::count_if(s.d.begin(), s.d.end(), [](double v) { return v < 0.0; });
   if (s.negative != expected_negative) return FactorStatus::kNotPositiveDefinite;

@@ -91,6 +91,7 @@ TEST_CASE("ipm.synthetic.kkt_methods_agree") {
   ss.triangles = 3000;
   const Problem p = bench::make_synthetic_socp(ss);
   Settings sc, sm, sa;
+  sa.quasidefinite_min_size = 0;
   sc.kkt_method = KktMethod::kNormalCholmod;
   sm.kkt_method = KktMethod::kQuasidefiniteMumps;
   Solver c(sc), m(sm), a(sa);

@@ -153,7 +153,7 @@ SparseMatrix grid_qd(int g, std::mt19937& rng, int* negatives) {
 TEST_CASE("kernels.supernodal_ldl.grid_parallel_subtrees_match_mumps_bitwise_across_threads") {
   std::mt19937 rng(11);
   int neg = 0;
-  const SparseMatrix S = grid_qd(70, rng, &neg);
+  const SparseMatrix S = grid_qd(110, rng, &neg);
   const auto n = S.rows();
   Eigen::VectorXd b(n);
   for (Eigen::Index i = 0; i < n; ++i) b[i] = std::cos(0.37 * static_cast<double>(i));
@@ -162,6 +162,7 @@ TEST_CASE("kernels.supernodal_ldl.grid_parallel_subtrees_match_mumps_bitwise_acr
   REQUIRE(f.analyze(S) == FactorStatus::kOk);
   CHECK(f.num_supernodes() > 100);
   CHECK(f.num_parallel_subtrees() > 1);  // the schedule really splits the tree
+  CHECK(f.num_split_supernodes() > 0);   // and factors the top's largest fronts on two threads
   {
     ScopedNumThreads one(1);
     REQUIRE(f.factorize(S, neg) == FactorStatus::kOk);
