@@ -6,72 +6,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "curvature/curvature.h"
 #include "ipm/cbf.h"
 #include "ipm/solver.h"
 #include "kernels/timer.h"
+#include "scp/trust_region.h"
 
 namespace bdflat::scp {
-
-const char* to_string(Status s) noexcept {
-  switch (s) {
-    case Status::kFlat:
-      return "flat";
-    case Status::kNotFlat:
-      return "not_flat";
-    case Status::kError:
-      return "error";
-  }
-  return "?";
-}
-
-const char* to_string(StopReason r) noexcept {
-  switch (r) {
-    case StopReason::kFlat:
-      return "flat";
-    case StopReason::kMaxIterations:
-      return "max_iterations";
-    case StopReason::kTimeLimit:
-      return "time_limit";
-    case StopReason::kNoProgress:
-      return "no_progress";
-    case StopReason::kSolverFailure:
-      return "solver_failure";
-  }
-  return "?";
-}
-
-bdflat::Status Settings::validate() const {
-  auto bad = [](const std::string& m) { return make_error(ErrorCode::kInvalidArgument, m); };
-  if (max_iterations < 0) return bad("scp.max_iterations must be >= 0");
-  if (!(time_limit_s > 0.0)) return bad("scp.time_limit_s must be > 0");
-  if (!(flat_tol_abs > 0.0) || !std::isfinite(flat_tol_abs))
-    return bad("scp.flat_tol_abs must be > 0");
-  if (max_halvings < 0 || max_halvings > 60) return bad("scp.max_halvings must be in [0, 60]");
-  if (!(cetm_threshold > 0.0)) return bad("scp.cetm_threshold must be > 0");
-  if (!(cetm_retry_factor > 0.0 && cetm_retry_factor < 1.0)) {
-    return bad("scp.cetm_retry_factor must be in (0, 1)");
-  }
-  if (!(bound_tol_rel >= 0.0)) return bad("scp.bound_tol_rel must be >= 0");
-  if (!(subproblem_tol_max > 0.0 && subproblem_tol_max <= 0.1)) {
-    return bad("scp.subproblem_tol_max must be in (0, 0.1]");
-  }
-  if (!(subproblem_tol_factor >= 0.0) || !std::isfinite(subproblem_tol_factor)) {
-    return bad("scp.subproblem_tol_factor must be >= 0 and finite");
-  }
-  if (subproblem_max_iter < 0) return bad("scp.subproblem_max_iter must be >= 0");
-  if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
-  if (!(cetm_stall_step > 0.0 && cetm_stall_step <= 1.0)) {
-    return bad("scp.cetm_stall_step must be in (0, 1]");
-  }
-  if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
-  if (auto st = builder.validate(); !st) return st;
-  if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);
-  if (auto st = cetm.validate(); !st) return bad("scp.cetm: " + st.error().message);
-  return ok();
-}
 
 double curvature_error(const mesh::Topology& topo,
                        const Eigen::VectorXd& e,
@@ -106,6 +50,10 @@ struct Loop {
   double err = 0.0;                   // ‖K(e_l) − K0‖∞
   std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
   Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
+  double radius = 0.0;     // trust-region radius δ (0: off, the [CLW16] subproblem)
+  bool trust_off = false;  // the box failed at its smallest radius: off for the run
+  std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
+  std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
 
   // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
   // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
@@ -136,12 +84,49 @@ struct Loop {
   // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
   // symbolic analysis of the first subproblem is reused by every later one.
   ipm::Solver& solver_for(const ipm::Settings& is) {
-    if (!solver) {
-      solver.emplace(is);
+    std::optional<ipm::Solver>& slot = radius > 0.0 ? tr_solver : solver;
+    if (!slot) {
+      slot.emplace(is);
     } else {
-      (void)solver->set_stopping_rules(is);  // `is` derives from the validated s.ipm
+      (void)slot->set_stopping_rules(is);  // `is` derives from the validated s.ipm
     }
-    return *solver;
+    return *slot;
+  }
+
+  // The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
+  // the box rows, radius set (a second pattern: one more symbolic analysis per run).
+  variants::ProblemBuilder& sub() {
+    if (radius > 0.0) {
+      (void)tr_builder->set_trust_radius(radius);  // radius is finite and > 0
+      return *tr_builder;
+    }
+    return builder;
+  }
+
+  // After an accepted step from (e_prev, err_prev): the ratio-test update of the radius
+  // (trust_region.h), or switching the trust region on once a step is <= the trigger.
+  void update_trust_region(const Eigen::VectorXd& e_prev,
+                           double err_prev,
+                           double model_err,
+                           IterationRecord& rec) {
+    const TrustStep t{err_prev - err, err_prev - model_err, rec.step, max_log_ratio(e, e_prev)};
+    if (radius > 0.0) {
+      radius = next_trust_radius(radius, t, s.trust_rule);
+      return;
+    }
+    if (!s.trust_region || trust_off || rec.step > s.trust_region_trigger_step) return;
+    if (!activate_trust_region()) return;
+    radius = std::clamp(2.0 * t.log_ratio, s.trust_rule.min_radius, s.trust_rule.max_radius);
+  }
+
+  bool activate_trust_region() {
+    if (tr_builder) return true;
+    variants::BuilderSettings bs = builder.settings();
+    bs.trust_region = true;
+    auto b = variants::ProblemBuilder::create(builder.input(), bs);
+    if (!b || !b->has_trust_region()) return false;  // e.g. hard curvature: no box rows
+    tr_builder.emplace(std::move(*b));
+    return true;
   }
 
   // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
@@ -151,18 +136,22 @@ struct Loop {
   // of the segment inside the bounds (bisection on θ in anchor + θ(e* − anchor)), so every
   // trial point of the line search can be inside. Without an anchor e* is returned as is
   // and the line search's bound check rejects what is outside.
+  // Pull target (Settings::pull_toward_iterate): e_l itself when it is strictly inside the
+  // bounds (then the pull only shortens the step e* − e_l and keeps its direction), else c·e0.
   Eigen::VectorXd into_bounds(const Eigen::VectorXd& e_star, IterationRecord& rec) const {
-    if (anchor.size() == 0 || builder.max_bound_violation(e_star) <= s.bound_tol_rel) {
-      return e_star;
-    }
-    double lo = 0.0, hi = 1.0;  // anchor + lo(e* − anchor) is inside, hi is outside
+    if (builder.max_bound_violation(e_star) <= s.bound_tol_rel) return e_star;
+    const bool to_iterate =
+        s.pull_toward_iterate && radius > 0.0 && builder.max_bound_violation(e) < -s.bound_tol_rel;
+    const Eigen::VectorXd& target = to_iterate ? e : anchor;
+    if (target.size() == 0) return e_star;
+    double lo = 0.0, hi = 1.0;  // target + lo(e* − target) is inside, hi is outside
     for (int k = 0; k < 40; ++k) {
       const double mid = 0.5 * (lo + hi);
-      const Eigen::VectorXd p = anchor + mid * (e_star - anchor);
+      const Eigen::VectorXd p = target + mid * (e_star - target);
       (builder.max_bound_violation(p) <= 0.0 ? lo : hi) = mid;
     }
     rec.pulled_to_bounds = 1.0 - lo;
-    return anchor + lo * (e_star - anchor);
+    return target + lo * (e_star - target);
   }
 
   double error_of(const Eigen::VectorXd& x) const {
@@ -236,11 +225,22 @@ struct Loop {
            (converged || near) && r.x.allFinite();
   }
 
+  // A loose point e* that had to be pulled into the bounds is a search direction only if
+  // the pull kept loose_pull_keep_min of the decrease the linear model predicts at the raw
+  // point: err − model(e*) >= keep·(err − model(raw)) (Settings::loose_pull_keep_min);
+  // otherwise the subproblem is solved exactly. NaN (no model) fails.
+  bool trusted_pull(double model_raw, double model_pulled) const {
+    if (s.loose_pull_keep_min == -std::numeric_limits<double>::infinity()) return true;
+    return err - model_pulled >= s.loose_pull_keep_min * (err - model_raw) && model_raw < err;
+  }
+
   // Halving line search [§7.2]: e_l + s(e* − e_l), s = 1, ½, ¼, …, the first trial that is a
   // metric inside the bounds and lowers ‖K − K0‖∞. Returns whether a step was accepted.
   // (Measured and dropped: halving on while the error falls and taking the best s gives
   // 2x fewer SCP iterations but up to 2% higher max √τ: the slow phase is where E drops.)
+  // A trial whose energy exceeds max_energy_growth·max(E(e_l), energy_floor) is rejected.
   bool line_search(const Eigen::VectorXd& e_star, IterationRecord& rec) {
+    const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
     double step_len = 1.0;
     for (int32_t k = 0; k <= s.max_halvings; ++k, step_len *= 0.5) {
       const Eigen::VectorXd trial = e + step_len * (e_star - e);
@@ -249,7 +249,7 @@ struct Loop {
         continue;
       }
       const double err_t = error_of(trial);
-      if (err_t < err) {
+      if (err_t < err && !(builder.energy(trial) > s.max_energy_growth * energy_l)) {
         e = trial;
         err = err_t;
         rec.step = step_len;
@@ -266,12 +266,16 @@ struct Loop {
     kernels::Timer t;
     IterationRecord rec;
     rec.iteration = ++sum.iterations;
-    auto lin = builder.linearize(e);
+    variants::ProblemBuilder& b = sub();
+    rec.trust_radius = radius;
+    const Eigen::VectorXd e_prev = e;
+    const double err_prev = err;
+    auto lin = b.linearize(e);
     if (!lin) return lin.error();
     rec.lambda = lin->lambda;
     if (!s.dump_cbf_prefix.empty()) {
       const std::string path = s.dump_cbf_prefix + std::to_string(sum.iterations) + ".cbf";
-      if (auto st = ipm::write_cbf(builder.problem(), path); !st) return st.error();
+      if (auto st = ipm::write_cbf(b.problem(), path); !st) return st.error();
     }
     // A loose subproblem whose point gives no descent is solved again exactly (once): an
     // inexact direction must not end the run (e.g. helmet's 11π cone, far from flat).
@@ -279,7 +283,7 @@ struct Loop {
     Expected<ipm::Result> res = make_error(ErrorCode::kInternal, "no subproblem solved");
     bool use = false, accepted = false;
     for (int attempt = 0; attempt < 2; ++attempt) {
-      res = solver_for(is).solve(builder.problem());
+      res = solver_for(is).solve(b.problem());
       if (!res) return res.error();
       sum.ipm_seconds += res->timings.total_s;
       sum.ipm_analyses += res->timings.analyses;
@@ -287,12 +291,22 @@ struct Loop {
       rec.ipm_iterations += res->iterations;
       rec.ipm_status = ipm::to_string(res->status);
       rec.ipm_tol = is.tol_gap_rel;
+      rec.pulled_to_bounds = 0.0;
       use = usable(*res, is);
-      accepted = use && line_search(into_bounds(builder.edge_lengths(res->x), rec), rec);
       const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
+      accepted = false;
+      if (use) {
+        const Eigen::VectorXd raw = b.edge_lengths(res->x);
+        const Eigen::VectorXd e_star = into_bounds(raw, rec);
+        rec.model_error = b.model_error(e_star);
+        const bool trusted = !loose || rec.pulled_to_bounds == 0.0 ||
+                             trusted_pull(b.model_error(raw), rec.model_error);
+        accepted = trusted && line_search(e_star, rec);
+      }
       if (accepted || !loose || res->status == ipm::Status::kMaxTime) break;
       is = subproblem_settings(true);
     }
+    if (accepted) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
     rec.curvature_error = err;
     rec.energy = builder.energy(e);
     rec.seconds = t.seconds();
@@ -309,6 +323,15 @@ struct Loop {
                     ipm::to_string(res->status) + " (pres " + fmt(res->pres) + ", gap " +
                     fmt(res->gap) + "): " + res->message;
       return false;
+    }
+    if (!accepted && radius > 0.0) {
+      // No step: a smaller box; at the smallest one, back to the [CLW16] subproblem for the
+      // rest of the run (helmet stopped 'no progress' at 0.08 rad with the box at 1e-3,
+      // where the plain subproblem still crawls on).
+      radius =
+          radius > s.trust_rule.min_radius ? std::max(s.trust_rule.min_radius, 0.25 * radius) : 0.0;
+      trust_off = radius == 0.0;
+      return true;
     }
     if (!accepted) {
       sum.reason = StopReason::kNoProgress;
@@ -359,7 +382,11 @@ Expected<Summary> minimize(variants::BuilderInput input,
             builder.input().e0,
             0.0,
             std::nullopt,
-            Eigen::VectorXd()};
+            Eigen::VectorXd(),
+            0.0,
+            false,
+            std::nullopt,
+            std::nullopt};
   loop.err = loop.error_of(loop.e);
   loop.find_anchor();
   if (settings.record_iterates) sum.iterates.push_back(loop.e);

@@ -2,7 +2,9 @@
 // linearize K at e_l, solve the SOCP of variants::ProblemBuilder, backtrack by halving the
 // step from e_l toward the SOCP solution e* until ‖K(e) − K0‖∞ decreases, repeat until flat;
 // once the error is below 1° hand over to the CETM Newton finisher [SSP08]. Subproblems are
-// solved inexactly while the error is large (Settings::subproblem_tol_*).
+// solved inexactly while the error is large (Settings::subproblem_tol_*); once SCP stalls
+// (an accepted step <= 1/16) a trust region on e/e_l with a ratio test takes over
+// (trust_region.h), and pulled loose points must keep the linear model's decrease.
 // Invariant: every accepted SCP iterate lies in the bounded set (it is a convex combination
 // of e_l and e*, both in the convex set [§7.2]; an inexact e* slightly outside is first
 // pulled in toward c·e0, and every trial is re-checked); a CETM result that leaves it is
@@ -22,6 +24,7 @@
 #include "ipm/settings.h"
 #include "ipm/status.h"
 #include "kernels/expected.h"
+#include "scp/trust_region.h"
 #include "variants/problem_builder.h"
 
 namespace bdflat::scp {
@@ -67,7 +70,44 @@ struct Settings {
   double subproblem_tol_max = 1e-4;     // loosest IPM tolerance (1e-8 = exact solves)
   double subproblem_tol_factor = 1e-4;  // tol_l per radian of curvature error
   int32_t subproblem_max_iter = 0;      // IPM iteration cap per SCP step (0: ipm.max_iter)
-  bool record_iterates = false;         // keep every accepted iterate in Summary::iterates (tests)
+  // A loose point e* that was pulled into the bounds is used only if the pull kept this
+  // fraction of the decrease the linear model [§7.1] predicts at the raw point:
+  //   ‖r‖ − model(e*) >= keep·(‖r‖ − model(raw)),  model(e) = ‖r_l − J_l(e − e_l)‖∞;
+  // otherwise the subproblem is solved exactly first. Measured on penner-closed-myles/helmet
+  // (V1, 11π cone): from SCP step 8 on (error < 1.4 rad, max τ ~ 1e4, min σb² ~ 1e-4 ~ the
+  // loose feasibility tolerance) loose e* had invalid triangles, the pull toward c·e0 moved
+  // them 1-20% of the way to e0, and the model predicted 1.3-22× the current error at the
+  // pulled point (0.1-0.25× at the raw one; exact solves ~1e-4×): the halving line search
+  // crept (steps 1e-2 ... 1.9e-9, 14 iterations at 0.43 rad). -inf: the previous rule
+  // (exact re-solve only when no step lowers the error).
+  double loose_pull_keep_min = 0.5;
+  // Trust region (trust_region.h): once an accepted step is <= trust_region_trigger_step,
+  // later subproblems get the box e_l·exp(−δ) ≤ e ≤ e_l·exp(δ) with the ratio-test radius.
+  // Measured on helmet with exact solves: e* changed edges by up to 14x, the model predicted
+  // ~1e-5 rad at e* and the truth was 2.9 rad (0.42 at s = 1/8): the full SOCP step is far
+  // outside where the linearization holds. Models whose steps stay > 1/16 never switch it on.
+  // Off by default: with it, helmet reaches 0.0055 rad in 120 s (0.020 without) and femur
+  // 0.0013 rad in 69 SCP iterations (0.029 in 49 without), but femur's max τ stays at 174
+  // where plain SCP has lowered it to 40, and aircraft flattens in 27 instead of 83 SCP
+  // iterations with max √τ +0.29% (the other 7 regression models unchanged): a trade-off
+  // for the lead to decide (CLI --trust-region).
+  bool trust_region = false;
+  double trust_region_trigger_step = 1.0 / 16;  // switch on after an accepted step <= this
+  TrustRule trust_rule;                         // radius bounds and ratio-test constants
+  // While the trust region is on, pull a point e* outside the bounds toward e_l (if e_l is
+  // strictly inside) instead of c·e0. Off by default, measured on helmet (V1, 11π cone):
+  // with c·e0 an exact ("almost solved") e* with an invalid triangle was pulled out of a box
+  // of radius 1e-3, the model predicted 12-27 rad there (error 0.055) and the run stopped
+  // (no progress); with e_l the iterates chased that invalid e* (step 1/2 each time, E
+  // doubling per step up to 1e11) until the IPM failed, or crawled at 0.085 rad.
+  bool pull_toward_iterate = false;
+  // The line search also rejects a trial with E > max_energy_growth·max(E(e_l), floor).
+  // Measured on helmet (V1, trust region on): an IPM "numerical_error" point gave a trial
+  // with E = 3.4e15 from E(e_l) = 1.7e4 (one triangle almost degenerate) that lowered the
+  // curvature error; the next λ = 3.4e18 broke the IPM (SCP error). Accepted steps grew E by
+  // at most 6x per step elsewhere on helmet and the regression set.
+  double max_energy_growth = 1e3;
+  bool record_iterates = false;       // keep every accepted iterate in Summary::iterates (tests)
   std::string dump_cbf_prefix;        // if set: subproblem l is written to <prefix><l>.cbf (replay)
   variants::BuilderSettings builder;  // variant, soft/hard curvature, λ rule
   ipm::Settings ipm;                  // interior-point solver settings for every subproblem
@@ -87,8 +127,10 @@ struct IterationRecord {
   int32_t ipm_iterations = 0;   // IPM iterations (CETM: Newton iterations)
   double ipm_tol = 0;           // gap/feasibility tolerance of the subproblem (0 for CETM)
   double pulled_to_bounds = 0;  // e* was outside the bounds: 1 − θ of the pull toward c·e0
-  std::string ipm_status;       // ipm::to_string(status) or cetm::to_string(status)
-  double seconds = 0;           // wall time of this iteration
+  double model_error = 0;   // the linear model's ‖r_l − J_l(e* − e_l)‖∞ at the used e*
+  double trust_radius = 0;  // δ of the subproblem's box (0: no trust region)
+  std::string ipm_status;   // ipm::to_string(status) or cetm::to_string(status)
+  double seconds = 0;       // wall time of this iteration
 };
 
 struct Summary {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "variants/builder_detail.h"
@@ -158,6 +159,15 @@ void ProblemBuilder::assemble() {
       h.push_back(-fb.min_sigma_b_sq);
     }
   }
+  trust_first_row_ = -1;
+  if (soft && settings_.trust_region) {  // x_e ≤ h_+ and −x_e ≤ h_− (values: write_trust_rows)
+    trust_first_row_ = row;
+    for (int32_t e = 0; e < topo.num_edges; ++e) {
+      trip.emplace_back(row++, e, 1.0);
+      trip.emplace_back(row++, e, -1.0);
+    }
+    h.resize(static_cast<size_t>(row), 0.0);
+  }
   num_nonneg_ = row;
   problem_.cones = ipm::ConeDims{};
   problem_.cones.nonneg = num_nonneg_;
@@ -234,6 +244,9 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     r[c] = input_.target_curvature[v] - K[v];  // r_l = K0 − K(e_l)   [Eq. 13]
   }
   lin.residual_inf = num_constrained_ > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
+  x_l_ = x;
+  r_l_ = r;
+  write_trust_rows();
   const bool hard = problem_.A.rows() > 0;
   double* gv = problem_.G.valuePtr();
   double* av = problem_.A.valuePtr();
@@ -260,6 +273,45 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     problem_.q[layout_.u] = lin.lambda;
   }
   return lin;
+}
+
+Status ProblemBuilder::set_trust_radius(double delta) {
+  if (trust_first_row_ < 0) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "set_trust_radius: the builder has no trust-region rows "
+                      "(BuilderSettings.trust_region, soft curvature with constrained vertices)");
+  }
+  if (!(delta > 0.0) || !std::isfinite(delta)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "set_trust_radius: delta must be > 0 and finite");
+  }
+  trust_radius_ = delta;
+  write_trust_rows();
+  return ok();
+}
+
+// Box rows [trust region]: e_l·exp(−δ) ≤ e ≤ e_l·exp(δ), in solver units x = e / scale.
+// e_l is inside, so the (soft) subproblem stays feasible.
+void ProblemBuilder::write_trust_rows() {
+  if (trust_first_row_ < 0 || x_l_.size() == 0) return;
+  const double up = std::exp(trust_radius_), down = std::exp(-trust_radius_);
+  for (int32_t e = 0; e < layout_.num_edges; ++e) {
+    problem_.h[trust_first_row_ + 2 * e] = up * x_l_[e];
+    problem_.h[trust_first_row_ + 2 * e + 1] = -down * x_l_[e];
+  }
+}
+
+double ProblemBuilder::model_error(const Eigen::VectorXd& e) const {
+  if (num_constrained_ == 0) return 0.0;
+  if (x_l_.size() == 0 || e.size() != x_l_.size()) return std::numeric_limits<double>::quiet_NaN();
+  // r_l − J_l (x − x_l), x = e / scale: J is stored in solver units (see linearize()).
+  const Eigen::VectorXd dK = jacobian_->matrix() * (e / scale_ - x_l_);
+  double worst = 0.0;
+  for (int32_t c = 0; c < num_constrained_; ++c) {
+    const mesh::Index v = constrained_vertices_[static_cast<size_t>(c)];
+    worst = std::max(worst, std::abs(r_l_[c] - dK[v]));
+  }
+  return worst;
 }
 
 Eigen::VectorXd ProblemBuilder::edge_lengths(const Eigen::VectorXd& x) const {

@@ -28,6 +28,8 @@ struct BuilderSettings {
   bool hard_curvature = false;  // true: linearized equality J e = r (Eq. 12); false: soft ∞-norm
   double lambda_factor = 100.0;  // λ_l = lambda_factor·max(E(e_l), energy_floor)/‖r_l‖∞ [§7.2]
   double energy_floor = 1.0;  // keeps λ > 0 where E(e_l) = 0 (V3/V4 at e0; paper: none)
+  bool trust_region =
+      false;  // soft mode: 2|E| rows e_l·exp(−δ) ≤ e ≤ e_l·exp(δ) (δ: set_trust_radius)
 
   [[nodiscard]] Status validate() const;
 };
@@ -95,6 +97,17 @@ class ProblemBuilder {
   [[nodiscard]] const BuilderSettings& settings() const { return settings_; }
   [[nodiscard]] const std::vector<double>& face_weights() const { return weights_; }
 
+  // Trust-region radius δ > 0 (log scale per edge) of the box rows; takes effect now if
+  // linearize() ran, else at the next one. Error if the builder has no box rows.
+  Status set_trust_radius(double delta);
+  [[nodiscard]] double trust_radius() const { return trust_radius_; }
+  [[nodiscard]] bool has_trust_region() const { return trust_first_row_ >= 0; }
+
+  // The linear model of the last linearize() at e (original units):
+  //   ‖K0 − K(e_l) − J_l (e − e_l)‖∞ over V_c   [CLW16 §7.1, Eq. 13]
+  // (the curvature error the SOCP "predicts" at e; at e = e_l it is ‖r_l‖∞). 0 if |V_c| = 0; NaN
+  // before the first linearize() or for a wrong-sized e.
+  [[nodiscard]] double model_error(const Eigen::VectorXd& e) const;
   // e (original units) from a solver point x.
   [[nodiscard]] Eigen::VectorXd edge_lengths(const Eigen::VectorXd& x) const;
   // The variant's energy E(e) [§8.1], evaluated with metric::distortion.
@@ -132,6 +145,11 @@ class ProblemBuilder {
   VariableLayout layout_;
   std::vector<ConeTag> tags_;
   std::optional<curvature::CurvatureJacobian> jacobian_;  // fixed pattern, refilled per l
+  int32_t trust_first_row_ = -1;  // first of the 2|E| box rows in G (-1: none)
+  double trust_radius_ = 1.0;     // δ of the box rows
+  void write_trust_rows();
+  Eigen::VectorXd x_l_;             // e_l / scale of the last linearize() (empty before)
+  Eigen::VectorXd r_l_;             // r_l = K0 − K(e_l) per constrained vertex
   std::vector<int32_t> jac_plus_;   // per nonzero of J: value slot in G (or A), -1 if unused
   std::vector<int32_t> jac_minus_;  // per nonzero of J: value slot of the "−" row in G
   ipm::Problem problem_;

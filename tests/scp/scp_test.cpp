@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -81,15 +82,18 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
         CHECK(err <= 1e-3);
       }
       CHECK(sum->history.size() >= 1);
-      // One symbolic analysis for the whole run, although the subproblem accuracy changes.
+      // One symbolic analysis for the whole run, although the subproblem accuracy changes
+      // (plus one for the trust-region subproblem's pattern, if a small step switched it on).
       std::vector<double> levels;
+      bool boxed = false;
+      for (const auto& h : sum->history) boxed = boxed || h.trust_radius > 0.0;
       for (const auto& h : sum->history) {
         if (!h.cetm && std::find(levels.begin(), levels.end(), h.ipm_tol) == levels.end()) {
           levels.push_back(h.ipm_tol);
         }
       }
       INFO("accuracy levels " << levels.size());
-      CHECK(sum->ipm_analyses == 1);
+      CHECK(sum->ipm_analyses == (boxed ? 2 : 1));
       REQUIRE(sum->iterates.size() >= 2);
       // Every SCP iterate inside the bounds (convexity, §7.2); the CETM result too.
       for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
@@ -366,4 +370,132 @@ TEST_CASE("scp.time_limit_reaches_inside_the_socp") {
   CHECK(sum->reason == scp::StopReason::kTimeLimit);
   REQUIRE(sum->history.size() <= 1);
   if (!sum->history.empty()) CHECK(sum->history.front().ipm_status == "max_time");
+}
+
+TEST_CASE("scp.trust_radius_rule") {
+  // [NW06 Alg. 4.1] in log scale: shrink on a poor model or a cut step, grow on a good full
+  // step that used the box, clamp to [min, max].
+  const scp::TrustRule rule;
+  CHECK(scp::trust_ratio({0.1, 0.2, 1.0, 0.0}) == doctest::Approx(0.5));
+  CHECK(scp::trust_ratio({0.1, 0.0, 1.0, 0.0}) == 1.0);  // model saw no decrease, truth did
+  CHECK(scp::trust_ratio({0.1, -1.0, 1.0, 0.0}) == 1.0);
+  CHECK(scp::next_trust_radius(0.4, {0.01, 0.2, 1.0, 0.4}, rule) == doctest::Approx(0.2));
+  CHECK(scp::next_trust_radius(0.4, {0.19, 0.2, 0.5, 0.2}, rule) == doctest::Approx(0.2));
+  CHECK(scp::next_trust_radius(0.4, {0.19, 0.2, 1.0, 0.4}, rule) == doctest::Approx(0.8));
+  CHECK(scp::next_trust_radius(0.4, {0.19, 0.2, 1.0, 0.1}, rule) == doctest::Approx(0.4));
+  CHECK(scp::next_trust_radius(0.4, {0.1, 0.2, 1.0, 0.4}, rule) == doctest::Approx(0.4));
+  CHECK(scp::next_trust_radius(rule.min_radius, {0.0, 0.2, 0.5, 0.0}, rule) == rule.min_radius);
+  CHECK(scp::next_trust_radius(rule.max_radius, {0.2, 0.2, 1.0, 7.0}, rule) == rule.max_radius);
+  const Eigen::VectorXd a = Eigen::Vector3d(1.0, 2.0, 4.0), b = Eigen::Vector3d(2.0, 2.0, 1.0);
+  CHECK(scp::max_log_ratio(a, b) == doctest::Approx(std::log(4.0)));
+  scp::Settings bad;
+  bad.trust_rule.min_radius = 0.0;
+  CHECK(!bad.validate());
+  bad = {};
+  bad.trust_region_trigger_step = 0.0;
+  CHECK(!bad.validate());
+  bad = {};
+  bad.trust_rule.shrink_factor = 1.0;
+  CHECK(!bad.validate());
+}
+
+TEST_CASE("scp.trust_region_keeps_steps_in_the_box") {
+  // Trigger after every step: from SCP step 2 on the subproblem has the box
+  // e_l·exp(−δ) ≤ e ≤ e_l·exp(δ); each accepted iterate is within the radius it was solved
+  // with (checked on the recorded iterates), the run still flattens, and the second pattern
+  // costs exactly one more symbolic analysis.
+  Disk d;
+  scp::Settings s;
+  s.trust_region = true;
+  s.trust_region_trigger_step = 1.0;
+  s.use_cetm = false;
+  s.record_iterates = true;
+  s.subproblem_tol_max = 1e-8;  // exact solves: the box holds to the IPM tolerance
+  s.flat_tol_abs = 1e-8;        // without CETM, below ~1e-9 rad the angle sums are noise
+  auto sum = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(sum);
+  INFO(sum->message);
+  CHECK(sum->status == scp::Status::kFlat);
+  CHECK(sum->ipm_analyses == 2);
+  bool boxed = false;
+  size_t j = 0;  // iterates[j] = e_l of history record k (rejected steps add no iterate)
+  CHECK(sum->history.front().trust_radius == 0.0);
+  for (const auto& h : sum->history) {
+    if (h.step == 0.0) continue;
+    REQUIRE(j + 1 < sum->iterates.size());
+    if (h.trust_radius > 0.0) {
+      boxed = true;
+      CHECK(scp::max_log_ratio(sum->iterates[j + 1], sum->iterates[j]) <=
+            h.trust_radius * (1 + 1e-5) + 1e-9);
+    }
+    ++j;
+  }
+  CHECK(boxed);
+  scp::Settings off = s;
+  off.trust_region = false;
+  auto plain = scp::minimize(d.input(Variant::kV1), off);
+  REQUIRE(plain);
+  CHECK(plain->ipm_analyses == 1);
+  for (const auto& h : plain->history) CHECK(h.trust_radius == 0.0);
+}
+
+TEST_CASE("scp.pulled_loose_points_must_keep_the_model_decrease") {
+  // K <= 1.1 on the bumpy disk (as in loose_solutions_are_pulled_into_the_bounds): loose e*
+  // land outside the active bound and are pulled toward c·e0. With keep = 1 a pulled loose
+  // point is a direction only if the pull lost none of the linear model's predicted decrease
+  // (never here): every such step is re-solved exactly, so no record keeps a loose, pulled
+  // point. With keep = -inf (the old rule) loose pulled points are used.
+  Disk d;
+  auto run = [&](double keep) {
+    scp::Settings s;
+    s.subproblem_tol_max = 1e-3;
+    s.subproblem_tol_factor = 1e-2;
+    s.max_iterations = 15;
+    s.loose_pull_keep_min = keep;
+    auto sum = scp::minimize(d.input(Variant::kV1, {variants::kNoUpperBound, 0.0, 1.1 * 1.1}), s);
+    REQUIRE(sum);
+    CHECK(sum->status == scp::Status::kNotFlat);
+    int loose_pulled = 0;
+    for (const auto& h : sum->history) {
+      if (h.ipm_tol > 1e-8 && h.pulled_to_bounds > 0.0) ++loose_pulled;
+    }
+    return loose_pulled;
+  };
+  CHECK(run(-std::numeric_limits<double>::infinity()) > 0);
+  CHECK(run(1.0) == 0);
+  scp::Settings bad;
+  bad.loose_pull_keep_min = 1.5;
+  CHECK(!bad.validate());
+  bad.loose_pull_keep_min = std::nan("");
+  CHECK(!bad.validate());
+}
+
+TEST_CASE("scp.energy_growth_guard") {
+  // The line search rejects a trial with E > max_energy_growth·max(E(e_l), energy_floor):
+  // with a 1.05 cap every accepted step obeys it (E from the recorded iterates); the default
+  // (1e3) lets the first steps on the disk grow E by more than 5%.
+  Disk d;
+  auto max_growth = [&](double cap) {
+    scp::Settings s;
+    s.max_energy_growth = cap;
+    s.max_iterations = 10;
+    s.use_cetm = false;
+    s.record_iterates = true;
+    auto in = d.input(Variant::kV1);
+    auto b = variants::ProblemBuilder::create(in, s.builder);
+    REQUIRE(b);
+    auto sum = scp::minimize(in, s);
+    REQUIRE(sum);
+    REQUIRE(sum->iterates.size() >= 2);
+    double g = 0.0;
+    for (size_t k = 1; k < sum->iterates.size(); ++k) {
+      g = std::max(g, b->energy(sum->iterates[k]) / std::max(b->energy(sum->iterates[k - 1]), 1.0));
+    }
+    return g;
+  };
+  CHECK(max_growth(1.05) <= 1.05 * (1 + 1e-12));
+  CHECK(max_growth(1e3) > 1.05);
+  scp::Settings bad;
+  bad.max_energy_growth = 1.0;
+  CHECK(!bad.validate());
 }

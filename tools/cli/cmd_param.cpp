@@ -44,6 +44,7 @@ constexpr const char* kUsage =
     "  --max-iterations N    SCP iterations (default 500)\n"
     "  --time-limit S        wall-clock limit in seconds\n"
     "  --no-cetm             no CETM finisher [§8.2]\n"
+    "  --trust-region        trust region on e/e_l once SCP steps get small (scp::Settings)\n"
     "  --quiet               no per-iteration progress on stderr\n"
     "  --dump-socp PREFIX    write SCP subproblem l as PREFIX<l>.cbf (for solver replay)\n"
     "  --subproblem-tol X    loosest IPM gap/feasibility tolerance of an SCP step (default 1e-4;\n"
@@ -108,6 +109,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   }
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
+  s->scp.trust_region = a.has("--trust-region");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
   s->scp.builder.hard_curvature = a.has("--hard-curvature");
   if (auto st = s->validate(); !st) return st.error().message;
@@ -163,7 +165,7 @@ int run_param(const std::vector<std::string>& argv) {
   ArgSpec spec;
   spec.flags = {
       "--help",    "-h",      "--cones-one-based", "--cones-curvature", "--cones-renormalize",
-      "--no-cetm", "--quiet", "--hard-curvature"};
+      "--no-cetm", "--quiet", "--hard-curvature",  "--trust-region"};
   spec.options = {"--cones",
                   "--variant",
                   "--reference",

@@ -1,0 +1,83 @@
+// scp::Status / StopReason names and scp::Settings::validate() [CLW16 §7.2]: the first bad
+// field is named in the error. Invariant: every enumerator has a name (no default case).
+#include <cmath>
+#include <string>
+
+#include "scp/scp.h"
+
+namespace bdflat::scp {
+
+const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::kFlat:
+      return "flat";
+    case Status::kNotFlat:
+      return "not_flat";
+    case Status::kError:
+      return "error";
+  }
+  return "?";
+}
+
+const char* to_string(StopReason r) noexcept {
+  switch (r) {
+    case StopReason::kFlat:
+      return "flat";
+    case StopReason::kMaxIterations:
+      return "max_iterations";
+    case StopReason::kTimeLimit:
+      return "time_limit";
+    case StopReason::kNoProgress:
+      return "no_progress";
+    case StopReason::kSolverFailure:
+      return "solver_failure";
+  }
+  return "?";
+}
+
+bdflat::Status Settings::validate() const {
+  auto bad = [](const std::string& m) { return make_error(ErrorCode::kInvalidArgument, m); };
+  if (max_iterations < 0) return bad("scp.max_iterations must be >= 0");
+  if (!(time_limit_s > 0.0)) return bad("scp.time_limit_s must be > 0");
+  if (!(flat_tol_abs > 0.0) || !std::isfinite(flat_tol_abs))
+    return bad("scp.flat_tol_abs must be > 0");
+  if (max_halvings < 0 || max_halvings > 60) return bad("scp.max_halvings must be in [0, 60]");
+  if (!(cetm_threshold > 0.0)) return bad("scp.cetm_threshold must be > 0");
+  if (!(cetm_retry_factor > 0.0 && cetm_retry_factor < 1.0)) {
+    return bad("scp.cetm_retry_factor must be in (0, 1)");
+  }
+  if (!(bound_tol_rel >= 0.0)) return bad("scp.bound_tol_rel must be >= 0");
+  if (!(subproblem_tol_max > 0.0 && subproblem_tol_max <= 0.1)) {
+    return bad("scp.subproblem_tol_max must be in (0, 0.1]");
+  }
+  if (!(subproblem_tol_factor >= 0.0) || !std::isfinite(subproblem_tol_factor)) {
+    return bad("scp.subproblem_tol_factor must be >= 0 and finite");
+  }
+  if (subproblem_max_iter < 0) return bad("scp.subproblem_max_iter must be >= 0");
+  if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
+  if (!(cetm_stall_step > 0.0 && cetm_stall_step <= 1.0)) {
+    return bad("scp.cetm_stall_step must be in (0, 1]");
+  }
+  if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
+  if (!(trust_region_trigger_step > 0.0 && trust_region_trigger_step <= 1.0)) {
+    return bad("scp.trust_region_trigger_step must be in (0, 1]");
+  }
+  if (!(trust_rule.min_radius > 0.0 && trust_rule.min_radius <= trust_rule.max_radius) ||
+      !std::isfinite(trust_rule.max_radius)) {
+    return bad("scp.trust_rule: need 0 < min_radius <= max_radius < inf");
+  }
+  if (!(trust_rule.shrink_ratio >= 0.0 && trust_rule.shrink_ratio < trust_rule.grow_ratio) ||
+      !(trust_rule.shrink_factor > 0.0 && trust_rule.shrink_factor < 1.0)) {
+    return bad("scp.trust_rule: need 0 <= shrink_ratio < grow_ratio, shrink_factor in (0, 1)");
+  }
+  if (!(max_energy_growth > 1.0)) return bad("scp.max_energy_growth must be > 1 (+inf: off)");
+  if (!(loose_pull_keep_min <= 1.0)) {
+    return bad("scp.loose_pull_keep_min must be <= 1 (-inf: trust every pulled loose point)");
+  }
+  if (auto st = builder.validate(); !st) return st;
+  if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);
+  if (auto st = cetm.validate(); !st) return bad("scp.cetm: " + st.error().message);
+  return ok();
+}
+
+}  // namespace bdflat::scp
