@@ -73,7 +73,7 @@ bool build_layout(Impl& s) {
     if (nc <= 0 || nr < nc) return false;
     for (int32_t j = 0; j < nc; ++j) {
       if (s.rows[static_cast<size_t>(s.pi[k] + j)] != s.super[k] + j) return false;
-      s.col_super[static_cast<size_t>(s.super[k] + j)] = k;
+      s.col_super[static_cast<size_t>(s.super[k]) + static_cast<size_t>(j)] = k;
       const double below = nr - j - 1;
       s.nnz_l += below + 1;
       s.flops += below * below + below;  // column j: rank-1 update of the rows below + scaling
