@@ -123,6 +123,27 @@ TEST_CASE("cli.param.threads_give_identical_output") {
   CHECK(sa == sb);
 }
 
+// A mesh large enough for the quasidefinite KKT path (our supernodal LDL' with parallel
+// subtrees, >= 5000 sparse variables): still byte-identical at 1 and 2 threads.
+TEST_CASE("cli.param.threads_give_identical_output_on_the_parallel_ldl_path") {
+  const std::string mesh = kShared + "/penner-closed-myles/block.obj";
+  if (!fs::exists(mesh)) {
+    MESSAGE("shared data absent: " << mesh << " skipped");
+    return;
+  }
+  const std::string a = scratch("b1.obj").string(), b = scratch("b2.obj").string();
+  const std::string base = kExe + " param " + mesh + " --cones " + kShared +
+                           "/penner-closed-myles/block_Th_hat --quiet --report " +
+                           scratch("b1.json").string() + " ";
+  REQUIRE(run(base + "--threads 1 -o " + a) == 0);
+  REQUIRE(run(base + "--threads 2 -o " + b) == 0);
+  const std::string sa = slurp(a), sb = slurp(b);
+  CHECK(!sa.empty());
+  CHECK(sa == sb);
+  auto j = nlohmann::json::parse(slurp(scratch("b1.json").string()));
+  CHECK(j["input"]["faces"].get<int>() > 3500);  // > 5000 edges: the quasidefinite path
+}
+
 TEST_CASE("cli.param.not_flat_goes_to_marked_file") {
   const std::string out = scratch("nf.obj").string();
   const std::string marked = scratch("nf.not_flat.obj").string();
