@@ -188,15 +188,19 @@ struct Loop {
         if (lo <= hi) res->e *= std::clamp(1.0, lo, hi);
         const double err_c = error_of(res->e);
         const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
-        accepted = err_c <= s.flat_tol_abs && in_bounds;
         rec.curvature_error = err_c;
         rec.energy = builder.energy(res->e);
+        const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
+        const bool tame = rec.energy <= s.cetm_max_energy_growth * energy_l;
+        accepted = err_c <= s.flat_tol_abs && in_bounds && tame;
         if (accepted) {
           e = res->e;
           err = err_c;
           if (s.record_iterates) sum.iterates.push_back(e);
         } else if (!in_bounds) {
           rec.ipm_status += " (leaves the bounds: rejected)";
+        } else if (!tame) {
+          rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected)";
         }
       }
     } else {

@@ -219,6 +219,7 @@ TEST_CASE("scp.cetm_gate") {
   open.cetm_threshold = 10.0;
   open.cetm_threshold_rel = 10.0;
   open.cetm_min_iterations = 0;
+  open.cetm_max_energy_growth = 1e300;  // no energy guard (below)
   auto a = scp::minimize(d.input(Variant::kV1), open);
   auto b = scp::minimize(d.input(Variant::kV1), {});
   REQUIRE(a);
@@ -232,6 +233,24 @@ TEST_CASE("scp.cetm_gate") {
   scp::Settings bad;
   bad.cetm_threshold_rel = 0.0;
   CHECK(!bad.validate());
+  bad = {};
+  bad.cetm_max_energy_growth = 0.0;
+  CHECK(!bad.validate());
+  // The energy guard: CETM's flat metric from e0 has E = a->final_energy > 1.5 E(e0) here, so
+  // the default guard rejects it; with a guard of 0.5 every CETM attempt is rejected and SCP
+  // goes on.
+  CHECK(a->final_energy > 1.5 * a->initial_energy);
+  scp::Settings guarded = open;
+  guarded.cetm_max_energy_growth = 0.5;
+  guarded.max_iterations = 3;
+  auto c = scp::minimize(d.input(Variant::kV1), guarded);
+  REQUIRE(c);
+  CHECK_FALSE(c->cetm_accepted);
+  CHECK(c->cetm_attempts >= 1);
+  REQUIRE_FALSE(c->history.empty());
+  CHECK(c->history.front().cetm);
+  CHECK(c->history.front().ipm_status.find("rejected") != std::string::npos);
+  CHECK(c->iterations >= 1);  // SCP ran after the rejection
 }
 
 TEST_CASE("scp.cetm_when_scp_stalls") {
