@@ -60,11 +60,12 @@ struct Settings {
   double cetm_stall_step = 1.0 / 16;  // also try CETM below cetm_threshold once an accepted SCP
                                       // step is <= this (SCP stalls: bff-input/maze starts at
                                       // 6e-6 rad and SCP crawls at 3.8e-6 with λ ~ 3e7)
-  double cetm_max_energy_growth = 1.5;  // a flat CETM metric is accepted only if its energy
+  double cetm_max_energy_growth = 4.0;  // a flat CETM metric is accepted only if its energy
                                         // <= this × E(e_l): on bff-input/cowhead (30K faces, a
                                         // disk) CETM from 0.0096 rad gave max √τ 151 (E 8.3 ->
                                         // 2.3e4: the ∞-norm gate lets ~1e4 vertices carry error);
                                         // accepted CETM steps elsewhere changed E by <= 1%
+                                        // (V1 face, horse) or 1.7x (V4 spothead)
   double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
   // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
   //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),
