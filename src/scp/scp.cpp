@@ -54,6 +54,7 @@ struct Loop {
   bool trust_off = false;  // the box failed at its smallest radius: off for the run
   std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
   std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
+  std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
 
   // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
   // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
@@ -265,6 +266,38 @@ struct Loop {
     return false;
   }
 
+  // Solves subproblem b with `solver` at settings `is` and, if the result is usable, runs the
+  // line search from its (bounds-pulled) point; accounting into sum / rec.
+  bdflat::Status solve_and_search(ipm::Solver& with,
+                                  const ipm::Settings& is,
+                                  variants::ProblemBuilder& b,
+                                  Expected<ipm::Result>& res,
+                                  IterationRecord& rec,
+                                  bool& use,
+                                  bool& accepted) {
+    res = with.solve(b.problem());
+    if (!res) return res.error();
+    sum.ipm_seconds += res->timings.total_s;
+    sum.ipm_analyses += res->timings.analyses;
+    sum.ipm_iterations += res->iterations;
+    rec.ipm_iterations += res->iterations;
+    rec.ipm_status = ipm::to_string(res->status);
+    rec.ipm_tol = is.tol_gap_rel;
+    rec.pulled_to_bounds = 0.0;
+    use = usable(*res, is);
+    const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
+    accepted = false;
+    if (use) {
+      const Eigen::VectorXd raw = b.edge_lengths(res->x);
+      const Eigen::VectorXd e_star = into_bounds(raw, rec);
+      rec.model_error = b.model_error(e_star);
+      const bool trusted = !loose || rec.pulled_to_bounds == 0.0 ||
+                           trusted_pull(b.model_error(raw), rec.model_error);
+      accepted = trusted && line_search(e_star, rec);
+    }
+    return ok();
+  }
+
   // One SCP iteration. Returns false with sum.reason / message set when it cannot go on.
   Expected<bool> step() {
     kernels::Timer t;
@@ -287,28 +320,26 @@ struct Loop {
     Expected<ipm::Result> res = make_error(ErrorCode::kInternal, "no subproblem solved");
     bool use = false, accepted = false;
     for (int attempt = 0; attempt < 2; ++attempt) {
-      res = solver_for(is).solve(b.problem());
-      if (!res) return res.error();
-      sum.ipm_seconds += res->timings.total_s;
-      sum.ipm_analyses += res->timings.analyses;
-      sum.ipm_iterations += res->iterations;
-      rec.ipm_iterations += res->iterations;
-      rec.ipm_status = ipm::to_string(res->status);
-      rec.ipm_tol = is.tol_gap_rel;
-      rec.pulled_to_bounds = 0.0;
-      use = usable(*res, is);
-      const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
-      accepted = false;
-      if (use) {
-        const Eigen::VectorXd raw = b.edge_lengths(res->x);
-        const Eigen::VectorXd e_star = into_bounds(raw, rec);
-        rec.model_error = b.model_error(e_star);
-        const bool trusted = !loose || rec.pulled_to_bounds == 0.0 ||
-                             trusted_pull(b.model_error(raw), rec.model_error);
-        accepted = trusted && line_search(e_star, rec);
+      if (auto st = solve_and_search(solver_for(is), is, b, res, rec, use, accepted); !st) {
+        return st.error();
       }
+      const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
       if (accepted || !loose || res->status == ipm::Status::kMaxTime) break;
       is = subproblem_settings(true);
+    }
+    if (!use && res->status != ipm::Status::kMaxTime && s.kkt_fallback) {
+      // The other KKT path, exact, with the full iteration cap (Settings::kkt_fallback).
+      ipm::Settings fs = subproblem_settings(true);
+      fs.max_iter = s.ipm.max_iter;
+      fs.kkt_method = res->kkt_method == ipm::KktMethod::kNormalCholmod
+                          ? ipm::KktMethod::kQuasidefiniteSupernodal
+                          : ipm::KktMethod::kNormalCholmod;
+      if (!fallback_solver) fallback_solver.emplace(fs);
+      (void)fallback_solver->set_stopping_rules(fs);
+      if (auto st = solve_and_search(*fallback_solver, fs, b, res, rec, use, accepted); !st) {
+        return st.error();
+      }
+      rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";
     }
     if (accepted) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
     rec.curvature_error = err;
@@ -389,6 +420,7 @@ Expected<Summary> minimize(variants::BuilderInput input,
             Eigen::VectorXd(),
             0.0,
             false,
+            std::nullopt,
             std::nullopt,
             std::nullopt};
   loop.err = loop.error_of(loop.e);

@@ -112,6 +112,10 @@ struct Settings {
   // with E = 3.4e15 from E(e_l) = 1.7e4 (one triangle almost degenerate) that lowered the
   // curvature error; the next λ = 3.4e18 broke the IPM (SCP error). Accepted steps grew E by
   // at most 6x per step elsewhere on helmet and the regression set.
+  bool kkt_fallback = true;  // an unusable subproblem (IPM failure, not the time limit) is solved
+                             // once more, exactly, by the other KKT path (normal equations <->
+                             // quasidefinite; their failure modes differ: V4 on bff-input/face
+                             // stopped on 'IPM max_iterations, gap 22.8' at SCP step 7)
   double max_energy_growth = 1e3;
   bool record_iterates = false;       // keep every accepted iterate in Summary::iterates (tests)
   std::string dump_cbf_prefix;        // if set: subproblem l is written to <prefix><l>.cbf (replay)

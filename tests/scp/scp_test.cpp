@@ -371,6 +371,30 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   CHECK(capped);
 }
 
+TEST_CASE("scp.kkt_fallback_on_ipm_failure") {
+  // A cap of 2 IPM iterations makes every subproblem unusable (no point near feasibility):
+  // without the fallback the run stops on a solver failure, with it the other KKT path solves
+  // the step exactly and the run ends flat.
+  Disk d;
+  scp::Settings s;
+  s.subproblem_max_iter = 2;
+  s.kkt_fallback = false;
+  auto off = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(off);
+  CHECK(off->status == scp::Status::kError);
+  CHECK(off->reason == scp::StopReason::kSolverFailure);
+  s.kkt_fallback = true;
+  auto on = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(on);
+  INFO(on->message);
+  CHECK(on->status == scp::Status::kFlat);
+  bool fell_back = false;
+  for (const auto& h : on->history) {
+    fell_back = fell_back || h.ipm_status.find("(fallback KKT ldl)") != std::string::npos;
+  }
+  CHECK(fell_back);
+}
+
 TEST_CASE("scp.time_limit_reaches_inside_the_socp") {
   // 7200 faces: one exact SOCP takes seconds. With a 0.3 s budget the IPM itself stops
   // (status max_time, its time_limit_s is the remaining budget) instead of finishing the
