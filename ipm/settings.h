@@ -67,7 +67,8 @@ struct Settings {
   int32_t unreduced_row_min_nnz = 4;        // quasidefinite: orthant rows with >= this many
                                             // sparse entries stay unreduced (grouped)
   int32_t quasidefinite_min_size = 5000;    // kAuto: quasidefinite from this many sparse variables
-                                            // (MUMPS's per-solve overhead loses below ~3K tri)
+                                            // (below it the normal path: on the SCP test
+                                            // disk's V5 the quasidefinite IPM stalls)
   kernels::Ordering ordering = kernels::Ordering::kMetis;  // CHOLMOD fill-reducing ordering
   bool dense_columns = true;          // keep dense columns out of the factor (bordered solve)
   int32_t dense_column_min_nnz = 40;  // a column of G is dense if nnz > max(this,

@@ -33,7 +33,10 @@ struct OpenBlasThreads {
   OpenBlasThreads() {
     set = reinterpret_cast<SetThreadsFn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
     get = reinterpret_cast<GetThreadsFn>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
-    if (set == nullptr || get == nullptr) set = nullptr, get = nullptr;
+    if (set == nullptr || get == nullptr) {  // both or neither
+      set = nullptr;
+      get = nullptr;
+    }
   }
 };
 

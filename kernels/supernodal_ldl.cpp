@@ -261,26 +261,17 @@ FactorStatus SupernodalLdl::analyze(const SparseMatrix& upper, Ordering ordering
   }
   s.outer_orig.assign(upper.outerIndexPtr(), upper.outerIndexPtr() + s.n + 1);
   s.inner_orig.assign(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros());
-  if (s.n == 0) {
-    s.nsuper = 0;
+  if (s.n == 0) {  // empty structure; one entry in each pointer array
+    const int32_t analyses = s.analyses;
+    s = Impl{};
     s.super.assign(1, 0);
     s.pi.assign(1, 0);
     s.px.assign(1, 0);
     s.upd_ptr.assign(1, 0);
-    s.rows.clear();
-    s.perm.clear();
-    s.dest.clear();
-    s.upd.clear();
-    s.task_root.clear();
-    s.top.clear();
-    s.top_pos.clear();
-    s.top_cols.clear();
-    s.split_mid.clear();
-    s.x.clear();
-    s.d.clear();
-    s.nnz_l = s.flops = 0.0;
+    s.a_ptr.assign(1, 0);
+    s.outer_orig.assign(1, 0);
     s.have_analysis = true;
-    ++s.analyses;
+    s.analyses = analyses + 1;
     return FactorStatus::kOk;
   }
   auto order = fill_reducing_order(upper, ordering);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "kernels/blas_info.h"
@@ -70,13 +71,17 @@ void gemm_nt(int m,
   dgemm_("N", "T", &m, &n, &k, &alpha, A, &lda, B, &ldb, &beta, C, &ldc);
 }
 
+// Per-thread scratch of one factorization, left uninitialized (every entry is written before
+// it is read: relmap per supernode, c and w per update / panel).
 struct Workspace {
-  std::vector<int32_t> relmap;  // row (permuted) -> local row of the current supernode
-  std::vector<double> c, w;
+  std::unique_ptr<int32_t[]> relmap;  // row (permuted) -> local row of the current supernode
+  std::unique_ptr<double[]> c, w;
   explicit Workspace(const Impl& s)
-      : relmap(static_cast<size_t>(s.n)),
-        c(static_cast<size_t>(std::max<int64_t>(s.max_c, 1))),
-        w(static_cast<size_t>(std::max<int64_t>(s.max_w, 1))) {}
+      : relmap(std::make_unique_for_overwrite<int32_t[]>(static_cast<size_t>(s.n))),
+        c(std::make_unique_for_overwrite<double[]>(
+            static_cast<size_t>(std::max<int64_t>(s.max_c, 1)))),
+        w(std::make_unique_for_overwrite<double[]>(
+            static_cast<size_t>(std::max<int64_t>(s.max_w, 1)))) {}
 };
 
 // Subtracts descendant u.d's update from target supernode t (block Lt, nrow nt).
@@ -87,12 +92,12 @@ void apply_update(
   const double* Ld = s.x.data() + s.px[u.d];
   const double* Dd = s.d.data() + s.super[u.d];
   const int32_t* rd = s.rows.data() + s.pi[u.d];
-  double* W = ws.w.data();
+  double* W = ws.w.get();
   for (int32_t j = 0; j < ncd; ++j) {
     for (int32_t i = 0; i < k; ++i)
       W[i + j * k] = Ld[u.p1 + i + static_cast<int64_t>(j) * nd] * Dd[j];
   }
-  double* C = ws.c.data();
+  double* C = ws.c.get();
   gemm_nt(m, k, ncd, 1.0, Ld + u.p1, nd, W, k, 0.0, C, m);
   const int32_t c0 = s.super[t];
   for (int32_t j = 0; j < k; ++j) {
@@ -139,7 +144,7 @@ bool dense_ldl(double* L, int32_t nr, int32_t nc, double* D, Workspace& ws, bool
     }
     if (j1 < nc) {  // A(j1:, j1:nc) -= L(j1:, j0:j1) D L(j1:nc, j0:j1)'
       const int32_t b = j1 - j0, mt = nr - j1, ntr = nc - j1;
-      double* W = ws.w.data();
+      double* W = ws.w.get();
       for (int32_t c = 0; c < b; ++c) {
         for (int32_t i = 0; i < ntr; ++i) {
           W[i + c * ntr] = L[j1 + i + static_cast<int64_t>(j0 + c) * nr] * D[j0 + c];
@@ -262,6 +267,20 @@ FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expecte
 
 namespace {
 
+// Calls f(task, lo, hi) for every parallel subtree [lo, hi] of the schedule (supernodes in
+// postorder), on the OpenMP threads; each call must only write data owned by its subtree.
+template <class F>
+void for_each_subtree(const Impl& s, F&& f) {
+  const auto ntasks = static_cast<int32_t>(s.task_root.size());
+#ifdef BDFLAT_HAVE_OPENMP
+#pragma omp parallel for schedule(dynamic, 1) if (ntasks > 1 && omp_get_max_threads() > 1)
+#endif
+  for (int32_t task = 0; task < ntasks; ++task) {
+    const int32_t hi = s.task_root[static_cast<size_t>(task)];
+    f(task, s.first_desc[static_cast<size_t>(hi)], hi);
+  }
+}
+
 // Forward substitution of supernode t on Y (n x k, permuted order). Rows at or beyond `split`
 // (the end of t's parallel subtree) belong to top supernodes: their updates go to buf (indexed
 // by top_pos, ntop per right-hand side) instead, so that concurrent subtrees never write the
@@ -312,19 +331,10 @@ void solve_permuted(const Impl& s, double* Y, int64_t k) {
   const int64_t n = s.n, ntop = static_cast<int64_t>(s.top_cols.size());
   const auto ntasks = static_cast<int32_t>(s.task_root.size());
   std::vector<double> buf(static_cast<size_t>(ntasks * ntop * k), 0.0);
-  auto range = [&](int32_t task, int32_t& lo, int32_t& hi) {
-    hi = s.task_root[static_cast<size_t>(task)];
-    lo = s.first_desc[static_cast<size_t>(hi)];
-  };
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (ntasks > 1 && omp_get_max_threads() > 1)
-#endif
-  for (int32_t task = 0; task < ntasks; ++task) {
-    int32_t lo = 0, hi = 0;
-    range(task, lo, hi);
+  for_each_subtree(s, [&](int32_t task, int32_t lo, int32_t hi) {
     double* b = buf.data() + static_cast<int64_t>(task) * ntop * k;
     for (int32_t t = lo; t <= hi; ++t) forward_supernode(s, t, Y, k, s.super[hi + 1], b);
-  }
+  });
   for (int32_t task = 0; task < ntasks; ++task) {
     const double* b = buf.data() + static_cast<int64_t>(task) * ntop * k;
     for (int64_t r = 0; r < k; ++r) {
@@ -338,14 +348,9 @@ void solve_permuted(const Impl& s, double* Y, int64_t k) {
     for (int64_t r = 0; r < k; ++r) Y[r * n + i] *= inv;
   });
   for (auto it = s.top.rbegin(); it != s.top.rend(); ++it) backward_supernode(s, *it, Y, k);
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (ntasks > 1 && omp_get_max_threads() > 1)
-#endif
-  for (int32_t task = 0; task < ntasks; ++task) {
-    int32_t lo = 0, hi = 0;
-    range(task, lo, hi);
+  for_each_subtree(s, [&](int32_t /*task*/, int32_t lo, int32_t hi) {
     for (int32_t t = hi; t >= lo; --t) backward_supernode(s, t, Y, k);
-  }
+  });
 }
 
 }  // namespace

@@ -85,7 +85,11 @@ struct Loop {
   // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
   // symbolic analysis of the first subproblem is reused by every later one.
   ipm::Solver& solver_for(const ipm::Settings& is) {
-    std::optional<ipm::Solver>& slot = radius > 0.0 ? tr_solver : solver;
+    return solver_in(radius > 0.0 ? tr_solver : solver, is);
+  }
+
+  // The solver in `slot`, created with `is` or given its stopping rules.
+  static ipm::Solver& solver_in(std::optional<ipm::Solver>& slot, const ipm::Settings& is) {
     if (!slot) {
       slot.emplace(is);
     } else {
@@ -334,9 +338,9 @@ struct Loop {
       fs.kkt_method = res->kkt_method == ipm::KktMethod::kNormalCholmod
                           ? ipm::KktMethod::kQuasidefiniteSupernodal
                           : ipm::KktMethod::kNormalCholmod;
-      if (!fallback_solver) fallback_solver.emplace(fs);
-      (void)fallback_solver->set_stopping_rules(fs);
-      if (auto st = solve_and_search(*fallback_solver, fs, b, res, rec, use, accepted); !st) {
+      if (auto st =
+              solve_and_search(solver_in(fallback_solver, fs), fs, b, res, rec, use, accepted);
+          !st) {
         return st.error();
       }
       rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";

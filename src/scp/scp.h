@@ -65,7 +65,7 @@ struct Settings {
                                         // disk) CETM from 0.0096 rad gave max √τ 151 (E 8.3 ->
                                         // 2.3e4: the ∞-norm gate lets ~1e4 vertices carry error);
                                         // accepted CETM steps elsewhere changed E by <= 1%
-                                        // (V1 face, horse) or 1.7x (V4 spothead)
+                                        // (V1 face, V2 spothead) or 1.7x (V4 spothead)
   double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
   // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
   //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),

@@ -150,7 +150,7 @@ SparseMatrix grid_qd(int g, std::mt19937& rng, int* negatives) {
   return S;
 }
 
-TEST_CASE("kernels.supernodal_ldl.grid_parallel_subtrees_match_mumps_bitwise_across_threads") {
+TEST_CASE("kernels.supernodal_ldl.grid_parallel_subtrees_bitwise_across_threads_match_mumps") {
   std::mt19937 rng(11);
   int neg = 0;
   const SparseMatrix S = grid_qd(110, rng, &neg);

@@ -19,10 +19,8 @@ using variants::Variant;
 
 namespace {
 
-struct Disk {
-  mesh::Mesh mesh = testing::bumpy_disk(4, 0.35);
-  mesh::Topology topo = *mesh::build_topology(mesh);
-  Eigen::VectorXd e0 = testing::squared_lengths(topo, mesh);
+struct Disk : testing::BumpyDisk {
+  Disk() : BumpyDisk(0.35) {}
 
   variants::BuilderInput input(Variant v, variants::FaceBounds user = {}) const {
     return testing::builder_input(topo, e0, v, user, {1.0, 0.0, 0.0});
@@ -237,7 +235,7 @@ TEST_CASE("scp.cetm_gate") {
   CHECK(!bad.validate());
   // The energy guard: CETM's flat metric from e0 has E = 1.65 E(e0) here (accepted at the
   // default 4x); with a guard of 0.5 every CETM attempt is rejected and SCP goes on.
-  CHECK(a->final_energy > 1.0 * a->initial_energy);
+  CHECK(a->final_energy > a->initial_energy);
   scp::Settings guarded = open;
   guarded.cetm_max_energy_growth = 0.5;
   guarded.max_iterations = 3;

@@ -16,10 +16,8 @@ using variants::Variant;
 
 namespace {
 
-struct Disk {
-  mesh::Mesh mesh = testing::bumpy_disk(4, 0.4);
-  mesh::Topology topo = *mesh::build_topology(mesh);
-  Eigen::VectorXd e0 = testing::squared_lengths(topo, mesh);
+struct Disk : testing::BumpyDisk {
+  Disk() : BumpyDisk(0.4) {}
   variants::BuilderInput input() const {
     return testing::builder_input(topo, e0, Variant::kV1, {}, {1.0, 0.0, 0.0});
   }

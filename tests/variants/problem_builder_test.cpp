@@ -17,10 +17,8 @@ using variants::Variant;
 
 namespace {
 
-struct Fixture {
-  mesh::Mesh mesh = testing::bumpy_disk(4, 0.4);
-  mesh::Topology topo = *mesh::build_topology(mesh);
-  Eigen::VectorXd e0 = testing::squared_lengths(topo, mesh);
+struct Fixture : testing::BumpyDisk {
+  Fixture() : BumpyDisk(0.4) {}
 
   // V5 reference: a mildly stretched map (A0, η0) on every face.
   variants::BuilderInput input(Variant v, variants::FaceBounds user = {}) const {

@@ -95,6 +95,18 @@ inline void flat_interior_targets(const mesh::Topology& topo,
   }
 }
 
+// bumpy_disk(n, bump) with its topology and squared edge lengths: the shared fixture of the
+// builder and SCP tests (each adds its own input() / helpers).
+struct BumpyDisk {
+  mesh::Mesh mesh;
+  mesh::Topology topo;
+  Eigen::VectorXd e0;
+  explicit BumpyDisk(double bump, int n = 4)
+      : mesh(bumpy_disk(n, bump)),
+        topo(*mesh::build_topology(mesh)),
+        e0(squared_lengths(topo, mesh)) {}
+};
+
 // Builder input on (topo, e0): every interior vertex flat, the variant's default bounds
 // tightened by `user`, and for V5 the same reference (A0, eta0) on every face.
 inline variants::BuilderInput builder_input(const mesh::Topology& topo,
