@@ -100,6 +100,25 @@ void ConeSet::product(const Eigen::VectorXd& u,
   });
 }
 
+void ConeSet::spectral_correction(const Eigen::VectorXd& v,
+                                  double lo,
+                                  double hi,
+                                  Eigen::VectorXd& d) const {
+  d.resize(m_);
+  auto move = [lo, hi](double l) { return std::max(std::clamp(l, lo, hi) - l, -hi); };
+  for (int32_t i = 0; i < l_; ++i) d[i] = move(v[i]);
+  kernels::parallel_for(num_soc(), [&](int64_t k) {
+    const int32_t o = off_[static_cast<size_t>(k)], n = dim_[static_cast<size_t>(k)];
+    const double* a = v.data() + o;
+    const double t = tail_norm(a, n);
+    const double d1 = move(a[0] + t), d2 = move(a[0] - t);
+    d[o] = 0.5 * (d1 + d2);
+    // ||v1|| = 0: both eigenvalues equal, d1 = d2 and the tail is zero for any direction.
+    const double f = t > 0.0 ? 0.5 * (d1 - d2) / t : 0.0;
+    for (int32_t i = 1; i < n; ++i) d[o + i] = f * a[i];
+  });
+}
+
 // u o w = v: w0 = (u0 v0 - u1'v1)/(u0^2 - |u1|^2), w1 = (v1 - w0 u1)/u0.
 void ConeSet::inverse_product(const Eigen::VectorXd& u,
                               const Eigen::VectorXd& v,

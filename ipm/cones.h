@@ -40,6 +40,13 @@ class ConeSet {
   void add_identity(Eigen::VectorXd& u, double t) const;
   // w = u o v (Jordan product).
   void product(const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd& w) const;
+  // Per block, with the Jordan spectral decomposition v = sum_i l_i c_i (orthant row: l = v;
+  // SOC: l = v0 +- ||v1||, c = (1, +-v1/||v1||)/2): d = sum_i max(clamp(l_i, lo, hi) - l_i, -hi)
+  // c_i, the move of the spectrum into [lo, hi], shortened to -hi from above [Gondzio 1996].
+  void spectral_correction(const Eigen::VectorXd& v,
+                           double lo,
+                           double hi,
+                           Eigen::VectorXd& d) const;
   // w = u \ v, the solution of u o w = v (u in int K).
   void inverse_product(const Eigen::VectorXd& u,
                        const Eigen::VectorXd& v,

@@ -64,6 +64,17 @@ const char* to_string(KktMethod m) noexcept {
   if (!(max_step_fraction > 0.0 && max_step_fraction < 1.0))
     return bad("max_step_fraction", "must be in (0, 1)");
   if (!(min_step >= 0.0 && min_step < 1.0)) return bad("min_step", "must be in [0, 1)");
+  if (max_correctors < 0) return bad("max_correctors", "must be >= 0");
+  if (!(corrector_step_increase > 0.0 && corrector_step_increase <= 1.0)) {
+    return bad("corrector_step_increase", "must be in (0, 1]");
+  }
+  if (!(corrector_beta_min > 0.0 && corrector_beta_min < 1.0 && corrector_beta_max > 1.0) ||
+      !std::isfinite(corrector_beta_max)) {
+    return bad("corrector_beta_min/corrector_beta_max", "must satisfy 0 < min < 1 < max < inf");
+  }
+  if (!(corrector_min_gain >= 1.0) || !std::isfinite(corrector_min_gain)) {
+    return bad("corrector_min_gain", "must be finite and >= 1");
+  }
   if (!(static_reg >= 0.0) || !std::isfinite(static_reg))
     return bad("static_reg", "must be finite and >= 0");
   if (!(static_reg_proportional >= 0.0 && static_reg_proportional < 1.0)) {

@@ -79,6 +79,9 @@ struct Solver::Impl {
                  double dkappa_rhs,
                  int32_t max_refine,
                  Dir& d);
+  // Gondzio centrality correctors on the combined direction dir (step st.alpha); see
+  // centrality_corrector.cpp. Updates dir and st.alpha.
+  void correct_centrality(const Metrics& mt, LoopState& st, Dir& dir);
   double step_length(const Dir& d, double fraction) const;
   void take_step(const Dir& d, double alpha);
   // One Mehrotra predictor-corrector iteration from the current iterate (whose metrics

@@ -129,6 +129,7 @@ bool Solver::Impl::predictor_corrector(const Metrics& mt, LoopState& st) {
   const double dk = it.tau * it.kappa + aff.tau * aff.kappa - st.sigma * mt.mu;
   direction(1.0 - st.sigma, ds, dk, -1, dir);
   st.alpha = step_length(dir, settings.max_step_fraction);
+  correct_centrality(mt, st, dir);
   st.refine = dir.refine;
   st.small_steps = st.alpha < settings.min_step ? st.small_steps + 1 : 0;
   take_step(dir, st.alpha);

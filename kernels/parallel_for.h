@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "kernels/blas_info.h"
+
 #ifdef BDFLAT_HAVE_OPENMP
 #include <omp.h>
 #endif
@@ -70,15 +72,18 @@ double parallel_max(int64_t n, double init, F&& f) {
   return total;
 }
 
-// Sets the OpenMP thread count for the lifetime of the object (0 = leave unchanged).
+// Sets the OpenMP thread count for the lifetime of the object (0 = leave unchanged) and
+// keeps OpenBLAS on one thread meanwhile, whatever `threads` is: OpenBLAS's results depend on
+// its own thread count (measured: penner-closed-myles/block's UV differed between 1 and 2
+// OpenBLAS threads through CHOLMOD), and at --threads 1 its idle threads kept the second core
+// busy spinning in sched_yield (helmet: 194% CPU, the second core all system time). Our
+// parallelism is OpenMP over independent work (kernels/parallel_for.h, supernodal_ldl).
 class ScopedNumThreads {
  public:
-  explicit ScopedNumThreads(int32_t threads) {
+  explicit ScopedNumThreads(int32_t threads) : blas_(1) {
 #ifdef BDFLAT_HAVE_OPENMP
     previous_ = omp_get_max_threads();
     if (threads > 0) omp_set_num_threads(threads);
-#else
-    (void)threads;
 #endif
   }
   ~ScopedNumThreads() {
@@ -90,6 +95,7 @@ class ScopedNumThreads {
   ScopedNumThreads& operator=(const ScopedNumThreads&) = delete;
 
  private:
+  ScopedBlasThreads blas_;
   int previous_ = 1;
 };
 

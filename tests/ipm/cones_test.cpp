@@ -1,10 +1,14 @@
 // Cone algebra and NT scaling identities on seeded random interior points:
 // W z = W^{-1} s = lambda, W W^{-1} = I, W^2 z = s, lambda o (lambda \ v) = v, and the
-// closed-form step to the boundary against bisection.
+// closed-form step to the boundary against bisection; the spectral correction of the
+// centrality correctors against the eigenvalues of the arrow matrix Arw(v) = [[v0, v1'],
+// [v1, v0 I]] (extreme eigenvalues v0 -+ ||v1||, the Jordan spectrum).
 #include "ipm/cones.h"
 
 #include <doctest/doctest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <random>
 
 #include "ipm_test_util.h"
@@ -54,6 +58,49 @@ TEST_CASE("ipm.soc.max_step_matches_bisection") {
     }
     CHECK(K.min_margin(u + 0.999999 * a * d) > -1e-12);
     CHECK(test::cone_violation(dims, u + 1.000001 * a * d) > 0.0);
+  }
+}
+
+TEST_CASE("ipm.soc.spectral_correction_matches_arrow_eigenvalues") {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  const ConeDims dims{4, {3, 5, 3, 2}};
+  const ConeSet K(dims);
+  const double lo = 0.1, hi = 1.0;
+  // The move of one eigenvalue: into [lo, hi], but by at most -hi from above.
+  auto target = [&](double l) { return l + std::max(std::clamp(l, lo, hi) - l, -hi); };
+  for (int trial = 0; trial < 100; ++trial) {
+    Eigen::VectorXd v(K.rows());
+    for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = U(rng);
+    if (trial == 0) {  // spectrum {0.5} or {0.5 -+ 0.2}, inside the band: no correction
+      v.setZero();
+      K.add_identity(v, 0.5);
+      v[K.soc_offset(1) + 2] = 0.2;
+    }
+    Eigen::VectorXd d;
+    K.spectral_correction(v, lo, hi, d);
+    const Eigen::VectorXd t = v + d;
+    for (int i = 0; i < K.nonneg(); ++i) CHECK(t[i] == doctest::Approx(target(v[i])));
+    for (int k = 0; k < K.num_soc(); ++k) {
+      const int o = K.soc_offset(k), n = K.soc_dim(k);
+      auto extreme = [&](const Eigen::VectorXd& u) {
+        Eigen::MatrixXd arw = u[o] * Eigen::MatrixXd::Identity(n, n);
+        arw.row(0).tail(n - 1) = u.segment(o + 1, n - 1).transpose();
+        arw.col(0).tail(n - 1) = u.segment(o + 1, n - 1);
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(arw);
+        return std::pair{es.eigenvalues()[0], es.eigenvalues()[n - 1]};
+      };
+      const auto [vmin, vmax] = extreme(v);
+      const auto [tmin, tmax] = extreme(t);
+      const double a = target(vmin), b = target(vmax);
+      CHECK(tmin == doctest::Approx(std::min(a, b)).epsilon(1e-12));
+      CHECK(tmax == doctest::Approx(std::max(a, b)).epsilon(1e-12));
+      // Same Jordan frame: the tail of t is parallel to the tail of v.
+      const Eigen::VectorXd v1 = v.segment(o + 1, n - 1), t1 = t.segment(o + 1, n - 1);
+      CHECK(std::abs(std::abs(t1.dot(v1)) - t1.norm() * v1.norm()) <=
+            1e-12 * (1 + v1.squaredNorm()));
+    }
+    if (trial == 0) CHECK(d.norm() == 0.0);
   }
 }
 

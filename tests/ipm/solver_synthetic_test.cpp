@@ -41,6 +41,32 @@ TEST_CASE("ipm.synthetic.v1_shape_kkt") {
   CHECK(r2->pcost == doctest::Approx(r->pcost).epsilon(1e-7));
 }
 
+// Centrality correctors: the same optimum (KKT-checked), in fewer iterations than plain
+// Mehrotra on this structure (measured 36 -> 30 at 10K triangles, 28 -> 24 here).
+TEST_CASE("ipm.synthetic.centrality_correctors_shorten_the_run") {
+  bench::SyntheticSettings ss;
+  ss.triangles = 2000;
+  const Problem p = bench::make_synthetic_socp(ss);
+  Settings plain;
+  plain.max_correctors = 0;
+  Settings corrected;
+  REQUIRE(corrected.max_correctors >= 1);
+  auto r0 = Solver(plain).solve(p);
+  auto r1 = Solver(corrected).solve(p);
+  REQUIRE(r0.has_value());
+  REQUIRE(r1.has_value());
+  REQUIRE(r0->status == Status::kSolved);
+  REQUIRE(r1->status == Status::kSolved);
+  const auto k = test::check_kkt(p, *r1);
+  const double scale = 1.0 + r1->x.lpNorm<Eigen::Infinity>() + r1->z.lpNorm<Eigen::Infinity>();
+  CHECK(k.pres <= 1e-7 * scale);
+  CHECK(k.dres <= 1e-7 * scale);
+  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
+  CHECK(r1->pcost == doctest::Approx(r0->pcost).epsilon(1e-7));
+  MESSAGE("iterations: plain " << r0->iterations << ", with correctors " << r1->iterations);
+  CHECK(r1->iterations < r0->iterations);
+}
+
 TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
   const Settings kkt = test::kkt_method_subcase();
   // min t + q'x  s.t. (t + 2, x_i - x_{i+1} - d_i, x_i) in Q^3 for all i,  sum x = 1, x_0 = x_5.

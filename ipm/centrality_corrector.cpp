@@ -1,0 +1,55 @@
+// Multiple centrality correctors [Gondzio 1996, "Multiple centrality corrections in a
+// primal-dual method for linear programming"], carried to SOCs through the Jordan spectrum.
+// In the NT-scaled space (W^{-1} ds, W dz around lambda) the trial point at alpha~ = min(1,
+// alpha + increase) has products v = (lambda + a~ W^{-1} ds) o (lambda + a~ W dz) and
+// v_tk = (tau + a~ dtau)(kappa + a~ dkappa). Blocks whose spectrum leaves [b_min, b_max] sigma mu
+// are moved back (ConeSet::spectral_correction), giving dv; the correction direction solves the
+// Newton system with zero residual part and d_s = -dv, d_kappa = -dv_tk (the system is linear,
+// so dir + correction is the direction of the combined right-hand side minus dv). It is kept
+// when the step grows by corrector_min_gain. Measured, V1 synthetic at 1e-8: 36 -> 30
+// iterations at 10K triangles, 35 -> 30 at 100K, one correction solve each, unrefined (the
+// refined direction carries the residuals; refining the correction changed no iterate count).
+#include <algorithm>
+
+#include "ipm/solver_impl.h"
+#include "kernels/timer.h"
+
+namespace bdflat::ipm {
+
+void Solver::Impl::correct_centrality(const Metrics& mt, LoopState& st, Dir& dir) {
+  const Settings& set = settings;
+  const double target = st.sigma * mt.mu;
+  const double lo = set.corrector_beta_min * target, hi = set.corrector_beta_max * target;
+  Eigen::VectorXd ws, wz, v, dv;
+  for (int32_t c = 0; c < set.max_correctors; ++c) {
+    const double boundary = st.alpha / set.max_step_fraction;  // step to the boundary (<= 1)
+    if (boundary >= 1.0) return;
+    const double a = std::min(1.0, boundary + set.corrector_step_increase);
+    {
+      kernels::ScopedTimer t(&timings->cones_s);
+      W.apply_winv(K, dir.s, ws);
+      W.apply_w(K, dir.z, wz);
+      ws = W.lambda + a * ws;
+      wz = W.lambda + a * wz;
+      K.product(ws, wz, v);
+      K.spectral_correction(v, lo, hi, dv);
+    }
+    const double vtk = (it.tau + a * dir.tau) * (it.kappa + a * dir.kappa);
+    const double dvtk = std::max(std::clamp(vtk, lo, hi) - vtk, -hi);
+    Dir corr;
+    direction(0.0, -dv, -dvtk, 0, corr);
+    Dir next = dir;
+    next.x += corr.x;
+    next.y += corr.y;
+    next.z += corr.z;
+    next.s += corr.s;
+    next.tau += corr.tau;
+    next.kappa += corr.kappa;
+    const double alpha = step_length(next, set.max_step_fraction);
+    if (!(alpha >= set.corrector_min_gain * st.alpha)) return;
+    dir = std::move(next);
+    st.alpha = alpha;
+  }
+}
+
+}  // namespace bdflat::ipm
