@@ -4,6 +4,7 @@
 // unregularized KKT residual, batched over the columns still above tolerance.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ipm/kkt_system.h"
 #include "kernels/timer.h"
@@ -56,23 +57,28 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
 // (group_rhs / group_dz in kkt_quasidefinite.cpp).
 void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d) {
   const auto k = static_cast<Eigen::Index>(r.size());
-  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg;
+  // All columns share one pass over G (G' T and G DX as sparse x dense-matrix products).
+  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg, T(m_, k);
   Eigen::VectorXd t1;
   for (Eigen::Index c = 0; c < k; ++c) {
     W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
     for (int32_t q : slot_row_) t1[q] = 0.0;
+    T.col(c) = t1;
     F.col(c).head(n_) = r[static_cast<size_t>(c)]->x;
-    F.col(c).head(n_).noalias() += G_.transpose() * t1;
-    if (nl_ > 0) group_rhs(r[static_cast<size_t>(c)]->z, F.col(c).data() + n_, F.col(c).data());
     Gm.col(c) = r[static_cast<size_t>(c)]->y;
   }
+  F.topRows(n_).noalias() += G_.transpose() * T;
+  for (Eigen::Index c = 0; c < k; ++c) {
+    if (nl_ > 0) group_rhs(r[static_cast<size_t>(c)]->z, F.col(c).data() + n_, F.col(c).data());
+  }
   solve_reduced(F, Gm, DX, DY, Zg);
+  T.noalias() = G_rows_ * DX;
   d.resize(r.size());
   for (Eigen::Index c = 0; c < k; ++c) {
     KktVectors& o = d[static_cast<size_t>(c)];
     o.x = DX.col(c);
     o.y = DY.col(c);
-    t1 = G_rows_ * o.x - r[static_cast<size_t>(c)]->z;
+    t1 = T.col(c) - r[static_cast<size_t>(c)]->z;
     W_->apply_winv2(K_, t1, o.z);
     if (nl_ > 0) group_dz(r[static_cast<size_t>(c)]->z, Zg.col(c).data(), o.x, o.z);
   }
@@ -102,10 +108,15 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
   std::vector<int32_t> steps(k, 0), limit(k);
   std::vector<bool> active(k, true);
   for (size_t c = 0; c < k; ++c) {
-    residual(rhs[c], sol[c], err_v[c]);
-    rnorm[c] = max_norm(rhs[c]);
-    err[c] = max_norm(err_v[c]);
     limit[c] = max_refine[c] < 0 ? settings_.refine_max_iter : max_refine[c];
+    rnorm[c] = max_norm(rhs[c]);
+    if (limit[c] == 0) {  // no refinement allowed: the residual (3 products) is not needed
+      active[c] = false;
+      err[c] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    residual(rhs[c], sol[c], err_v[c]);
+    err[c] = max_norm(err_v[c]);
   }
   for (;;) {
     std::vector<size_t> cols;
@@ -142,9 +153,6 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
       err[c] = e2;
     }
   }
-  last_residual_ = 0.0;
-  for (size_t c = 0; c < k; ++c)
-    last_residual_ = std::max(last_residual_, err[c] / (1.0 + rnorm[c]));
   t.sparse_solves += num_solves_ - solves0;
   return steps;
 }

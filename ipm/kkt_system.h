@@ -85,8 +85,6 @@ class KktSystem {
   }
   // Unreduced rows (row groups) of the quasidefinite variant; 0 for the normal equations.
   [[nodiscard]] int32_t num_unreduced_rows() const noexcept { return nl_; }
-  // Last solve's final relative residual ||K d - r||_inf / (1 + ||r||_inf).
-  [[nodiscard]] double last_residual() const noexcept { return last_residual_; }
 
  private:
   struct Block {
@@ -162,7 +160,6 @@ class KktSystem {
   Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t> G_rows_;  // G_ row-major: G x in parallel
   const NtScaling* W_ = nullptr;
   double delta_ = 0.0;
-  double last_residual_ = 0.0;
   int64_t num_solves_ = 0;  // right-hand sides through sparse_solve()
   kernels::SpdFactorization chol_;
   kernels::QuasidefiniteLdl ldl_;
