@@ -55,10 +55,13 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
 // dz = W^{-2}(G dx - rz) with (P + G'W^{-2}G) dx + A'dy = rx + G'W^{-2} rz, A dx = ry.
 // Quasidefinite variant: the grouped rows' rz and dz go through the group unknowns
 // (group_rhs / group_dz in kkt_quasidefinite.cpp).
-void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d) {
+void KktSystem::solve_once(const std::vector<const KktVectors*>& r,
+                           std::vector<KktVectors>& d,
+                           Eigen::MatrixXd& gdx) {
   const auto k = static_cast<Eigen::Index>(r.size());
   // All columns share one pass over G (G' T and G DX as sparse x dense-matrix products).
-  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg, T(m_, k);
+  Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg, &T = gdx;
+  T.resize(m_, k);
   Eigen::VectorXd t1;
   for (Eigen::Index c = 0; c < k; ++c) {
     W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
@@ -84,13 +87,17 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r, std::vector<
   }
 }
 
-void KktSystem::residual(const KktVectors& r, const KktVectors& d, KktVectors& e) const {
+// e = r - K d, given gdx = G d.x (solve_once's product; a refined d = d0 + c has G d0.x + G c.x).
+void KktSystem::residual(const KktVectors& r,
+                         const KktVectors& d,
+                         const Eigen::Ref<const Eigen::VectorXd>& gdx,
+                         KktVectors& e) const {
   e.x = r.x - P_full_ * d.x - G_.transpose() * d.z;
   if (p_ > 0) e.x.noalias() -= A_.transpose() * d.y;
   e.y = r.y - A_ * d.x;
   Eigen::VectorXd w2;
   W_->apply_w2(K_, d.z, w2);
-  e.z = r.z - G_rows_ * d.x + w2;
+  e.z = r.z - gdx + w2;
 }
 
 std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
@@ -102,7 +109,8 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
   const size_t k = rhs.size();
   std::vector<const KktVectors*> ptr(k);
   for (size_t c = 0; c < k; ++c) ptr[c] = &rhs[c];
-  solve_once(ptr, sol);
+  Eigen::MatrixXd gs, gc;  // G sol.x and G corr.x, one column per right-hand side
+  solve_once(ptr, sol, gs);
   std::vector<KktVectors> err_v(k);
   std::vector<double> rnorm(k), err(k);
   std::vector<int32_t> steps(k, 0), limit(k);
@@ -110,12 +118,12 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
   for (size_t c = 0; c < k; ++c) {
     limit[c] = max_refine[c] < 0 ? settings_.refine_max_iter : max_refine[c];
     rnorm[c] = max_norm(rhs[c]);
-    if (limit[c] == 0) {  // no refinement allowed: the residual (3 products) is not needed
+    if (limit[c] == 0) {  // no refinement allowed: the residual is not needed
       active[c] = false;
       err[c] = std::numeric_limits<double>::quiet_NaN();
       continue;
     }
-    residual(rhs[c], sol[c], err_v[c]);
+    residual(rhs[c], sol[c], gs.col(static_cast<Eigen::Index>(c)), err_v[c]);
     err[c] = max_norm(err_v[c]);
   }
   for (;;) {
@@ -132,15 +140,17 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
     }
     if (cols.empty()) break;
     std::vector<KktVectors> corr;
-    solve_once(er, corr);
+    solve_once(er, corr, gc);
     for (size_t q = 0; q < cols.size(); ++q) {
       const size_t c = cols[q];
       KktVectors& cv = corr[q];
       cv.x += sol[c].x;
       cv.y += sol[c].y;
       cv.z += sol[c].z;
+      const auto col = static_cast<Eigen::Index>(c);
+      Eigen::VectorXd gcv = gc.col(static_cast<Eigen::Index>(q)) + gs.col(col);
       KktVectors f;
-      residual(rhs[c], cv, f);
+      residual(rhs[c], cv, gcv, f);
       const double e2 = max_norm(f);
       ++steps[c];
       if (!(e2 < err[c])) {  // no improvement: keep the previous solution
@@ -149,6 +159,7 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
       }
       std::swap(sol[c], cv);
       std::swap(err_v[c], f);
+      gs.col(col) = gcv;
       active[c] = !(e2 * settings_.refine_stop_ratio > err[c]);  // slow: stop
       err[c] = e2;
     }

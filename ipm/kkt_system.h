@@ -123,8 +123,14 @@ class KktSystem {
                      Eigen::MatrixXd& DY,
                      Eigen::MatrixXd& Zg);
   // One unrefined solve of every column of r (one pass through the factor).
-  void solve_once(const std::vector<const KktVectors*>& r, std::vector<KktVectors>& d);
-  void residual(const KktVectors& r, const KktVectors& d, KktVectors& e) const;
+  // One unrefined solve of every column of r; gdx = G [d.x ...] (reused by residual()).
+  void solve_once(const std::vector<const KktVectors*>& r,
+                  std::vector<KktVectors>& d,
+                  Eigen::MatrixXd& gdx);
+  void residual(const KktVectors& r,
+                const KktVectors& d,
+                const Eigen::Ref<const Eigen::VectorXd>& gdx,
+                KktVectors& e) const;
 
   Settings settings_;
   ConeSet K_;
