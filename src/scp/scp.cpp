@@ -10,10 +10,9 @@
 #include <string>
 
 #include "curvature/curvature.h"
-#include "ipm/cbf.h"
 #include "ipm/solver.h"
 #include "kernels/timer.h"
-#include "scp/trust_region.h"
+#include "scp/loop.h"
 
 namespace bdflat::scp {
 
@@ -31,377 +30,7 @@ double curvature_error(const mesh::Topology& topo,
   return err;
 }
 
-namespace {
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
-
-struct Loop {
-  const Settings& s;
-  variants::ProblemBuilder& builder;
-  const ProgressCallback& progress;
-  Summary& sum;
-  const mesh::Topology& topo;
-  const kernels::Timer& timer;        // started with minimize(): the time budget
-  Eigen::VectorXd e;                  // current iterate e_l
-  double err = 0.0;                   // ‖K(e_l) − K0‖∞
-  std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
-  Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
-  double radius = 0.0;     // trust-region radius δ (0: off, the [CLW16] subproblem)
-  bool trust_off = false;  // the box failed at its smallest radius: off for the run
-  std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
-  std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
-  std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
-
-  // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
-  // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
-  // --time-limit also stops inside an SOCP.
-  ipm::Settings subproblem_settings(bool exact) const {
-    ipm::Settings is = s.ipm;
-    const double tight = std::max({is.tol_gap_rel, is.tol_gap_abs, is.tol_feas});
-    double tol = exact ? tight
-                       : std::clamp(s.subproblem_tol_factor * err, tight,
-                                    std::max(tight, s.subproblem_tol_max));
-    if (tol > tight) {
-      tol = std::min(std::pow(10.0, std::ceil(std::log10(tol) - 1e-9)), s.subproblem_tol_max);
-      is.tol_gap_abs = std::max(is.tol_gap_abs, tol);
-      is.tol_gap_rel = std::max(is.tol_gap_rel, tol);
-      is.tol_feas = std::max(is.tol_feas, tol);
-      // The reduced ("almost solved") tolerances stay looser than the full ones.
-      is.reduced_tol_gap_abs = std::max(is.reduced_tol_gap_abs, 10.0 * tol);
-      is.reduced_tol_gap_rel = std::max(is.reduced_tol_gap_rel, 10.0 * tol);
-      is.reduced_tol_feas = std::max(is.reduced_tol_feas, 10.0 * tol);
-    }
-    if (s.subproblem_max_iter > 0) is.max_iter = std::min(is.max_iter, s.subproblem_max_iter);
-    if (std::isfinite(s.time_limit_s)) {
-      is.time_limit_s = std::min(is.time_limit_s, std::max(1e-3, s.time_limit_s - timer.seconds()));
-    }
-    return is;
-  }
-
-  // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
-  // symbolic analysis of the first subproblem is reused by every later one.
-  ipm::Solver& solver_for(const ipm::Settings& is) {
-    return solver_in(radius > 0.0 ? tr_solver : solver, is);
-  }
-
-  // The solver in `slot`, created with `is` or given its stopping rules.
-  static ipm::Solver& solver_in(std::optional<ipm::Solver>& slot, const ipm::Settings& is) {
-    if (!slot) {
-      slot.emplace(is);
-    } else {
-      (void)slot->set_stopping_rules(is);  // `is` derives from the validated s.ipm
-    }
-    return *slot;
-  }
-
-  // The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
-  // the box rows, radius set (a second pattern: one more symbolic analysis per run).
-  variants::ProblemBuilder& sub() {
-    if (radius > 0.0) {
-      (void)tr_builder->set_trust_radius(radius);  // radius is finite and > 0
-      return *tr_builder;
-    }
-    return builder;
-  }
-
-  // After an accepted step from (e_prev, err_prev): the ratio-test update of the radius
-  // (trust_region.h), or switching the trust region on once a step is <= the trigger.
-  void update_trust_region(const Eigen::VectorXd& e_prev,
-                           double err_prev,
-                           double model_err,
-                           IterationRecord& rec) {
-    const TrustStep t{err_prev - err, err_prev - model_err, rec.step, max_log_ratio(e, e_prev)};
-    if (radius > 0.0) {
-      radius = next_trust_radius(radius, t, s.trust_rule);
-      return;
-    }
-    if (!s.trust_region || trust_off || rec.step > s.trust_region_trigger_step) return;
-    if (!activate_trust_region()) return;
-    radius = std::clamp(2.0 * t.log_ratio, s.trust_rule.min_radius, s.trust_rule.max_radius);
-  }
-
-  bool activate_trust_region() {
-    if (tr_builder) return true;
-    variants::BuilderSettings bs = builder.settings();
-    bs.trust_region = true;
-    auto b = variants::ProblemBuilder::create(builder.input(), bs);
-    if (!b || !b->has_trust_region()) return false;  // e.g. hard curvature: no box rows
-    tr_builder.emplace(std::move(*b));
-    return true;
-  }
-
-  // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
-  // or, rarely, with a triangle whose lengths just fail the triangle inequality (violation
-  // +inf; e.g. penner-closed-myles/helmet in V1).
-  // The bounded set is convex [§4.2]: move e* toward the interior anchor to the last point
-  // of the segment inside the bounds (bisection on θ in anchor + θ(e* − anchor)), so every
-  // trial point of the line search can be inside. Without an anchor e* is returned as is
-  // and the line search's bound check rejects what is outside.
-  // Pull target (Settings::pull_toward_iterate): e_l itself when it is strictly inside the
-  // bounds (then the pull only shortens the step e* − e_l and keeps its direction), else c·e0.
-  Eigen::VectorXd into_bounds(const Eigen::VectorXd& e_star, IterationRecord& rec) const {
-    if (builder.max_bound_violation(e_star) <= s.bound_tol_rel) return e_star;
-    const bool to_iterate =
-        s.pull_toward_iterate && radius > 0.0 && builder.max_bound_violation(e) < -s.bound_tol_rel;
-    const Eigen::VectorXd& target = to_iterate ? e : anchor;
-    if (target.size() == 0) return e_star;
-    double lo = 0.0, hi = 1.0;  // target + lo(e* − target) is inside, hi is outside
-    for (int k = 0; k < 40; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      const Eigen::VectorXd p = target + mid * (e_star - target);
-      (builder.max_bound_violation(p) <= 0.0 ? lo : hi) = mid;
-    }
-    rec.pulled_to_bounds = 1.0 - lo;
-    return target + lo * (e_star - target);
-  }
-
-  double error_of(const Eigen::VectorXd& x) const {
-    const auto& in = builder.input();
-    return curvature_error(topo, x, in.target_curvature, in.constrained);
-  }
-
-  void emit(IterationRecord rec) {
-    if (progress) progress(rec);
-    sum.history.push_back(std::move(rec));
-  }
-
-  // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
-  bool try_cetm() {
-    kernels::Timer t;
-    const auto& in = builder.input();
-    Eigen::VectorXd theta = curvature::flat_angle_sums(topo) - in.target_curvature;
-    for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
-      if (!in.constrained[static_cast<size_t>(v)]) theta[v] = std::nan("");
-    }
-    ++sum.cetm_attempts;
-    auto res = cetm::solve(topo, e, theta, s.cetm);
-    IterationRecord rec;
-    rec.iteration = sum.iterations + 1;
-    rec.cetm = true;
-    bool accepted = false;
-    if (res) {
-      rec.ipm_iterations = res->iterations;
-      rec.ipm_status = cetm::to_string(res->status);
-      if (curvature::check_metric(topo, res->e)) {
-        // A uniform scale keeps the metric flat and K unchanged [§7.1]: use the one closest
-        // to 1 that brings σa, σb inside their bounds (e.g. V4's σb ≥ 1), if any.
-        const auto [lo, hi] = builder.feasible_scale_range(res->e);
-        if (lo <= hi) res->e *= std::clamp(1.0, lo, hi);
-        const double err_c = error_of(res->e);
-        const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
-        rec.curvature_error = err_c;
-        rec.energy = builder.energy(res->e);
-        const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
-        const bool tame = rec.energy <= s.cetm_max_energy_growth * energy_l;
-        accepted = err_c <= s.flat_tol_abs && in_bounds && tame;
-        if (accepted) {
-          e = res->e;
-          err = err_c;
-          if (s.record_iterates) sum.iterates.push_back(e);
-        } else if (!in_bounds) {
-          rec.ipm_status += " (leaves the bounds: rejected)";
-        } else if (!tame) {
-          rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected)";
-        }
-      }
-    } else {
-      rec.ipm_status = "error: " + res.error().message;
-    }
-    rec.step = accepted ? 1.0 : 0.0;
-    rec.seconds = t.seconds();
-    sum.cetm_seconds += rec.seconds;
-    sum.cetm_accepted = accepted;
-    emit(std::move(rec));
-    return accepted;
-  }
-
-  // Infeasibility certificates are not points; any other outcome returns the best iterate,
-  // which is tried like a solution (a numerical error late in the IPM often leaves a good
-  // point, and a loose or capped solve is still a descent direction). Bounds are re-checked
-  // on every trial, so a poor point cannot leave the set. An unconverged point is used only
-  // if it is primal feasible to the reduced tolerance and its duality gap is within 1%
-  // (else it may be far outside the cones: garbage).
-  static bool usable(const ipm::Result& r, const ipm::Settings& is) {
-    const bool converged =
-        r.status == ipm::Status::kSolved || r.status == ipm::Status::kAlmostSolved;
-    const bool near =
-        r.pres <= is.reduced_tol_feas && r.gap <= 1e-2 * std::max(1.0, std::abs(r.pcost));
-    return r.status != ipm::Status::kPrimalInfeasible && r.status != ipm::Status::kDualInfeasible &&
-           (converged || near) && r.x.allFinite();
-  }
-
-  // A loose point e* that had to be pulled into the bounds is a search direction only if
-  // the pull kept loose_pull_keep_min of the decrease the linear model predicts at the raw
-  // point: err − model(e*) >= keep·(err − model(raw)) (Settings::loose_pull_keep_min);
-  // otherwise the subproblem is solved exactly. NaN (no model) fails.
-  bool trusted_pull(double model_raw, double model_pulled) const {
-    if (s.loose_pull_keep_min == -std::numeric_limits<double>::infinity()) return true;
-    return err - model_pulled >= s.loose_pull_keep_min * (err - model_raw) && model_raw < err;
-  }
-
-  // Halving line search [§7.2]: e_l + s(e* − e_l), s = 1, ½, ¼, …, the first trial that is a
-  // metric inside the bounds and lowers ‖K − K0‖∞. Returns whether a step was accepted.
-  // (Measured and dropped: halving on while the error falls and taking the best s gives
-  // 2x fewer SCP iterations but up to 2% higher max √τ: the slow phase is where E drops.)
-  // A trial whose energy exceeds max_energy_growth·max(E(e_l), energy_floor) is rejected.
-  bool line_search(const Eigen::VectorXd& e_star, IterationRecord& rec) {
-    const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
-    double step_len = 1.0;
-    for (int32_t k = 0; k <= s.max_halvings; ++k, step_len *= 0.5) {
-      const Eigen::VectorXd trial = e + step_len * (e_star - e);
-      if (!curvature::check_metric(topo, trial) ||
-          builder.max_bound_violation(trial) > s.bound_tol_rel) {
-        continue;
-      }
-      const double err_t = error_of(trial);
-      if (err_t < err && !(builder.energy(trial) > s.max_energy_growth * energy_l)) {
-        e = trial;
-        err = err_t;
-        rec.step = step_len;
-        rec.halvings = k;
-        if (s.record_iterates) sum.iterates.push_back(e);
-        return true;
-      }
-    }
-    return false;
-  }
-
-  // Solves subproblem b with `solver` at settings `is` and, if the result is usable, runs the
-  // line search from its (bounds-pulled) point; accounting into sum / rec.
-  bdflat::Status solve_and_search(ipm::Solver& with,
-                                  const ipm::Settings& is,
-                                  variants::ProblemBuilder& b,
-                                  Expected<ipm::Result>& res,
-                                  IterationRecord& rec,
-                                  bool& use,
-                                  bool& accepted) {
-    res = with.solve(b.problem());
-    if (!res) return res.error();
-    sum.ipm_seconds += res->timings.total_s;
-    sum.ipm_analyses += res->timings.analyses;
-    sum.ipm_iterations += res->iterations;
-    rec.ipm_iterations += res->iterations;
-    rec.ipm_status = ipm::to_string(res->status);
-    rec.ipm_tol = is.tol_gap_rel;
-    rec.pulled_to_bounds = 0.0;
-    use = usable(*res, is);
-    const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
-    accepted = false;
-    if (use) {
-      const Eigen::VectorXd raw = b.edge_lengths(res->x);
-      const Eigen::VectorXd e_star = into_bounds(raw, rec);
-      rec.model_error = b.model_error(e_star);
-      const bool trusted = !loose || rec.pulled_to_bounds == 0.0 ||
-                           trusted_pull(b.model_error(raw), rec.model_error);
-      accepted = trusted && line_search(e_star, rec);
-    }
-    return ok();
-  }
-
-  // One SCP iteration. Returns false with sum.reason / message set when it cannot go on.
-  Expected<bool> step() {
-    kernels::Timer t;
-    IterationRecord rec;
-    rec.iteration = ++sum.iterations;
-    variants::ProblemBuilder& b = sub();
-    rec.trust_radius = radius;
-    const Eigen::VectorXd e_prev = e;
-    const double err_prev = err;
-    auto lin = b.linearize(e);
-    if (!lin) return lin.error();
-    rec.lambda = lin->lambda;
-    if (!s.dump_cbf_prefix.empty()) {
-      const std::string path = s.dump_cbf_prefix + std::to_string(sum.iterations) + ".cbf";
-      if (auto st = ipm::write_cbf(b.problem(), path); !st) return st.error();
-    }
-    // A loose subproblem whose point gives no descent is solved again exactly (once): an
-    // inexact direction must not end the run (e.g. helmet's 11π cone, far from flat).
-    ipm::Settings is = subproblem_settings(false);
-    Expected<ipm::Result> res = make_error(ErrorCode::kInternal, "no subproblem solved");
-    bool use = false, accepted = false;
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      if (auto st = solve_and_search(solver_for(is), is, b, res, rec, use, accepted); !st) {
-        return st.error();
-      }
-      const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
-      if (accepted || !loose || res->status == ipm::Status::kMaxTime) break;
-      is = subproblem_settings(true);
-    }
-    if (!use && res->status != ipm::Status::kMaxTime && s.kkt_fallback) {
-      // The other KKT path, exact, with the full iteration cap (Settings::kkt_fallback).
-      ipm::Settings fs = subproblem_settings(true);
-      fs.max_iter = s.ipm.max_iter;
-      fs.kkt_method = res->kkt_method == ipm::KktMethod::kNormalCholmod
-                          ? ipm::KktMethod::kQuasidefiniteSupernodal
-                          : ipm::KktMethod::kNormalCholmod;
-      if (auto st =
-              solve_and_search(solver_in(fallback_solver, fs), fs, b, res, rec, use, accepted);
-          !st) {
-        return st.error();
-      }
-      rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";
-    }
-    if (accepted) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
-    rec.curvature_error = err;
-    rec.energy = builder.energy(e);
-    rec.seconds = t.seconds();
-    emit(std::move(rec));
-    if (res->status == ipm::Status::kMaxTime && !accepted) {
-      sum.reason = StopReason::kTimeLimit;
-      sum.message = "time limit " + fmt(s.time_limit_s) + " s reached inside SCP iteration " +
-                    std::to_string(sum.iterations) + " (IPM " + ipm::to_string(res->status) + ")";
-      return false;
-    }
-    if (!use) {
-      sum.reason = StopReason::kSolverFailure;
-      sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": IPM " +
-                    ipm::to_string(res->status) + " (pres " + fmt(res->pres) + ", gap " +
-                    fmt(res->gap) + "): " + res->message;
-      return false;
-    }
-    if (!accepted && radius > 0.0) {
-      // No step: a smaller box; at the smallest one, back to the [CLW16] subproblem for the
-      // rest of the run (helmet stopped 'no progress' at 0.08 rad with the box at 1e-3,
-      // where the plain subproblem still crawls on).
-      radius =
-          radius > s.trust_rule.min_radius ? std::max(s.trust_rule.min_radius, 0.25 * radius) : 0.0;
-      trust_off = radius == 0.0;
-      return true;
-    }
-    if (!accepted) {
-      sum.reason = StopReason::kNoProgress;
-      sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": " +
-                    std::to_string(s.max_halvings) +
-                    " halvings did not lower the curvature error " + fmt(err) + " (IPM " +
-                    ipm::to_string(res->status) + ")";
-      return false;
-    }
-    return true;
-  }
-
-  // c·e0 strictly inside every bound, c from the uniform-scale range of e0 [§7.1]; empty
-  // if there is none (e.g. per-face bounds that no single scale satisfies).
-  void find_anchor() {
-    const Eigen::VectorXd& e0 = builder.input().e0;
-    const auto [lo, hi] = builder.feasible_scale_range(e0);
-    if (!(lo < hi)) return;
-    double c = 1.0;
-    if (lo > 0.0 && std::isfinite(hi)) {
-      c = std::sqrt(lo * hi);
-    } else if (std::isfinite(hi)) {
-      c = std::min(1.0, 0.5 * hi);
-    } else if (lo > 0.0) {
-      c = std::max(1.0, 2.0 * lo);
-    }
-    if (builder.max_bound_violation(c * e0) < 0.0) anchor = c * e0;
-  }
-};
-
-}  // namespace
+using detail::fmt;
 
 Expected<Summary> minimize(variants::BuilderInput input,
                            const Settings& settings,
@@ -412,30 +41,29 @@ Expected<Summary> minimize(variants::BuilderInput input,
   variants::ProblemBuilder& builder = *built;
   kernels::Timer timer;
   Summary sum;
-  Loop loop{settings,
-            builder,
-            progress,
-            sum,
-            *builder.input().topology,
-            timer,
-            builder.input().e0,
-            0.0,
-            std::nullopt,
-            Eigen::VectorXd(),
-            0.0,
-            false,
-            std::nullopt,
-            std::nullopt,
-            std::nullopt};
+  detail::Loop loop{settings,
+                    builder,
+                    progress,
+                    sum,
+                    *builder.input().topology,
+                    timer,
+                    builder.input().e0,
+                    0.0,
+                    std::nullopt,
+                    Eigen::VectorXd(),
+                    0.0,
+                    false,
+                    std::nullopt,
+                    std::nullopt,
+                    std::nullopt};
   loop.err = loop.error_of(loop.e);
   loop.find_anchor();
   if (settings.record_iterates) sum.iterates.push_back(loop.e);
   sum.initial_curvature_error = loop.err;
   sum.initial_energy = builder.energy(loop.e);
-  double cetm_gate =
+  loop.cetm_gate =
       std::min(settings.cetm_threshold, settings.cetm_threshold_rel * sum.initial_curvature_error);
-  // Stalling SCP (accepted steps <= cetm_stall_step) opens the gate below cetm_threshold too.
-  double stall_gate = settings.cetm_threshold;
+  loop.stall_gate = settings.cetm_threshold;
   bool running = true;
   while (running) {
     if (loop.err <= settings.flat_tol_abs) {
@@ -443,14 +71,7 @@ Expected<Summary> minimize(variants::BuilderInput input,
       sum.message = "curvature error " + fmt(loop.err) + " <= " + fmt(settings.flat_tol_abs);
       break;
     }
-    const bool stalled = !sum.history.empty() && !sum.history.back().cetm &&
-                         sum.history.back().step > 0.0 &&
-                         sum.history.back().step <= settings.cetm_stall_step;
-    if (settings.use_cetm && (loop.err < cetm_gate || (stalled && loop.err < stall_gate)) &&
-        sum.iterations >= settings.cetm_min_iterations) {
-      if (loop.try_cetm()) continue;
-      cetm_gate = stall_gate = loop.err * settings.cetm_retry_factor;
-    }
+    if (loop.try_finishers()) continue;
     if (sum.iterations >= settings.max_iterations) {
       sum.reason = StopReason::kMaxIterations;
       sum.message = "max_iterations " + std::to_string(settings.max_iterations) + " reached";

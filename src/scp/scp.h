@@ -4,7 +4,8 @@
 // once the error is below 1° hand over to the CETM Newton finisher [SSP08]. Subproblems are
 // solved inexactly while the error is large (Settings::subproblem_tol_*); once SCP stalls
 // (an accepted step <= 1/16) a trust region on e/e_l with a ratio test takes over
-// (trust_region.h), and pulled loose points must keep the linear model's decrease.
+// (trust_region.h, opt-in), and pulled loose points must keep the linear model's decrease.
+// The loop itself is detail::Loop (loop.h).
 // Invariant: every accepted SCP iterate lies in the bounded set (it is a convex combination
 // of e_l and e*, both in the convex set [§7.2]; an inexact e* slightly outside is first
 // pulled in toward c·e0, and every trial is re-checked); a CETM result that leaves it is
@@ -100,6 +101,12 @@ struct Settings {
   bool trust_region = false;
   double trust_region_trigger_step = 1.0 / 16;  // switch on after an accepted step <= this
   TrustRule trust_rule;                         // radius bounds and ratio-test constants
+  // An unusable box subproblem (IPM failure in both KKT paths, not the time limit) switches
+  // the trust region off for the run, as a failed smallest radius does, and SCP goes on
+  // without the box: penner-closed-myles/pegaso (31K faces, --trust-region) stopped with an
+  // SCP error at step 9, its box subproblem stalling in the IPM in both KKT paths.
+  bool trust_drop_on_failure = true;
+  int32_t trust_max_ipm_iter = 0;  // IPM iteration cap of box subproblems (0: as the plain ones)
   // While the trust region is on, pull a point e* outside the bounds toward e_l (if e_l is
   // strictly inside) instead of c·e0. Off by default, measured on helmet (V1, 11π cone):
   // with c·e0 an exact ("almost solved") e* with an invalid triangle was pulled out of a box

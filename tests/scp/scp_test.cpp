@@ -353,9 +353,11 @@ TEST_CASE("scp.loose_solutions_are_pulled_into_the_bounds") {
 
 TEST_CASE("scp.iteration_cap_per_subproblem") {
   // An IPM iteration cap per SCP step: capped results with a usable point are directions.
+  // (The cap must stay below what the IPM needs on this disk: 9 iterations at the loose
+  // tolerance since the IPM's centrality corrector, acfcc35, so 14 no longer capped.)
   Disk d;
   scp::Settings s;
-  s.subproblem_max_iter = 14;
+  s.subproblem_max_iter = 7;
   auto sum = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(sum);
   INFO(sum->message);
@@ -363,7 +365,7 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   bool capped = false;
   for (const auto& h : sum->history) {
     if (h.cetm) continue;
-    CHECK(h.ipm_iterations <= 14);
+    CHECK(h.ipm_iterations <= 7);
     capped = capped || h.ipm_status == "max_iterations";
   }
   CHECK(capped);
@@ -536,5 +538,38 @@ TEST_CASE("scp.energy_growth_guard") {
   CHECK(max_growth(1e3) > 1.05);
   scp::Settings bad;
   bad.max_energy_growth = 1.0;
+  CHECK(!bad.validate());
+}
+
+TEST_CASE("scp.failed_box_subproblem_drops_the_trust_region") {
+  // Box subproblems capped at 1 IPM iteration (fallback KKT path included) are unusable:
+  // without trust_drop_on_failure the run stops on a solver failure at the first boxed step;
+  // with it the box is dropped for the run and the plain subproblem flattens the disk.
+  Disk d;
+  scp::Settings s;
+  s.trust_region = true;
+  s.trust_region_trigger_step = 1.0;
+  s.trust_max_ipm_iter = 1;
+  s.trust_drop_on_failure = false;
+  auto off = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(off);
+  CHECK(off->status == scp::Status::kError);
+  CHECK(off->reason == scp::StopReason::kSolverFailure);
+  CHECK(off->history.back().trust_radius > 0.0);
+  s.trust_drop_on_failure = true;
+  auto on = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(on);
+  INFO(on->message);
+  CHECK(on->status == scp::Status::kFlat);
+  size_t dropped = on->history.size();
+  for (size_t k = 0; k < on->history.size(); ++k) {
+    if (on->history[k].ipm_status.find("(trust region dropped") != std::string::npos) dropped = k;
+  }
+  REQUIRE(dropped < on->history.size());
+  CHECK(on->history[dropped].trust_radius > 0.0);
+  for (size_t k = dropped + 1; k < on->history.size(); ++k)
+    CHECK(on->history[k].trust_radius == 0.0);
+  scp::Settings bad;
+  bad.trust_max_ipm_iter = -1;
   CHECK(!bad.validate());
 }

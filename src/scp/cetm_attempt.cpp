@@ -1,0 +1,75 @@
+// The CETM finisher of the SCP loop (detail::Loop, loop.h) [CLW16 §8.2; SSP08]: its gates
+// and one attempt from e_l. Invariant: e changes only to a flat valid metric inside the
+// bounds whose energy passes cetm_max_energy_growth.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "curvature/curvature.h"
+#include "scp/loop.h"
+
+namespace bdflat::scp::detail {
+
+// One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
+bool Loop::try_cetm() {
+  kernels::Timer t;
+  const auto& in = builder.input();
+  Eigen::VectorXd theta = curvature::flat_angle_sums(topo) - in.target_curvature;
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    if (!in.constrained[static_cast<size_t>(v)]) theta[v] = std::nan("");
+  }
+  ++sum.cetm_attempts;
+  auto res = cetm::solve(topo, e, theta, s.cetm);
+  IterationRecord rec;
+  rec.iteration = sum.iterations + 1;
+  rec.cetm = true;
+  bool accepted = false;
+  if (res) {
+    rec.ipm_iterations = res->iterations;
+    rec.ipm_status = cetm::to_string(res->status);
+    if (curvature::check_metric(topo, res->e)) {
+      // A uniform scale keeps the metric flat and K unchanged [§7.1]: use the one closest
+      // to 1 that brings σa, σb inside their bounds (e.g. V4's σb ≥ 1), if any.
+      const auto [lo, hi] = builder.feasible_scale_range(res->e);
+      if (lo <= hi) res->e *= std::clamp(1.0, lo, hi);
+      const double err_c = error_of(res->e);
+      const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
+      rec.curvature_error = err_c;
+      rec.energy = builder.energy(res->e);
+      const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
+      const bool tame = rec.energy <= s.cetm_max_energy_growth * energy_l;
+      accepted = err_c <= s.flat_tol_abs && in_bounds && tame;
+      if (accepted) {
+        e = res->e;
+        err = err_c;
+        if (s.record_iterates) sum.iterates.push_back(e);
+      } else if (!in_bounds) {
+        rec.ipm_status += " (leaves the bounds: rejected)";
+      } else if (!tame) {
+        rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected)";
+      }
+    }
+  } else {
+    rec.ipm_status = "error: " + res.error().message;
+  }
+  rec.step = accepted ? 1.0 : 0.0;
+  rec.seconds = t.seconds();
+  sum.cetm_seconds += rec.seconds;
+  sum.cetm_accepted = accepted;
+  emit(std::move(rec));
+  return accepted;
+}
+
+bool Loop::try_finishers() {
+  const IterationRecord* last = sum.history.empty() ? nullptr : &sum.history.back();
+  const bool stalled =
+      last != nullptr && !last->cetm && last->step > 0.0 && last->step <= s.cetm_stall_step;
+  if (s.use_cetm && (err < cetm_gate || (stalled && err < stall_gate)) &&
+      sum.iterations >= s.cetm_min_iterations) {
+    if (try_cetm()) return true;
+    cetm_gate = stall_gate = err * s.cetm_retry_factor;
+  }
+  return false;
+}
+
+}  // namespace bdflat::scp::detail

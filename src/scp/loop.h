@@ -1,0 +1,125 @@
+// detail::Loop: the state and the named steps of one scp::minimize() run [CLW16 §7.2, §8.2],
+// shared by loop.cpp (subproblem, line search, trust-region bookkeeping), cetm_attempt.cpp
+// (the CETM finisher) and scp.cpp (the driver). Internal: not installed.
+// Invariant: e is always a valid metric inside the bounds; err = ‖K(e) − K0‖∞.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "ipm/solver.h"
+#include "kernels/timer.h"
+#include "scp/scp.h"
+
+namespace bdflat::scp::detail {
+
+std::string fmt(double x);  // "%.3g"
+
+struct Loop {
+  const Settings& s;
+  variants::ProblemBuilder& builder;
+  const ProgressCallback& progress;
+  Summary& sum;
+  const mesh::Topology& topo;
+  const kernels::Timer& timer;        // started with minimize(): the time budget
+  Eigen::VectorXd e;                  // current iterate e_l
+  double err = 0.0;                   // ‖K(e_l) − K0‖∞
+  std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
+  Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
+  double radius = 0.0;     // trust-region radius δ (0: off, the [CLW16] subproblem)
+  bool trust_off = false;  // the box failed at its smallest radius: off for the run
+  std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
+  std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
+  std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
+  double cetm_gate = 0.0;   // CETM below this error: min(1°, 5% of the initial) [§8.2]
+  double stall_gate = 0.0;  // ... or below this once SCP stalls (Settings::cetm_stall_step)
+
+  // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
+  // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
+  // --time-limit also stops inside an SOCP.
+  ipm::Settings subproblem_settings(bool exact) const;
+
+  // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
+  // symbolic analysis of the first subproblem is reused by every later one.
+  ipm::Solver& solver_for(const ipm::Settings& is);
+
+  // The solver in `slot`, created with `is` or given its stopping rules.
+  static ipm::Solver& solver_in(std::optional<ipm::Solver>& slot, const ipm::Settings& is);
+
+  // The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
+  // the box rows, radius set (a second pattern: one more symbolic analysis per run).
+  variants::ProblemBuilder& sub();
+
+  // After an accepted step from (e_prev, err_prev): the ratio-test update of the radius
+  // (trust_region.h), or switching the trust region on once a step is <= the trigger.
+  void update_trust_region(const Eigen::VectorXd& e_prev,
+                           double err_prev,
+                           double model_err,
+                           IterationRecord& rec);
+
+  bool activate_trust_region();
+
+  // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
+  // or, rarely, with a triangle whose lengths just fail the triangle inequality (violation
+  // +inf; e.g. penner-closed-myles/helmet in V1).
+  // The bounded set is convex [§4.2]: move e* toward the interior anchor to the last point
+  // of the segment inside the bounds (bisection on θ in anchor + θ(e* − anchor)), so every
+  // trial point of the line search can be inside. Without an anchor e* is returned as is
+  // and the line search's bound check rejects what is outside.
+  // Pull target (Settings::pull_toward_iterate): e_l itself when it is strictly inside the
+  // bounds (then the pull only shortens the step e* − e_l and keeps its direction), else c·e0.
+  Eigen::VectorXd into_bounds(const Eigen::VectorXd& e_star, IterationRecord& rec) const;
+
+  double error_of(const Eigen::VectorXd& x) const;
+
+  void emit(IterationRecord rec);
+
+  // The finisher's turn before an SCP step: CETM below cetm_gate, or below stall_gate once
+  // SCP stalls (the last accepted SCP step <= cetm_stall_step). A failed attempt lowers both
+  // gates to cetm_retry_factor × the error. True if e changed.
+  bool try_finishers();
+
+  // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
+  bool try_cetm();
+
+  // Infeasibility certificates are not points; any other outcome returns the best iterate,
+  // which is tried like a solution (a numerical error late in the IPM often leaves a good
+  // point, and a loose or capped solve is still a descent direction). Bounds are re-checked
+  // on every trial, so a poor point cannot leave the set. An unconverged point is used only
+  // if it is primal feasible to the reduced tolerance and its duality gap is within 1%
+  // (else it may be far outside the cones: garbage).
+  static bool usable(const ipm::Result& r, const ipm::Settings& is);
+
+  // A loose point e* that had to be pulled into the bounds is a search direction only if
+  // the pull kept loose_pull_keep_min of the decrease the linear model predicts at the raw
+  // point: err − model(e*) >= keep·(err − model(raw)) (Settings::loose_pull_keep_min);
+  // otherwise the subproblem is solved exactly. NaN (no model) fails.
+  bool trusted_pull(double model_raw, double model_pulled) const;
+
+  // Halving line search [§7.2]: e_l + s(e* − e_l), s = 1, ½, ¼, …, the first trial that is a
+  // metric inside the bounds and lowers ‖K − K0‖∞. Returns whether a step was accepted.
+  // (Measured and dropped: halving on while the error falls and taking the best s gives
+  // 2x fewer SCP iterations but up to 2% higher max √τ: the slow phase is where E drops.)
+  // A trial whose energy exceeds max_energy_growth·max(E(e_l), energy_floor) is rejected.
+  bool line_search(const Eigen::VectorXd& e_star, IterationRecord& rec);
+
+  // Solves subproblem b with `solver` at settings `is` and, if the result is usable, runs the
+  // line search from its (bounds-pulled) point; accounting into sum / rec.
+  bdflat::Status solve_and_search(ipm::Solver& with,
+                                  const ipm::Settings& is,
+                                  variants::ProblemBuilder& b,
+                                  Expected<ipm::Result>& res,
+                                  IterationRecord& rec,
+                                  bool& use,
+                                  bool& accepted);
+
+  // One SCP iteration. Returns false with sum.reason / message set when it cannot go on.
+  Expected<bool> step();
+
+  // c·e0 strictly inside every bound, c from the uniform-scale range of e0 [§7.1]; empty
+  // if there is none (e.g. per-face bounds that no single scale satisfies).
+  void find_anchor();
+};
+
+}  // namespace bdflat::scp::detail
