@@ -19,8 +19,11 @@ namespace {
 // pres, dres, |gap|, mu falling below kStallFactor times its value at the last progress.
 // The merit max(pres, dres, gap_rel) is not monotone on healthy runs (gap_rel grows when
 // |dcost| shrinks faster than the gap, and early on the gap grows while pres and mu
-// fall); a merit-only rule stopped such runs after ~10 iterations.
-constexpr int32_t kMaxStall = 10;
+// fall); a merit-only rule stopped such runs after ~10 iterations. 20, not 10: SCP step 8 of
+// penner-closed-myles/pegaso (V1, --trust-region; 46.5K variables) falls by ~6.5% per
+// iteration from iteration 14 on (pcost 1.1e4 -> 5.7e3 in 10 iterations, no halving yet) and
+// was stopped at 24; allowed 20 it is solved at 1e-8 in 46 (pcost 16.55).
+constexpr int32_t kMaxStall = 20;
 constexpr double kStallFactor = 0.5;
 
 bool made_progress(const Metrics& mt, std::array<double, 4>& ref) {
