@@ -47,6 +47,11 @@ const OpenBlasThreads& openblas_threads() {
 
 }  // namespace
 
+int blas_threads() {
+  const OpenBlasThreads& f = openblas_threads();
+  return f.get != nullptr ? f.get() : 0;
+}
+
 ScopedBlasThreads::ScopedBlasThreads(int threads) {
   const OpenBlasThreads& f = openblas_threads();
   if (f.set == nullptr || threads <= 0) return;

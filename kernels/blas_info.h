@@ -14,6 +14,9 @@ struct BlasInfo {
 
 BlasInfo loaded_blas();
 
+// OpenBLAS's own thread count, or 0 when the loaded BLAS is not OpenBLAS.
+int blas_threads();
+
 // Sets OpenBLAS's own thread count for the lifetime of the object and restores it after
 // (no effect with another BLAS). Our OpenMP-parallel kernels call BLAS from several threads:
 // OpenBLAS's threads would then compete with ours (measured: spinning in sched_yield).
