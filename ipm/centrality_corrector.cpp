@@ -35,16 +35,15 @@ void Solver::Impl::correct_centrality(const Metrics& mt, LoopState& st, Dir& dir
       K.spectral_correction(v, lo, hi, dv);
     }
     const double vtk = (it.tau + a * dir.tau) * (it.kappa + a * dir.kappa);
-    const double dvtk = std::max(std::clamp(vtk, lo, hi) - vtk, -hi);
-    Dir corr;
-    direction(0.0, -dv, -dvtk, 0, corr);
-    Dir next = dir;
-    next.x += corr.x;
-    next.y += corr.y;
-    next.z += corr.z;
-    next.s += corr.s;
-    next.tau += corr.tau;
-    next.kappa += corr.kappa;
+    Dir next;  // the correction, then dir + correction
+    direction(0.0, -dv, -spectral_move(vtk, lo, hi), 0, next);
+    next.x += dir.x;
+    next.y += dir.y;
+    next.z += dir.z;
+    next.s += dir.s;
+    next.tau += dir.tau;
+    next.kappa += dir.kappa;
+    next.refine = dir.refine;
     const double alpha = step_length(next, set.max_step_fraction);
     if (!(alpha >= set.corrector_min_gain * st.alpha)) return;
     dir = std::move(next);

@@ -105,7 +105,7 @@ void ConeSet::spectral_correction(const Eigen::VectorXd& v,
                                   double hi,
                                   Eigen::VectorXd& d) const {
   d.resize(m_);
-  auto move = [lo, hi](double l) { return std::max(std::clamp(l, lo, hi) - l, -hi); };
+  auto move = [lo, hi](double l) { return spectral_move(l, lo, hi); };
   for (int32_t i = 0; i < l_; ++i) d[i] = move(v[i]);
   kernels::parallel_for(num_soc(), [&](int64_t k) {
     const int32_t o = off_[static_cast<size_t>(k)], n = dim_[static_cast<size_t>(k)];

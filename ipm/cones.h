@@ -9,12 +9,19 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "ipm/problem.h"
 
 namespace bdflat::ipm {
+
+// The move of one Jordan eigenvalue l into [lo, hi], shortened to -hi from above [Gondzio 1996]
+// (used per cone by ConeSet::spectral_correction and for the tau-kappa pair).
+inline double spectral_move(double l, double lo, double hi) {
+  return std::max(std::clamp(l, lo, hi) - l, -hi);
+}
 
 class ConeSet {
  public:
@@ -41,8 +48,7 @@ class ConeSet {
   // w = u o v (Jordan product).
   void product(const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd& w) const;
   // Per block, with the Jordan spectral decomposition v = sum_i l_i c_i (orthant row: l = v;
-  // SOC: l = v0 +- ||v1||, c = (1, +-v1/||v1||)/2): d = sum_i max(clamp(l_i, lo, hi) - l_i, -hi)
-  // c_i, the move of the spectrum into [lo, hi], shortened to -hi from above [Gondzio 1996].
+  // SOC: l = v0 +- ||v1||, c = (1, +-v1/||v1||)/2): d = sum_i spectral_move(l_i, lo, hi) c_i.
   void spectral_correction(const Eigen::VectorXd& v,
                            double lo,
                            double hi,

@@ -59,7 +59,7 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r,
                            std::vector<KktVectors>& d,
                            Eigen::MatrixXd& gdx) {
   const auto k = static_cast<Eigen::Index>(r.size());
-  // All columns share one pass over G (G' T and G DX as sparse x dense-matrix products).
+  // G' T and G DX as one product each; G DX is returned for the refinement residual.
   Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg, &T = gdx;
   T.resize(m_, k);
   Eigen::VectorXd t1;

@@ -84,6 +84,8 @@ class ScopedNumThreads {
 #ifdef BDFLAT_HAVE_OPENMP
     previous_ = omp_get_max_threads();
     if (threads > 0) omp_set_num_threads(threads);
+#else
+    (void)threads;
 #endif
   }
   ~ScopedNumThreads() {
