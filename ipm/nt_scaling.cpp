@@ -106,18 +106,56 @@ void NtScaling::apply_winv(const ConeSet& K, const Eigen::VectorXd& v, Eigen::Ve
   });
 }
 
+namespace {
+
+// W^2 = eta^2 (2 wb wb' - J) and W^{-2} = eta^{-2} (2 Jwb (Jwb)' - J) with J = diag(1, -I)
+// [Vandenberghe 2010, §4.3]: one pass over v without the W v intermediate (sign = -1: W^{-2}).
+template <int32_t N>
+inline void soc_w2(
+    const double* wb, double scale, double sign, const double* v, double* out, int32_t n) {
+  if constexpr (N > 0) n = N;
+  double wv = wb[0] * v[0];
+  for (int32_t i = 1; i < n; ++i) wv += sign * wb[i] * v[i];
+  const double c = 2.0 * wv;
+  out[0] = scale * (c * wb[0] - v[0]);
+  for (int32_t i = 1; i < n; ++i) out[i] = scale * (c * sign * wb[i] + v[i]);
+}
+
+void apply_w2_power(const NtScaling& W,
+                    const ConeSet& K,
+                    const Eigen::VectorXd& v,
+                    Eigen::VectorXd& out,
+                    bool inverse) {
+  out.resize(K.rows());
+  const double* w = W.w.data();
+  if (inverse) {
+    for (int32_t i = 0; i < K.nonneg(); ++i) out[i] = v[i] / (w[i] * w[i]);
+  } else {
+    for (int32_t i = 0; i < K.nonneg(); ++i) out[i] = w[i] * w[i] * v[i];
+  }
+  const double sign = inverse ? -1.0 : 1.0;
+  kernels::parallel_for(K.num_soc(), [&](int64_t k) {
+    const int32_t o = K.soc_offset(static_cast<int32_t>(k)), n = K.soc_dim(static_cast<int32_t>(k));
+    const double eta = W.eta[static_cast<size_t>(k)];
+    const double scale = inverse ? 1.0 / (eta * eta) : eta * eta;
+    if (n == 3) {
+      soc_w2<3>(w + o, scale, sign, v.data() + o, out.data() + o, 3);
+    } else {
+      soc_w2<0>(w + o, scale, sign, v.data() + o, out.data() + o, n);
+    }
+  });
+}
+
+}  // namespace
+
 void NtScaling::apply_w2(const ConeSet& K, const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
-  Eigen::VectorXd tmp;
-  apply_w(K, v, tmp);
-  apply_w(K, tmp, out);
+  apply_w2_power(*this, K, v, out, false);
 }
 
 void NtScaling::apply_winv2(const ConeSet& K,
                             const Eigen::VectorXd& v,
                             Eigen::VectorXd& out) const {
-  Eigen::VectorXd tmp;
-  apply_winv(K, v, tmp);
-  apply_winv(K, tmp, out);
+  apply_w2_power(*this, K, v, out, true);
 }
 
 void NtScaling::soc_winv_block(const ConeSet& K, int32_t k, double* X, int32_t cols) const {

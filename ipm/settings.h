@@ -84,9 +84,13 @@ struct Settings {
   double dense_column_factor = 10.0;  //   factor * nnz(G)/n)
   int32_t max_dense_columns = 32;     // at most this many columns are treated as dense
   // --- data scaling ---
-  int32_t equilibrate_passes = 10;  // Ruiz passes on [P A' G'; A; G] (0 = off)
-  double equilibrate_min = 1e-4;    // clip of each scaling factor from below
-  double equilibrate_max = 1e4;     // clip of each scaling factor from above
+  // Ruiz passes on [P A' G'; A; G] (0 = off). Off by default: measured on SCP subproblem
+  // dumps at 1e-8, 10 passes (with the cost scaling c clipped to [1e-4, 1e4]) cost IPM
+  // iterations on every one: face V2 step 2 100 (not converged) -> 27, pegaso V1 step 8
+  // 43 -> 23, block 25 -> 12, hemisphere 28 -> 19, sculpt 22 -> 20; 100K synthetic 30 -> 27.
+  int32_t equilibrate_passes = 0;
+  double equilibrate_min = 1e-4;  // clip of each scaling factor from below
+  double equilibrate_max = 1e4;   // clip of each scaling factor from above
 
   [[nodiscard]] ::bdflat::Status validate() const;
 };

@@ -58,6 +58,24 @@ TEST_CASE("cli.socp.minimal_text_output") {
   CHECK(r.out.find("objective") != std::string::npos);
 }
 
+TEST_CASE("cli.socp.equilibrate_option") {
+  // Off by default; --equilibrate N turns the Ruiz passes on (echoed in the JSON settings)
+  // and gives the same optimum; a negative count is a usage error.
+  const Run off = run(data("minimal.cbf") + " --json");
+  const Run on = run(data("minimal.cbf") + " --json --equilibrate 10");
+  REQUIRE(off.exit_code == 0);
+  REQUIRE(on.exit_code == 0);
+  const auto a = nlohmann::json::parse(off.out), b = nlohmann::json::parse(on.out);
+  CHECK(a["settings"]["equilibrate_passes"] == 0);
+  CHECK(b["settings"]["equilibrate_passes"] == 10);
+  CHECK(b["status"] == "solved");
+  CHECK(b["objective"].get<double>() ==
+        doctest::Approx(a["objective"].get<double>()).epsilon(1e-7));
+  const Run bad = run(data("minimal.cbf") + " --equilibrate -1");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.out.find("--equilibrate") != std::string::npos);
+}
+
 TEST_CASE("cli.socp.infeasible_exit_code") {
   const Run r = run(data("infeasible.cbf") + " --json");
   CAPTURE(r.out);

@@ -1,8 +1,9 @@
 // Cone algebra and NT scaling identities on seeded random interior points:
-// W z = W^{-1} s = lambda, W W^{-1} = I, W^2 z = s, lambda o (lambda \ v) = v, and the
-// closed-form step to the boundary against bisection; the spectral correction of the
-// centrality correctors against the eigenvalues of the arrow matrix Arw(v) = [[v0, v1'],
-// [v1, v0 I]] (extreme eigenvalues v0 -+ ||v1||, the Jordan spectrum).
+// W z = W^{-1} s = lambda, W W^{-1} = I, W^2 z = s, lambda o (lambda \ v) = v, the one-pass
+// W^2 and W^{-2} against W W and W^{-1} W^{-1}, and the closed-form step to the boundary
+// against bisection; the spectral correction of the centrality correctors against the
+// eigenvalues of the arrow matrix Arw(v) = [[v0, v1'], [v1, v0 I]] (extreme eigenvalues
+// v0 -+ ||v1||, the Jordan spectrum).
 #include "ipm/cones.h"
 
 #include <doctest/doctest.h>
@@ -41,6 +42,16 @@ TEST_CASE("ipm.soc.nt_scaling_identity") {
     K.inverse_product(W.lambda, v, u);
     K.product(W.lambda, u, vv);
     CHECK((vv - v).norm() <= 1e-10 * (1 + v.norm()));
+    // The one-pass W^2 = eta^2 (2 wb wb' - J) and W^{-2} against W and W^{-1} applied twice.
+    Eigen::VectorXd once, twice, fused;
+    W.apply_w(K, v, once);
+    W.apply_w(K, once, twice);
+    W.apply_w2(K, v, fused);
+    CHECK((fused - twice).norm() <= 1e-12 * (1 + twice.norm()));
+    W.apply_winv(K, v, once);
+    W.apply_winv(K, once, twice);
+    W.apply_winv2(K, v, fused);
+    CHECK((fused - twice).norm() <= 1e-12 * (1 + twice.norm()));
   }
 }
 

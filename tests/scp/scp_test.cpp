@@ -353,11 +353,11 @@ TEST_CASE("scp.loose_solutions_are_pulled_into_the_bounds") {
 
 TEST_CASE("scp.iteration_cap_per_subproblem") {
   // An IPM iteration cap per SCP step: capped results with a usable point are directions.
-  // (The cap must stay below what the IPM needs on this disk: 9 iterations at the loose
-  // tolerance since the IPM's centrality corrector, acfcc35, so 14 no longer capped.)
+  // (The cap must stay below what the IPM needs on this disk at the loose tolerance: 7 since
+  // the IPM runs without equilibration by default, 9 with the corrector before that.)
   Disk d;
   scp::Settings s;
-  s.subproblem_max_iter = 7;
+  s.subproblem_max_iter = 6;
   auto sum = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(sum);
   INFO(sum->message);
@@ -365,7 +365,7 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   bool capped = false;
   for (const auto& h : sum->history) {
     if (h.cetm) continue;
-    CHECK(h.ipm_iterations <= 7);
+    CHECK(h.ipm_iterations <= 6);
     capped = capped || h.ipm_status == "max_iterations";
   }
   CHECK(capped);

@@ -18,7 +18,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: bdflat socp FILE.cbf [--json] [--tol X] [--max-iter N] [--threads N] [--kkt M]\n"
-    "       [--verbose]\n"
+    "       [--equilibrate N] [--verbose]\n"
     "  Solves the conic program in FILE.cbf (CBF v1-3: F, L+, L-, L=, Q, QR cones) with the\n"
     "  bdflat interior-point solver.\n"
     "  --json        print one JSON object (status, pcost, dcost, objective, iterations,\n"
@@ -27,6 +27,8 @@ constexpr const char* kUsage =
     "  --max-iter N  IPM iteration cap, default 100\n"
     "  --threads N   OpenMP threads (0 = runtime default)\n"
     "  --kkt M       KKT factorization: auto (default), cholmod, mumps, ldl\n"
+    "  --equilibrate N  Ruiz equilibration passes on the data (default 0 = off; try 10 for\n"
+    "                badly scaled problems)\n"
     "  --verbose     one line per IPM iteration (text mode only)\n"
     "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error.\n";
 
@@ -58,6 +60,12 @@ bool make_settings(const Args& args, ipm::Settings* s, std::string* error) {
     auto km = ipm::parse_kkt_method(*m);
     if (!km) return *error = "option --kkt: " + km.error().message, false;
     s->kkt_method = *km;
+  }
+  if (auto eq = args.get_int("--equilibrate", error)) {
+    if (*eq < 0) return *error = "option --equilibrate: must be >= 0", false;
+    s->equilibrate_passes = static_cast<int32_t>(*eq);
+  } else if (!error->empty()) {
+    return false;
   }
   if (args.has("--verbose") && !args.has("--json")) s->verbosity = 1;
   if (auto v = s->validate(); !v) return *error = v.error().message, false;
@@ -100,11 +108,9 @@ nlohmann::json to_json(const std::string& path,
   j["factor_nonzeros"] = r.factor_nonzeros;
   j["dense_columns"] = r.num_dense_columns;
   j["message"] = r.message;
-  j["settings"] = {{"tol_gap_abs", s.tol_gap_abs},
-                   {"tol_gap_rel", s.tol_gap_rel},
-                   {"tol_feas", s.tol_feas},
-                   {"max_iter", s.max_iter},
-                   {"num_threads", s.num_threads}};
+  j["settings"] = {{"tol_gap_abs", s.tol_gap_abs}, {"tol_gap_rel", s.tol_gap_rel},
+                   {"tol_feas", s.tol_feas},       {"max_iter", s.max_iter},
+                   {"num_threads", s.num_threads}, {"equilibrate_passes", s.equilibrate_passes}};
   nlohmann::json log = nlohmann::json::array();
   for (const ipm::IterationInfo& it : r.history) {
     log.push_back({{"iter", it.iter},
@@ -145,7 +151,7 @@ void print_text(const std::string& path,
 
 int run_socp(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--json", "--verbose", "--help", "-h"},
-                     {"--tol", "--max-iter", "--threads", "--kkt"}};
+                     {"--tol", "--max-iter", "--threads", "--kkt", "--equilibrate"}};
   Args args;
   std::string error;
   if (!parse_args(argv, spec, &args, &error)) return usage_error(error);
