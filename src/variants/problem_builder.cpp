@@ -85,6 +85,37 @@ Status check_input(const BuilderInput& in, Variant variant) {
   return ok();
 }
 
+// Indices c of `vertices` (the constrained, referenced ones) whose curvature rows are
+// linearly independent: Gauss–Bonnet gives Σ_v K_v(e) = 2πχ on a closed component for every
+// metric, so there Σ_v ∂K_v/∂e = 0 [CLW16 App. C]; if all its vertices are constrained, the
+// row of its highest-index vertex is implied by the others (targets summing to 2πχ) and left
+// out of the equality J e = r.
+std::vector<int32_t> independent_curvature_rows(const mesh::Topology& topo,
+                                                const std::vector<uint8_t>& constrained,
+                                                const std::vector<mesh::Index>& vertices) {
+  const auto nc = static_cast<size_t>(topo.num_components);
+  std::vector<uint8_t> full(nc, 1);  // closed and every referenced vertex constrained
+  std::vector<mesh::Index> last(nc, mesh::kInvalid);
+  for (mesh::Index c = 0; c < topo.num_components; ++c) {
+    if (topo.component_boundary_loops[static_cast<size_t>(c)] > 0) full[static_cast<size_t>(c)] = 0;
+  }
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    const mesh::Index h = topo.vertex_halfedge[static_cast<size_t>(v)];
+    if (h == mesh::kInvalid) continue;
+    const auto comp = static_cast<size_t>(topo.face_component[static_cast<size_t>(h / 3)]);
+    if (!constrained[static_cast<size_t>(v)]) full[comp] = 0;
+    last[comp] = std::max(last[comp] == mesh::kInvalid ? v : last[comp], v);
+  }
+  std::vector<int32_t> rows;
+  for (size_t c = 0; c < vertices.size(); ++c) {
+    const mesh::Index v = vertices[c];
+    const auto comp = static_cast<size_t>(
+        topo.face_component[static_cast<size_t>(topo.vertex_halfedge[static_cast<size_t>(v)] / 3)]);
+    if (!(full[comp] && v == last[comp])) rows.push_back(static_cast<int32_t>(c));
+  }
+  return rows;
+}
+
 }  // namespace
 
 Expected<ProblemBuilder> ProblemBuilder::create(BuilderInput input,
@@ -115,6 +146,7 @@ Expected<ProblemBuilder> ProblemBuilder::create(BuilderInput input,
     }
   }
   b.num_constrained_ = static_cast<int32_t>(b.constrained_vertices_.size());
+  b.eq_rows_ = independent_curvature_rows(topo, b.input_.constrained, b.constrained_vertices_);
   b.jacobian_.emplace(topo);
   b.assemble();
   return b;
@@ -188,11 +220,14 @@ void ProblemBuilder::assemble() {
   problem_.G.makeCompressed();
   problem_.h = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
   if (!soft && settings_.hard_curvature && num_constrained_ > 0) {
-    std::vector<Triplet> eq;  // J x = r   [Eq. 12/13]
-    detail::add_jacobian_pattern(J, constrained_vertices_, topo.num_vertices, 1, -1, &eq);
-    problem_.A.resize(num_constrained_, n);
+    std::vector<Triplet> eq;  // J x = r   [Eq. 12/13], independent rows only
+    std::vector<mesh::Index> eq_vertices;
+    for (int32_t c : eq_rows_) eq_vertices.push_back(constrained_vertices_[static_cast<size_t>(c)]);
+    detail::add_jacobian_pattern(J, eq_vertices, topo.num_vertices, 1, -1, &eq);
+    const auto p = static_cast<Eigen::Index>(eq_rows_.size());
+    problem_.A.resize(p, n);
     problem_.A.setFromTriplets(eq.begin(), eq.end());
-    problem_.b = Eigen::VectorXd::Zero(num_constrained_);
+    problem_.b = Eigen::VectorXd::Zero(p);
   } else {
     problem_.A.resize(0, n);
     problem_.b.resize(0);
@@ -211,12 +246,16 @@ void ProblemBuilder::map_jacobian() {
   jac_plus_.assign(static_cast<size_t>(J.nonZeros()), -1);
   jac_minus_.assign(static_cast<size_t>(J.nonZeros()), -1);
   const bool hard = problem_.A.rows() > 0;
+  std::vector<int32_t> eq_row(static_cast<size_t>(num_constrained_), -1);  // c -> row of A
+  for (size_t i = 0; i < eq_rows_.size(); ++i)
+    eq_row[static_cast<size_t>(eq_rows_[i])] = static_cast<int32_t>(i);
   for (int32_t col = 0; col < J.outerSize(); ++col) {
     for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
       const int32_t c = slot[static_cast<size_t>(J.innerIndexPtr()[k])];
       if (c < 0) continue;
       if (hard) {
-        jac_plus_[static_cast<size_t>(k)] = detail::find_entry(problem_.A, c, col);
+        const int32_t i = eq_row[static_cast<size_t>(c)];
+        if (i >= 0) jac_plus_[static_cast<size_t>(k)] = detail::find_entry(problem_.A, i, col);
       } else if (layout_.u >= 0) {
         jac_plus_[static_cast<size_t>(k)] = detail::find_entry(problem_.G, 2 * c, col);
         jac_minus_[static_cast<size_t>(k)] = detail::find_entry(problem_.G, 2 * c + 1, col);
@@ -261,7 +300,8 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     }
   }
   if (hard) {
-    problem_.b = r;
+    for (size_t i = 0; i < eq_rows_.size(); ++i)
+      problem_.b[static_cast<Eigen::Index>(i)] = r[eq_rows_[i]];
   } else if (layout_.u >= 0) {
     for (int32_t c = 0; c < num_constrained_; ++c) {
       problem_.h[2 * c] = r[c];

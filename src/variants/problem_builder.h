@@ -140,6 +140,10 @@ class ProblemBuilder {
   std::vector<metric::LinearMetricMap> maps_;  // per face, for scaled lengths e / scale
   std::vector<double> weights_;                // per face: area fraction w_i [§8.1]
   std::vector<mesh::Index> constrained_vertices_;
+  // Hard mode: the constrained vertices with an equality row (index c into
+  // constrained_vertices_). One per closed, fully constrained component is left out: there
+  // Σ_v K_v = 2πχ for every metric, so the rows of J sum to 0 and A would be rank deficient.
+  std::vector<int32_t> eq_rows_;
   int32_t num_constrained_ = 0;
   int32_t num_nonneg_ = 0;
   VariableLayout layout_;

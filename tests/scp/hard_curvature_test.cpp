@@ -1,0 +1,37 @@
+// SCP with the hard linearized curvature constraint (Eq. 12) on a closed mesh with every
+// vertex constrained [CLW16 §7.1]: the builder leaves the Gauss–Bonnet-implied row out of A,
+// so every subproblem has a full-rank equality block.
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "scp/scp.h"
+#include "variants/test_meshes.h"
+
+using namespace bdflat;
+
+TEST_CASE("scp.hard_curvature_flattens_closed_torus") {
+  // SCP with the equality (Eq. 12) on the closed torus, every vertex constrained: flat, and
+  // every subproblem solved. A regression guard: the builder leaves the Gauss–Bonnet-implied
+  // row out of A (variants/hard_rows_test.cpp); this small problem is solved either way.
+  const mesh::Mesh m = testing::torus_grid(6, 5);
+  const mesh::Topology topo = *mesh::build_topology(m);
+  variants::BuilderInput in;  // the curved ring torus, every vertex flat
+  in.topology = &topo;
+  in.e0 = testing::squared_lengths(topo, m);
+  in.target_curvature = Eigen::VectorXd::Zero(topo.num_vertices);
+  in.constrained.assign(static_cast<size_t>(topo.num_vertices), 1);
+  in.bounds = *variants::effective_bounds(variants::Variant::kV1, {}, topo.num_faces);
+  scp::Settings s;
+  s.builder.hard_curvature = true;
+  auto sum = scp::minimize(in, s);
+  REQUIRE(sum);
+  INFO(sum->message);
+  CHECK(sum->status == scp::Status::kFlat);
+  CHECK(sum->iterations >= 1);
+  for (const auto& rec : sum->history) {
+    if (rec.cetm) continue;
+    CAPTURE(rec.iteration);
+    CHECK(rec.ipm_status.find("solved") != std::string::npos);
+  }
+}
