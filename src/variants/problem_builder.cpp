@@ -104,7 +104,7 @@ std::vector<int32_t> independent_curvature_rows(const mesh::Topology& topo,
     if (h == mesh::kInvalid) continue;
     const auto comp = static_cast<size_t>(topo.face_component[static_cast<size_t>(h / 3)]);
     if (!constrained[static_cast<size_t>(v)]) full[comp] = 0;
-    last[comp] = std::max(last[comp] == mesh::kInvalid ? v : last[comp], v);
+    last[comp] = v;  // v ascends: the last one seen is the highest index
   }
   std::vector<int32_t> rows;
   for (size_t c = 0; c < vertices.size(); ++c) {
