@@ -43,6 +43,8 @@ nlohmann::json settings_json(const Settings& s) {
       {"loose_pull_keep_min", num(c.loose_pull_keep_min)},
       {"max_energy_growth", num(c.max_energy_growth)},
       {"kkt_fallback", c.kkt_fallback},
+      {"warm_start", c.initial_metric.size() > 0},
+      {"endgame_threshold", c.endgame_threshold},
       {"pull_toward_iterate", c.pull_toward_iterate},
       {"trust_region",
        {{"on", c.trust_region},
@@ -73,6 +75,7 @@ nlohmann::json report_json(const Report& r) {
   for (const scp::IterationRecord& h : r.scp.history) {
     it.push_back({{"iteration", h.iteration},
                   {"cetm", h.cetm},
+                  {"endgame", h.endgame},
                   {"curvature_error", num(h.curvature_error)},
                   {"energy", num(h.energy)},
                   {"lambda", num(h.lambda)},

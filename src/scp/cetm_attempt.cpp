@@ -69,6 +69,7 @@ bool Loop::try_finishers() {
     if (try_cetm()) return true;
     cetm_gate = stall_gate = err * s.cetm_retry_factor;
   }
+  maybe_start_endgame();
   return false;
 }
 

@@ -54,6 +54,7 @@ ipm::Settings Loop::subproblem_settings(bool exact) const {
 // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
 // symbolic analysis of the first subproblem is reused by every later one.
 ipm::Solver& Loop::solver_for(const ipm::Settings& is) {
+  if (endgame) return solver_in(end_solver, is);
   return solver_in(radius > 0.0 ? tr_solver : solver, is);
 }
 
@@ -70,6 +71,7 @@ ipm::Solver& Loop::solver_in(std::optional<ipm::Solver>& slot, const ipm::Settin
 // The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
 // the box rows, radius set (a second pattern: one more symbolic analysis per run).
 variants::ProblemBuilder& Loop::sub() {
+  if (endgame) return *end_builder;
   if (radius > 0.0) {
     (void)tr_builder->set_trust_radius(radius);  // radius is finite and > 0
     return *tr_builder;
@@ -227,6 +229,7 @@ Expected<bool> Loop::step() {
   rec.iteration = ++sum.iterations;
   variants::ProblemBuilder& b = sub();
   rec.trust_radius = radius;
+  rec.endgame = endgame;
   const Eigen::VectorXd e_prev = e;
   const double err_prev = err;
   auto lin = b.linearize(e);
@@ -262,7 +265,9 @@ Expected<bool> Loop::step() {
     }
     rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";
   }
-  if (accepted) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
+  if (accepted && !endgame) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
+  const bool drop_endgame = endgame && !accepted && res->status != ipm::Status::kMaxTime;
+  if (drop_endgame) stop_endgame(rec);
   // Settings::trust_drop_on_failure: an unusable box subproblem ends the trust region for
   // the run and SCP goes on with the [CLW16] subproblem (pegaso stopped at SCP step 9).
   const bool drop_box =
@@ -278,6 +283,7 @@ Expected<bool> Loop::step() {
                   std::to_string(sum.iterations) + " (IPM " + ipm::to_string(res->status) + ")";
     return false;
   }
+  if (drop_endgame) return true;
   if (drop_box) {
     radius = 0.0;
     trust_off = true;

@@ -32,8 +32,18 @@ struct Loop {
   std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
   std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
   std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
-  double cetm_gate = 0.0;   // CETM below this error: min(1°, 5% of the initial) [§8.2]
-  double stall_gate = 0.0;  // ... or below this once SCP stalls (Settings::cetm_stall_step)
+  double cetm_gate = 0.0;    // CETM below this error: min(1°, 5% of the initial) [§8.2]
+  double stall_gate = 0.0;   // ... or below this once SCP stalls (Settings::cetm_stall_step)
+  bool endgame = false;      // min-change subproblems are on (Settings::endgame_threshold)
+  bool endgame_off = false;  // an endgame step failed: the [CLW16] subproblem for the rest
+  std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem
+  std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
+
+  // Switches the endgame on if its gate holds (endgame.cpp): error below
+  // Settings::endgame_threshold and CETM rejected (or CETM off).
+  void maybe_start_endgame();
+  // After an endgame step without an accepted point: back to the [CLW16] subproblem.
+  void stop_endgame(IterationRecord& rec);
 
   // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
   // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so

@@ -32,6 +32,40 @@ double curvature_error(const mesh::Topology& topo,
 
 using detail::fmt;
 
+namespace {
+
+// Settings::initial_metric: one finite positive value per edge, a valid metric, inside the
+// bounds of the variant (up to bound_tol_rel), so every iterate stays in the bounded set.
+bdflat::Status check_start(const variants::ProblemBuilder& b,
+                           const Settings& s,
+                           const mesh::Topology& topo) {
+  const Eigen::VectorXd& x = s.initial_metric;
+  auto bad = [](const std::string& m) {
+    return make_error(ErrorCode::kInvalidArgument, "scp.initial_metric: " + m);
+  };
+  if (x.size() != topo.num_edges) {
+    return bad(std::to_string(x.size()) + " values for " + std::to_string(topo.num_edges) +
+               " edges");
+  }
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !(x[i] > 0.0)) {
+      return bad("edge " + std::to_string(i) + " has squared length " + fmt(x[i]) +
+                 " (must be finite and > 0)");
+    }
+  }
+  if (!curvature::check_metric(topo, x)) {
+    return bad("not a valid metric (a face breaks the triangle inequality)");
+  }
+  if (const double v = b.max_bound_violation(x); v > s.bound_tol_rel) {
+    return bad("outside the bounds of variant " +
+               std::string(variants::to_string(s.builder.variant)) + " (relative violation " +
+               fmt(v) + " > " + fmt(s.bound_tol_rel) + ")");
+  }
+  return ok();
+}
+
+}  // namespace
+
 Expected<Summary> minimize(variants::BuilderInput input,
                            const Settings& settings,
                            const ProgressCallback& progress) {
@@ -39,15 +73,20 @@ Expected<Summary> minimize(variants::BuilderInput input,
   auto built = variants::ProblemBuilder::create(std::move(input), settings.builder);
   if (!built) return built.error();
   variants::ProblemBuilder& builder = *built;
+  const mesh::Topology& topo = *builder.input().topology;
+  const bool warm = settings.initial_metric.size() > 0;
+  if (warm) {
+    if (auto st = check_start(builder, settings, topo); !st) return st.error();
+  }
   kernels::Timer timer;
   Summary sum;
   detail::Loop loop{settings,
                     builder,
                     progress,
                     sum,
-                    *builder.input().topology,
+                    topo,
                     timer,
-                    builder.input().e0,
+                    warm ? settings.initial_metric : builder.input().e0,
                     0.0,
                     std::nullopt,
                     Eigen::VectorXd(),
@@ -55,14 +94,20 @@ Expected<Summary> minimize(variants::BuilderInput input,
                     false,
                     std::nullopt,
                     std::nullopt,
+                    std::nullopt,
+                    0.0,
+                    0.0,
+                    false,
+                    false,
+                    std::nullopt,
                     std::nullopt};
   loop.err = loop.error_of(loop.e);
   loop.find_anchor();
   if (settings.record_iterates) sum.iterates.push_back(loop.e);
   sum.initial_curvature_error = loop.err;
   sum.initial_energy = builder.energy(loop.e);
-  loop.cetm_gate =
-      std::min(settings.cetm_threshold, settings.cetm_threshold_rel * sum.initial_curvature_error);
+  const double err_e0 = warm ? loop.error_of(builder.input().e0) : loop.err;
+  loop.cetm_gate = std::min(settings.cetm_threshold, settings.cetm_threshold_rel * err_e0);
   loop.stall_gate = settings.cetm_threshold;
   bool running = true;
   while (running) {

@@ -124,6 +124,18 @@ struct Settings {
                              // quasidefinite; their failure modes differ: V4 on bff-input/face
                              // stopped on 'IPM max_iterations, gap 22.8' at SCP step 7)
   double max_energy_growth = 1e3;
+  // Endgame (endgame.cpp): once ‖K − K0‖∞ < endgame_threshold and a CETM result was rejected
+  // (it left the bounds or grew E; with CETM off: at once), the
+  // subproblem becomes the minimal-change one (variants::BuilderSettings::min_change): the
+  // smallest relative edge change meeting the linearized curvature inside the bounds, a
+  // Newton-like step whose linearization error is O(‖r‖²). A failed endgame step (no usable
+  // point or no descent) returns to the [CLW16] subproblem for the rest of the run. 0: off.
+  double endgame_threshold = 0.017453292519943295;  // 1° in radians
+  // Warm start: SCP starts at this metric instead of e0 (empty: e0), e.g. the saved result
+  // of an earlier run (bdflat param --initial-metric). e0 stays the reference of the
+  // distortion, of the anchor c·e0 and of the CETM gate (cetm_threshold_rel). minimize()
+  // rejects a start that is not a valid metric or lies outside the bounds (bound_tol_rel).
+  Eigen::VectorXd initial_metric;
   bool record_iterates = false;       // keep every accepted iterate in Summary::iterates (tests)
   std::string dump_cbf_prefix;        // if set: subproblem l is written to <prefix><l>.cbf (replay)
   variants::BuilderSettings builder;  // variant, soft/hard curvature, λ rule
@@ -136,6 +148,7 @@ struct Settings {
 struct IterationRecord {
   int32_t iteration = 0;        // 1-based SCP iteration (CETM records carry the next number)
   bool cetm = false;            // true for the CETM finisher step
+  bool endgame = false;         // true for a minimal-change (endgame) subproblem
   double curvature_error = 0;   // ‖K − K0‖∞ after the step (radians)
   double energy = 0;            // E(e) of the variant after the step
   double lambda = 0;            // λ_l of the subproblem (0 for CETM)
@@ -156,9 +169,9 @@ struct Summary {
   std::string message;                   // the stopping rule with its numbers
   std::vector<IterationRecord> history;  // one record per SCP iteration / CETM attempt
   int32_t iterations = 0;                // SCP iterations taken
-  double initial_curvature_error = 0;    // at e0
+  double initial_curvature_error = 0;    // at the start (e0 or Settings::initial_metric)
   double final_curvature_error = 0;      // at e
-  double initial_energy = 0;             // E(e0)
+  double initial_energy = 0;             // E at the start
   double final_energy = 0;               // E(e)
   bool cetm_accepted = false;            // the final metric came from CETM
   int32_t cetm_attempts = 0;
@@ -179,8 +192,8 @@ using ProgressCallback = std::function<void(const IterationRecord&)>;
                                      const Eigen::VectorXd& target_curvature,
                                      const std::vector<uint8_t>& constrained);
 
-// Runs SCP from input.e0. Errors (Expected) only for invalid settings / input (builder
-// validation) or a failed solver setup; outcomes are in Summary::status.
+// Runs SCP from input.e0 (or settings.initial_metric). Errors (Expected) only for invalid settings
+// / input (builder validation) or a failed solver setup; outcomes are in Summary::status.
 [[nodiscard]] Expected<Summary> minimize(variants::BuilderInput input,
                                          const Settings& settings,
                                          const ProgressCallback& progress = {});

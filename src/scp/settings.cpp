@@ -75,6 +75,7 @@ bdflat::Status Settings::validate() const {
   if (!(loose_pull_keep_min <= 1.0)) {
     return bad("scp.loose_pull_keep_min must be <= 1 (-inf: trust every pulled loose point)");
   }
+  if (!(endgame_threshold >= 0.0)) return bad("scp.endgame_threshold must be >= 0 (0: off)");
   if (trust_max_ipm_iter < 0) return bad("scp.trust_max_ipm_iter must be >= 0");
   if (auto st = builder.validate(); !st) return st;
   if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);

@@ -260,6 +260,7 @@ Eigen::VectorXd ProblemBuilder::point_at(const Eigen::VectorXd& e) const {
     x[layout_.y] = 1.0 / tau;
   }
   if (settings_.variant == Variant::kV4) x[layout_.t] = 2.0 * eta;
+  if (layout_.s >= 0) x[layout_.s] = 1.0;  // min_change: no rescale, d = 0
   return x;
 }
 

@@ -45,6 +45,16 @@ Status BuilderSettings::validate() const {
   if (!(energy_floor >= 0.0) || !std::isfinite(energy_floor)) {
     return make_error(ErrorCode::kInvalidArgument, "BuilderSettings.energy_floor must be >= 0");
   }
+  if (min_change && (trust_region || hard_curvature)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "BuilderSettings.min_change excludes trust_region and hard_curvature");
+  }
+  if (!(min_change_lambda > 0.0) || !std::isfinite(min_change_lambda) ||
+      !(min_change_energy_weight >= 0.0) || !std::isfinite(min_change_energy_weight)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "BuilderSettings: min_change_lambda must be > 0, min_change_energy_weight "
+                      ">= 0 (both finite)");
+  }
   return ok();
 }
 
@@ -170,6 +180,10 @@ void ProblemBuilder::assemble() {
     n += 3 * topo.num_faces;
   }
   if (soft) L.u = n++;
+  if (soft && settings_.min_change) {
+    L.d = n++;
+    L.s = n++;
+  }
   L.num_variables = n;
 
   std::vector<Triplet> trip;
@@ -199,6 +213,24 @@ void ProblemBuilder::assemble() {
       trip.emplace_back(row++, e, -1.0);
     }
     h.resize(static_cast<size_t>(row), 0.0);
+  }
+  change_first_row_ = -1;
+  if (L.d >= 0) {  // x_e − x_l·(d + s) ≤ 0, −x_e − x_l·(d − s) ≤ 0 (values: write_change_rows)
+    change_first_row_ = row;
+    for (int32_t e = 0; e < topo.num_edges; ++e) {
+      for (double sign : {1.0, -1.0}) {
+        trip.emplace_back(row, e, sign);
+        trip.emplace_back(row, L.d, -1.0);
+        trip.emplace_back(row++, L.s, -sign);
+      }
+    }
+    h.resize(static_cast<size_t>(row), 0.0);
+    trip.emplace_back(row, L.s, 1.0);  // s − d ≤ 1
+    trip.emplace_back(row++, L.d, -1.0);
+    h.push_back(1.0);
+    trip.emplace_back(row, L.s, -1.0);  // −s − d ≤ −1
+    trip.emplace_back(row++, L.d, -1.0);
+    h.push_back(-1.0);
   }
   num_nonneg_ = row;
   problem_.cones = ipm::ConeDims{};
@@ -235,6 +267,16 @@ void ProblemBuilder::assemble() {
   problem_.A.makeCompressed();
   add_objective();
   map_jacobian();
+  change_slots_.clear();
+  if (L.d >= 0) {
+    for (int32_t r = 0; r < 2 * topo.num_edges; ++r) {
+      change_slots_.push_back(detail::find_entry(problem_.G, change_first_row_ + r, L.d));
+      change_slots_.push_back(detail::find_entry(problem_.G, change_first_row_ + r, L.s));
+    }
+    q_energy_ = problem_.q;
+    p_energy_ = Eigen::Map<const Eigen::VectorXd>(problem_.P.valuePtr(), problem_.P.nonZeros());
+    offset_energy_ = problem_.objective_offset;
+  }
 }
 
 void ProblemBuilder::map_jacobian() {
@@ -310,6 +352,10 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     // λ_l = 100·E(e_l)/‖r_l‖∞ [§7.2]; the residual is floored so a flat e_l stays finite.
     lin.lambda = settings_.lambda_factor * std::max(lin.energy, settings_.energy_floor) /
                  std::max(lin.residual_inf, 1e-14);
+    if (layout_.d >= 0) {
+      write_change_rows(lin.energy);
+      lin.lambda = settings_.min_change_lambda;
+    }
     problem_.q[layout_.u] = lin.lambda;
   }
   return lin;
@@ -339,6 +385,26 @@ void ProblemBuilder::write_trust_rows() {
     problem_.h[trust_first_row_ + 2 * e] = up * x_l_[e];
     problem_.h[trust_first_row_ + 2 * e + 1] = -down * x_l_[e];
   }
+}
+
+// min_change rows at x_l: |x_e − s·x_l,e| ≤ d·x_l,e (h = 0, the d and s coefficients −x_l and
+// ∓x_l), and the objective
+//   d + w·E(x),  w = min_change_energy_weight / max(E(e_l), energy_floor)
+// (q, P and the offset of the energy scaled by w; q_u is set by linearize()).
+void ProblemBuilder::write_change_rows(double energy_l) {
+  double* gv = problem_.G.valuePtr();
+  for (int32_t e = 0; e < layout_.num_edges; ++e) {
+    const auto k = static_cast<size_t>(4 * e);
+    gv[change_slots_[k]] = -x_l_[e];      // row "+": d
+    gv[change_slots_[k + 1]] = -x_l_[e];  // row "+": s
+    gv[change_slots_[k + 2]] = -x_l_[e];  // row "−": d
+    gv[change_slots_[k + 3]] = x_l_[e];   // row "−": s
+  }
+  const double w = settings_.min_change_energy_weight / std::max(energy_l, settings_.energy_floor);
+  problem_.q = w * q_energy_;
+  problem_.q[layout_.d] = 1.0;
+  Eigen::Map<Eigen::VectorXd>(problem_.P.valuePtr(), problem_.P.nonZeros()) = w * p_energy_;
+  problem_.objective_offset = w * offset_energy_;
 }
 
 double ProblemBuilder::model_error(const Eigen::VectorXd& e) const {

@@ -30,6 +30,19 @@ struct BuilderSettings {
   double energy_floor = 1.0;  // keeps λ > 0 where E(e_l) = 0 (V3/V4 at e0; paper: none)
   bool trust_region =
       false;  // soft mode: 2|E| rows e_l·exp(−δ) ≤ e ≤ e_l·exp(δ) (δ: set_trust_radius)
+  // Minimal-change (Newton-like) subproblem for the SCP endgame (soft mode: not with
+  // trust_region or hard_curvature): variables d (change) and s (uniform scale) with
+  //   |e − s·e_l| ≤ d·e_l per edge (2|E| rows),  |s − 1| ≤ d (2 rows),
+  //   min  d + min_change_lambda·‖J_l e − r_l‖∞ + min_change_energy_weight·E(e)/max(E_l, floor)
+  // under the same cones: the smallest relative edge change that meets the linearized
+  // curvature inside the bounds, ties broken by the energy. K is scale invariant (J_l e_l = 0,
+  // [§7.1]), so s only buys slack where e_l sits on a bound. The step is O(‖r_l‖), so the
+  // linearization error is O(‖r_l‖²) (see scp::Settings::endgame_threshold). Measured
+  // alternative (dropped): least squares Σ Δ_e² (one Q³ per edge) with the hard Eq. 12 was
+  // slower per step and converged only linearly on the test disk.
+  bool min_change = false;
+  double min_change_lambda = 1e3;          // weight of the curvature residual (per radian)
+  double min_change_energy_weight = 1e-2;  // weight of E/E_l (ties among minimal changes)
 
   [[nodiscard]] Status validate() const;
 };
@@ -40,6 +53,8 @@ struct VariableLayout {
   int32_t t = -1;         // V1: max τ_i (σa² ≤ t);  V4: max 2|η_i|
   int32_t y = -1;         // V1: min σb² (t·y ≥ 1)
   int32_t u = -1;         // soft curvature term: |J e − r|_v ≤ u
+  int32_t d = -1;         // min_change: max relative change, |x_e − s·x_l,e| ≤ d·x_l,e
+  int32_t s = -1;         // min_change: uniform scale of x_l, |s − 1| ≤ d
   int32_t face_aux =
       -1;  // V2: per face f, x[face_aux + 3f + {0,1,2}] = (a_f ≥ σa², y_f ≤ σb², b_f ≥ 1/y_f)
   int32_t num_variables = 0;
@@ -102,6 +117,7 @@ class ProblemBuilder {
   Status set_trust_radius(double delta);
   [[nodiscard]] double trust_radius() const { return trust_radius_; }
   [[nodiscard]] bool has_trust_region() const { return trust_first_row_ >= 0; }
+  [[nodiscard]] bool has_min_change() const { return layout_.s >= 0; }
 
   // The linear model of the last linearize() at e (original units):
   //   ‖K0 − K(e_l) − J_l (e − e_l)‖∞ over V_c   [CLW16 §7.1, Eq. 13]
@@ -152,6 +168,14 @@ class ProblemBuilder {
   int32_t trust_first_row_ = -1;  // first of the 2|E| box rows in G (-1: none)
   double trust_radius_ = 1.0;     // δ of the box rows
   void write_trust_rows();
+  // min_change: first of its 2|E| + 2 rows, the slots of their d, s coefficients in G, and the
+  // energy part of q / P (and the offset) before the per-linearize() weight.
+  int32_t change_first_row_ = -1;
+  std::vector<int32_t> change_slots_;  // per edge row: the d slot, then the s slot
+  Eigen::VectorXd q_energy_;
+  Eigen::VectorXd p_energy_;
+  double offset_energy_ = 0.0;
+  void write_change_rows(double energy_l);
   Eigen::VectorXd x_l_;             // e_l / scale of the last linearize() (empty before)
   Eigen::VectorXd r_l_;             // r_l = K0 − K(e_l) per constrained vertex
   std::vector<int32_t> jac_plus_;   // per nonzero of J: value slot in G (or A), -1 if unused

@@ -233,3 +233,50 @@ TEST_CASE("cli.param.openmp_waits_passively") {
   const std::string active = slurp(log);
   CHECK(active.find("OMP_WAIT_POLICY = 'ACTIVE'") != std::string::npos);
 }
+
+// --save-metric writes the final metric also when not flat; --initial-metric resumes from it
+// (to flat, verified), and a metric of another mesh or a broken file is refused with its
+// file:line.
+TEST_CASE("cli.param.save_and_resume_metric") {
+  const std::string mesh = kData + "/cube.obj", cones = kData + "/cube_Th_hat";
+  const std::string metric = scratch("cube.metric").string();
+  const std::string rep = scratch("resume.json").string();
+  fs::remove(metric);
+  const std::string base = kExe + " param " + mesh + " --cones " + cones + " --quiet ";
+  CHECK(run(base + "--max-iterations 1 --no-cetm -o " + scratch("part.obj").string() +
+            " --save-metric " + metric) == 1);
+  REQUIRE(fs::exists(metric));
+  const std::string text = slurp(metric);
+  CHECK(text.rfind("# bdflat metric vertices ", 0) == 0);
+  const std::string out = scratch("resumed.obj").string();
+  CHECK(run(base + "--initial-metric " + metric + " -o " + out + " --report " + rep) == 0);
+  auto j = nlohmann::json::parse(slurp(rep));
+  CHECK(j["status"] == "flat");
+  CHECK(j["settings"]["warm_start"] == true);
+  // The resumed run starts at the saved error, below that of e0 (one SCP step was taken).
+  const std::string rep0 = scratch("fresh.json").string();
+  CHECK(run(base + "-o " + scratch("fresh.obj").string() + " --report " + rep0) == 0);
+  auto j0 = nlohmann::json::parse(slurp(rep0));
+  CHECK(j["scp"]["initial_curvature_error"].get<double>() <
+        0.99 * j0["scp"]["initial_curvature_error"].get<double>());
+  if (have_verifier()) {
+    CHECK(run("python3 " + kVerify + " " + mesh + " " + out + " --angle-tol 1e-8 --cones " +
+              th_hat_to_cones(cones)) == 0);
+  }
+  // Another mesh: the metric file is rejected before any work, naming the file and line 1.
+  const std::string log = scratch("wrong.log").string();
+  CHECK(std::system((kExe + " param " + kData + "/torus.obj -o " + scratch("w.obj").string() +
+                     " --initial-metric " + metric + " > " + log + " 2>&1")
+                        .c_str()) != 0);
+  CHECK(slurp(log).find(metric + ":1: metric of another mesh") != std::string::npos);
+  // A truncated file: the first missing edge is named.
+  const std::string cut = scratch("cut.metric").string();
+  {
+    std::ofstream f(cut);
+    f << text.substr(0, text.find('\n', text.find('\n') + 1) + 1);  // header + one edge
+  }
+  CHECK(std::system((base + "-o " + scratch("c.obj").string() + " --initial-metric " + cut + " > " +
+                     log + " 2>&1")
+                        .c_str()) != 0);
+  CHECK(slurp(log).find("of the mesh is missing") != std::string::npos);
+}

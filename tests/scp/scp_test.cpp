@@ -81,17 +81,19 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
       }
       CHECK(sum->history.size() >= 1);
       // One symbolic analysis for the whole run, although the subproblem accuracy changes
-      // (plus one for the trust-region subproblem's pattern, if a small step switched it on).
+      // (plus one for the trust-region subproblem's pattern, if a small step switched it on,
+      // and one for the endgame's minimal-change subproblem).
       std::vector<double> levels;
-      bool boxed = false;
+      bool boxed = false, endgame = false;
       for (const auto& h : sum->history) boxed = boxed || h.trust_radius > 0.0;
+      for (const auto& h : sum->history) endgame = endgame || h.endgame;
       for (const auto& h : sum->history) {
         if (!h.cetm && std::find(levels.begin(), levels.end(), h.ipm_tol) == levels.end()) {
           levels.push_back(h.ipm_tol);
         }
       }
       INFO("accuracy levels " << levels.size());
-      CHECK(sum->ipm_analyses == (boxed ? 2 : 1));
+      CHECK(sum->ipm_analyses == 1 + (boxed ? 1 : 0) + (endgame ? 1 : 0));
       REQUIRE(sum->iterates.size() >= 2);
       // Every SCP iterate inside the bounds (convexity, §7.2); the CETM result too.
       for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
@@ -450,6 +452,7 @@ TEST_CASE("scp.trust_region_keeps_steps_in_the_box") {
   s.trust_region = true;
   s.trust_region_trigger_step = 1.0;
   s.use_cetm = false;
+  s.endgame_threshold = 0.0;  // the box alone (the endgame would take over below 1°)
   s.record_iterates = true;
   s.subproblem_tol_max = 1e-8;  // exact solves: the box holds to the IPM tolerance
   s.flat_tol_abs = 1e-8;        // without CETM, below ~1e-9 rad the angle sums are noise

@@ -14,6 +14,7 @@
 #include "args.h"
 #include "command.h"
 #include "io/cones.h"
+#include "io/metric_file.h"
 #include "io/read_mesh.h"
 #include "io/uv_obj.h"
 #include "pipeline/face_bounds_file.h"
@@ -40,6 +41,10 @@ constexpr const char* kUsage =
     "  --hard-curvature      linearized curvature as equality (Eq. 12) instead of the soft term\n"
     "  -o OUT.obj            output (written only when flat; else OUT.not_flat.obj)\n"
     "  --report R.json       JSON report (settings, per-iteration log, distortion, timings)\n"
+    "  --save-metric FILE    write the final squared edge lengths ('v0 v1 l2' per edge), also\n"
+    "                        when not flat (to resume with --initial-metric)\n"
+    "  --initial-metric FILE start SCP from this metric (a --save-metric file of the same mesh,\n"
+    "                        inside the variant's bounds) instead of the input's lengths\n"
     "  --threads N           OpenMP threads (results are identical for any N)\n"
     "  --max-iterations N    SCP iterations (default 500)\n"
     "  --time-limit S        wall-clock limit in seconds\n"
@@ -52,6 +57,9 @@ constexpr const char* kUsage =
     "  --subproblem-tol-factor F  (default 1e-4)\n"
     "  --subproblem-max-iter N    IPM iteration cap per SCP step (default: none)\n"
     "  --cetm-threshold DEG  CETM once |K-K0| < DEG degrees (default 1) [§8.2]\n"
+    "  --endgame-threshold DEG  minimal-change SCP steps once |K-K0| < DEG degrees and CETM\n"
+    "                        was rejected (default 1; 0: off)\n"
+
     "  Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
 
 int usage_error(const std::string& msg) {
@@ -106,6 +114,9 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
     s->scp.subproblem_max_iter = static_cast<int32_t>(*n);
   if (auto x = a.get_double("--cetm-threshold", &err)) {
     s->scp.cetm_threshold = *x * std::acos(-1.0) / 180.0;
+  }
+  if (auto x = a.get_double("--endgame-threshold", &err)) {
+    s->scp.endgame_threshold = *x * std::acos(-1.0) / 180.0;
   }
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
@@ -175,6 +186,8 @@ int run_param(const std::vector<std::string>& argv) {
                   "--bounds-per-face",
                   "-o",
                   "--report",
+                  "--save-metric",
+                  "--initial-metric",
                   "--threads",
                   "--max-iterations",
                   "--time-limit",
@@ -182,7 +195,8 @@ int run_param(const std::vector<std::string>& argv) {
                   "--subproblem-tol",
                   "--subproblem-tol-factor",
                   "--subproblem-max-iter",
-                  "--cetm-threshold"};
+                  "--cetm-threshold",
+                  "--endgame-threshold"};
   Args a;
   std::string err;
   if (!parse_args(argv, spec, &a, &err)) return usage_error(err);
@@ -206,6 +220,11 @@ int run_param(const std::vector<std::string>& argv) {
     if (!fb) return fail(fb.error().message);
     s.bounds.per_face = std::move(*fb);
   }
+  if (auto path = a.get("--initial-metric")) {
+    auto m = io::read_metric(*path, topo);
+    if (!m) return fail(m.error().message);
+    s.scp.initial_metric = std::move(*m);
+  }
   if (auto ref = a.get("--reference")) {
     auto rm = io::read_mesh(*ref);
     if (!rm) return fail(rm.error().message);
@@ -221,11 +240,15 @@ int run_param(const std::vector<std::string>& argv) {
     std::fprintf(stderr,
                  "%s %4d  |K-K0| %.3e  E %.6g  lambda %.3g  step %.4g  ipm %d %s (tol %.0e)  "
                  "%.2fs\n",
-                 r.cetm ? "cetm" : "scp ", r.iteration, r.curvature_error, r.energy, r.lambda,
-                 r.step, r.ipm_iterations, r.ipm_status.c_str(), r.ipm_tol, r.seconds);
+                 r.cetm ? "cetm" : (r.endgame ? "end " : "scp "), r.iteration, r.curvature_error,
+                 r.energy, r.lambda, r.step, r.ipm_iterations, r.ipm_status.c_str(), r.ipm_tol,
+                 r.seconds);
   };
   auto rep = pipeline::parametrize(loaded->mesh, topo, *theta, s, progress);
   if (!rep) return fail(rep.error().message);
+  if (auto path = a.get("--save-metric")) {
+    if (auto w = io::write_metric(*path, topo, rep->scp.e); !w) return fail(w.error().message);
+  }
   const bool flat = rep->status == pipeline::Status::kFlat;
   const std::string target = flat ? out : not_flat_name(out);
   auto st =
