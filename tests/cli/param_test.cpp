@@ -164,10 +164,12 @@ TEST_CASE("cli.param.not_flat_goes_to_marked_file") {
 
 TEST_CASE("cli.param.usage_errors") {
   const std::string mesh = kData + "/cube.obj";
-  CHECK(run(kExe + " param " + mesh) == 2);                             // no -o
-  CHECK(run(kExe + " param " + mesh + " -o x.obj --variant v9") == 2);  // bad variant
-  CHECK(run(kExe + " param " + mesh + " -o x.obj --max-k 0.5") == 2);   // K > 1
-  CHECK(run(kExe + " param " + mesh + " -o x.obj --bogus") == 2);       // unknown flag
+  CHECK(run(kExe + " param " + mesh) == 2);                                       // no -o
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --variant v9") == 2);            // bad variant
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --max-k 0.5") == 2);             // K > 1
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --bogus") == 2);                 // unknown flag
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --endgame-lambda 0") == 2);      // λ > 0
+  CHECK(run(kExe + " param " + mesh + " -o x.obj --endgame-threshold -1") == 2);  // ≥ 0
   CHECK(run(kExe + " param --help") == 0);
   CHECK(run(kExe + " param " + kData + "/missing.obj -o x.obj") == 1);  // unreadable
   // A closed sphere without cones has no flat metric: rejected before any work.

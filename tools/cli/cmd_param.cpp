@@ -59,6 +59,7 @@ constexpr const char* kUsage =
     "  --cetm-threshold DEG  CETM once |K-K0| < DEG degrees (default 1) [§8.2]\n"
     "  --endgame-threshold DEG  minimal-change SCP steps once |K-K0| < DEG degrees and CETM\n"
     "                        was rejected (default 1; 0: off)\n"
+    "  --endgame-lambda X    weight of the curvature residual in endgame steps (default 1e3)\n"
 
     "  Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
 
@@ -118,6 +119,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   if (auto x = a.get_double("--endgame-threshold", &err)) {
     s->scp.endgame_threshold = *x * std::acos(-1.0) / 180.0;
   }
+  if (auto x = a.get_double("--endgame-lambda", &err)) s->scp.builder.min_change_lambda = *x;
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
   s->scp.trust_region = a.has("--trust-region");
@@ -196,7 +198,8 @@ int run_param(const std::vector<std::string>& argv) {
                   "--subproblem-tol-factor",
                   "--subproblem-max-iter",
                   "--cetm-threshold",
-                  "--endgame-threshold"};
+                  "--endgame-threshold",
+                  "--endgame-lambda"};
   Args a;
   std::string err;
   if (!parse_args(argv, spec, &a, &err)) return usage_error(err);
