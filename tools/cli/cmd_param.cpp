@@ -60,7 +60,6 @@ constexpr const char* kUsage =
     "  --endgame-threshold DEG  minimal-change SCP steps once |K-K0| < DEG degrees and CETM\n"
     "                        was rejected (default 1; 0: off)\n"
     "  --endgame-lambda X    weight of the curvature residual in endgame steps (default 1e3)\n"
-
     "  Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
 
 int usage_error(const std::string& msg) {
