@@ -20,7 +20,8 @@ double max_norm(const KktVectors& v) {
 
 }  // namespace
 
-// [H_ss B; B' C] [u; w] = [f_s; (f_d, g)] with S = C - B'Z, Z = H_ss^{-1} B (factor()).
+// [H_ss B; B' C] [u; w] = [f_s; (f_d, g)] with S = C - B'Z, Z = H_ss^{-1} B (factor()), or
+// with our LDL' Z = L^{-1}P B and only forward + backward passes of f_s (factor_border()).
 void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
                               const Eigen::MatrixXd& G,
                               Eigen::MatrixXd& DX,
@@ -28,10 +29,15 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
                               Eigen::MatrixXd& Zg) {
   const int32_t kd = num_dense_columns(), kb = kd + p_;
   const auto k = F.cols();
-  Eigen::MatrixXd Fs(nr_, k), U;
+  Eigen::MatrixXd Fs(nr_, k), U, Y;
   for (int32_t i = 0; i < ns_; ++i) Fs.row(i) = F.row(sparse_vars_[static_cast<size_t>(i)]);
   Fs.bottomRows(nl_) = F.bottomRows(nl_);
-  if (nr_ > 0) {
+  // Half solves (our LDL'): Y = L^{-1}P Fs, B'H^{-1}Fs = Vd'Y, U = P'L^{-T}D^{-1}(Y - Z W).
+  const bool half = nr_ > 0 && kb > 0 && half_border();
+  if (half) {
+    num_solves_ += k;
+    (void)sldl_.solve_lower(Fs, Y);
+  } else if (nr_ > 0) {
     (void)sparse_solve(Fs, U);
   } else {
     U.resize(0, k);
@@ -42,9 +48,18 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
     Eigen::MatrixXd R(kb, k);
     for (int32_t d = 0; d < kd; ++d) R.row(d) = F.row(dense_[static_cast<size_t>(d)]);
     R.bottomRows(p_) = G;
-    if (nr_ > 0) R.noalias() -= B_.transpose() * U;
+    if (half) {
+      R.noalias() -= Vd_.transpose() * Y;
+    } else if (nr_ > 0) {
+      R.noalias() -= B_.transpose() * U;
+    }
     const Eigen::MatrixXd Wm = S_lu_.solve(R);
-    if (nr_ > 0) U.noalias() -= Z_ * Wm;
+    if (half) {
+      Y.noalias() -= Z_ * Wm;
+      (void)sldl_.solve_upper(Y, U);
+    } else if (nr_ > 0) {
+      U.noalias() -= Z_ * Wm;
+    }
     for (int32_t d = 0; d < kd; ++d) DX.row(dense_[static_cast<size_t>(d)]) = Wm.row(d);
     DY = Wm.bottomRows(p_);
   }

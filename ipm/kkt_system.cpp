@@ -69,14 +69,23 @@ void KktSystem::assemble(const NtScaling& W) {
 
 // Schur complement of the border (dense columns, then equality rows) after the sparse
 // factor with shift beta: S = C - B' H^{-1} B, C with +beta on the dense-column diagonal
-// and -static_reg on the equality diagonal.
+// and -static_reg on the equality diagonal. With our LDL' (half_border()) only the forward
+// half of the border's solve is needed: B' H^{-1} B = (L^{-1}PB)' D^{-1} (L^{-1}PB).
 kernels::FactorStatus KktSystem::factor_border(const Eigen::MatrixXd& C0, double beta, Timings& t) {
   const int32_t kd = num_dense_columns(), kb = kd + p_;
   if (kb == 0) return kernels::FactorStatus::kOk;
   C_ = C0;
   for (int32_t d = 0; d < kd; ++d) C_(d, d) += beta;
   for (int32_t r = 0; r < p_; ++r) C_(kd + r, kd + r) -= settings_.static_reg;
-  if (nr_ > 0) {
+  if (nr_ > 0 && half_border()) {  // Z = L^{-1}P B, Vd = D^{-1} Z: B'H^{-1}B = Z' Vd
+    t.sparse_solves += B_.cols();
+    if (sldl_.solve_lower(B_, Z_) != kernels::FactorStatus::kOk) {
+      return kernels::FactorStatus::kFailed;
+    }
+    Vd_ = Z_;
+    sldl_.apply_inverse_pivots(Vd_);
+    C_.noalias() -= Z_.transpose() * Vd_;
+  } else if (nr_ > 0) {
     t.sparse_solves += B_.cols();
     if (sparse_solve(B_, Z_) != kernels::FactorStatus::kOk) return kernels::FactorStatus::kFailed;
     C_.noalias() -= B_.transpose() * Z_;

@@ -112,6 +112,8 @@ class KktSystem {
                 const Eigen::VectorXd& dx,
                 Eigen::VectorXd& dz) const;
   kernels::FactorStatus factor_border(const Eigen::MatrixXd& C0, double beta, Timings& t);
+  // The border goes through forward / backward half solves of our LDL' (sldl_).
+  [[nodiscard]] bool half_border() const noexcept { return qd_ && own_ldl_; }
   kernels::FactorStatus factor_sparse(double beta);  // H_ (CHOLMOD) or S_ (MUMPS)
   kernels::FactorStatus sparse_solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
   kernels::FactorStatus sparse_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
@@ -160,7 +162,9 @@ class KktSystem {
   Eigen::MatrixXd dense_coef_;   // slot x dense column: v_r = G(r, dense d) / α_r
   std::vector<double> omega_;    // per group: sum of W_r^{-2} over its rows
   std::vector<double> slot_mu_;  // per slot: μ_r = α_r² W_r^{-2} of the last factor()
-  Eigen::MatrixXd B_, C_, Z_;    // border nr x k, corner k x k, Z = H_ss^{-1} B
+  Eigen::MatrixXd B_, C_, Z_;    // border nr x k, corner k x k, Z = H_ss^{-1} B, or
+                                 // L^{-1}P B with half_border()
+  Eigen::MatrixXd Vd_;           // half_border(): D^{-1} L^{-1}P B
   Eigen::FullPivLU<Eigen::MatrixXd> S_lu_;
   SparseMatrix P_full_, A_, G_;  // current values (P symmetric full)
   Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t> G_rows_;  // G_ row-major: G x in parallel

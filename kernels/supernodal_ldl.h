@@ -37,6 +37,13 @@ class SupernodalLdl {
   // x = A^{-1} b and X = A^{-1} B with the current factor.
   [[nodiscard]] FactorStatus solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
   [[nodiscard]] FactorStatus solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const;
+  // The two halves of solve() (A = P' L D L' P): Y = L^{-1} P B (pivot order), then
+  // X = P' L^{-T} D^{-1} Y (Y is overwritten). With them B' A^{-1} F = (L^{-1}PB)' D^{-1}
+  // (L^{-1}PF), so a bordered solve needs only the forward half of its border columns.
+  [[nodiscard]] FactorStatus solve_lower(const Eigen::MatrixXd& B, Eigen::MatrixXd& Y) const;
+  [[nodiscard]] FactorStatus solve_upper(Eigen::MatrixXd& Y, Eigen::MatrixXd& X) const;
+  // Y := D^{-1} Y (pivot order; n rows).
+  void apply_inverse_pivots(Eigen::MatrixXd& Y) const;
 
   [[nodiscard]] bool analyzed() const noexcept;
   [[nodiscard]] bool factorized() const noexcept;

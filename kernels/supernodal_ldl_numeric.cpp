@@ -323,11 +323,10 @@ void backward_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
   }
 }
 
-// Y (n x k, permuted order) := L^{-T} D^{-1} L^{-1} Y in place. The subtrees of the schedule
-// run in parallel (forward: their updates of top rows are buffered per subtree and added in
-// subtree order; backward: each reads only finished ancestors), then / before the top, so the
-// arithmetic is the same at any thread count.
-void solve_permuted(const Impl& s, double* Y, int64_t k) {
+// Y (n x k, permuted order) := L^{-1} Y in place. The subtrees of the schedule run in parallel
+// (their updates of top rows are buffered per subtree and added in subtree order), then the
+// top, so the arithmetic is the same at any thread count.
+void forward_permuted(const Impl& s, double* Y, int64_t k) {
   const int64_t n = s.n, ntop = static_cast<int64_t>(s.top_cols.size());
   const auto ntasks = static_cast<int32_t>(s.task_root.size());
   std::vector<double> buf(static_cast<size_t>(ntasks * ntop * k), 0.0);
@@ -343,6 +342,12 @@ void solve_permuted(const Impl& s, double* Y, int64_t k) {
     }
   }
   for (int32_t t : s.top) forward_supernode(s, t, Y, k, s.n, nullptr);
+}
+
+// Y (n x k, permuted order) := L^{-T} D^{-1} Y in place (the top first, then the subtrees in
+// parallel, each reading only finished ancestors).
+void backward_permuted(const Impl& s, double* Y, int64_t k) {
+  const int64_t n = s.n;
   parallel_for(n, [&](int64_t i) {
     const double inv = 1.0 / s.d[static_cast<size_t>(i)];
     for (int64_t r = 0; r < k; ++r) Y[r * n + i] *= inv;
@@ -355,21 +360,45 @@ void solve_permuted(const Impl& s, double* Y, int64_t k) {
 
 }  // namespace
 
-FactorStatus SupernodalLdl::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const {
+FactorStatus SupernodalLdl::solve_lower(const Eigen::MatrixXd& B, Eigen::MatrixXd& Y) const {
   const Impl& s = *impl_;
   if (!s.have_factor) return FactorStatus::kNotAnalyzed;
   if (B.rows() != s.n) return FactorStatus::kInvalidInput;
   const int64_t n = s.n, k = B.cols();
-  Eigen::MatrixXd Y(n, k);
+  Y.resize(n, k);
   parallel_for(n, [&](int64_t i) {
     for (int64_t r = 0; r < k; ++r) Y(i, r) = B(s.perm[static_cast<size_t>(i)], r);
   });
-  solve_permuted(s, Y.data(), k);
+  forward_permuted(s, Y.data(), k);
+  return FactorStatus::kOk;
+}
+
+FactorStatus SupernodalLdl::solve_upper(Eigen::MatrixXd& Y, Eigen::MatrixXd& X) const {
+  const Impl& s = *impl_;
+  if (!s.have_factor) return FactorStatus::kNotAnalyzed;
+  if (Y.rows() != s.n) return FactorStatus::kInvalidInput;
+  const int64_t n = s.n, k = Y.cols();
+  backward_permuted(s, Y.data(), k);
   X.resize(n, k);
   parallel_for(n, [&](int64_t i) {
     for (int64_t r = 0; r < k; ++r) X(s.perm[static_cast<size_t>(i)], r) = Y(i, r);
   });
   return FactorStatus::kOk;
+}
+
+void SupernodalLdl::apply_inverse_pivots(Eigen::MatrixXd& Y) const {
+  const Impl& s = *impl_;
+  const int64_t n = s.n;
+  parallel_for(n, [&](int64_t i) {
+    const double inv = 1.0 / s.d[static_cast<size_t>(i)];
+    for (Eigen::Index r = 0; r < Y.cols(); ++r) Y(i, r) *= inv;
+  });
+}
+
+FactorStatus SupernodalLdl::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd Y;
+  if (const FactorStatus st = solve_lower(B, Y); st != FactorStatus::kOk) return st;
+  return solve_upper(Y, X);
 }
 
 FactorStatus SupernodalLdl::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {

@@ -189,5 +189,34 @@ TEST_CASE("kernels.supernodal_ldl.grid_parallel_subtrees_bitwise_across_threads_
   CHECK_FALSE(f.factorized());
 }
 
+// The half solves: solve_upper(solve_lower(B)) is solve(B) bit for bit, and the bordered
+// identity B' A^{-1} F = (L^{-1}PB)' D^{-1} (L^{-1}PF) holds against the full solve.
+TEST_CASE("kernels.supernodal_ldl.half_solves_compose_to_solve") {
+  std::mt19937 rng(5);
+  int neg = 0;
+  const SparseMatrix S = grid_qd(40, rng, &neg);
+  const auto n = S.rows();
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, 2, [&]() { return U(rng); });
+  const Eigen::MatrixXd F = Eigen::MatrixXd::NullaryExpr(n, 3, [&]() { return U(rng); });
+  SupernodalLdl f;
+  REQUIRE(f.analyze(S) == FactorStatus::kOk);
+  Eigen::MatrixXd Y, X;
+  CHECK(f.solve_lower(F, Y) == FactorStatus::kNotAnalyzed);  // no factor yet
+  REQUIRE(f.factorize(S, neg) == FactorStatus::kOk);
+  Eigen::MatrixXd Xf;
+  REQUIRE(f.solve(F, Xf) == FactorStatus::kOk);
+  REQUIRE(f.solve_lower(F, Y) == FactorStatus::kOk);
+  Eigen::MatrixXd Yf = Y;
+  REQUIRE(f.solve_upper(Y, X) == FactorStatus::kOk);
+  CHECK((X.array() == Xf.array()).all());
+  Eigen::MatrixXd V;
+  REQUIRE(f.solve_lower(B, V) == FactorStatus::kOk);
+  f.apply_inverse_pivots(Yf);
+  const Eigen::MatrixXd half = V.transpose() * Yf, full = B.transpose() * Xf;
+  CHECK((half - full).lpNorm<Eigen::Infinity>() <= 1e-11 * (1.0 + full.lpNorm<Eigen::Infinity>()));
+  CHECK(f.solve_lower(Eigen::MatrixXd::Zero(n + 1, 1), Y) == FactorStatus::kInvalidInput);
+}
+
 }  // namespace
 }  // namespace bdflat::kernels
