@@ -27,6 +27,16 @@ const char* to_string(KktMethod m) noexcept {
   return "?";
 }
 
+const char* to_string(StartPoint p) noexcept {
+  switch (p) {
+    case StartPoint::kBalanced:
+      return "balanced";
+    case StartPoint::kUnitShift:
+      return "unit_shift";
+  }
+  return "?";
+}
+
 ::bdflat::Expected<KktMethod> parse_kkt_method(std::string_view name) {
   for (KktMethod m : {KktMethod::kAuto, KktMethod::kNormalCholmod, KktMethod::kQuasidefiniteMumps,
                       KktMethod::kQuasidefiniteSupernodal}) {

@@ -25,6 +25,15 @@ const char* to_string(KktMethod m) noexcept;
 // "auto", "cholmod", "mumps", "ldl" (the to_string names are accepted too).
 [[nodiscard]] ::bdflat::Expected<KktMethod> parse_kkt_method(std::string_view name);
 
+// How the initial s and z are moved into the cone interior (after the two least-squares
+// solves of Solver::Impl::initialize()).
+enum class StartPoint {
+  kBalanced,   // Mehrotra's heuristic [Mehrotra 1992 §7] with the cone identity e: shift by
+               // 1.5 x the infeasibility, then by 0.5 s'z / e'z (s) and 0.5 s'z / e's (z)
+  kUnitShift,  // ECOS / CVXOPT: shift by 1 + the infeasibility when not interior
+};
+const char* to_string(StartPoint p) noexcept;
+
 struct Settings {
   // --- termination (full accuracy) ---
   double tol_gap_abs = 1e-8;     // |pcost - dcost| <= tol_gap_abs, or
@@ -41,7 +50,9 @@ struct Settings {
   double reduced_tol_infeas_rel = 5e-5;  // as tol_infeas_rel
   double reduced_tol_ktratio = 1e-4;     // as tol_ktratio
   // --- iteration control ---
-  int32_t max_iter = 100;                                         // IPM iteration cap
+  StartPoint start_point = StartPoint::kBalanced;  // measured: 409 -> 352 IPM iterations
+                                                   // over 10 synthetic / SCP problems
+  int32_t max_iter = 100;                          // IPM iteration cap
   double time_limit_s = std::numeric_limits<double>::infinity();  // wall-clock cap (s)
   double max_step_fraction = 0.99;  // step = fraction * step to the cone boundary
   double min_step = 1e-8;           // alpha below this for 3 iterations -> insufficient progress

@@ -52,6 +52,7 @@ struct Solver::Impl {
   ::bdflat::Status prepare(const Problem& p);
   bool factor_kkt(const NtScaling& scaling, int32_t& retries);
   bool initialize();
+  void shift_into_cones();  // s, z into int K by Settings::start_point (solver.cpp)
   bool scale_cones();
   struct Dir {
     Eigen::VectorXd x, y, z, s;

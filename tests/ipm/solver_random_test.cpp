@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <random>
+#include <string>
 
 #include "ipm/solver.h"
 #include "ipm_test_util.h"
@@ -42,6 +43,38 @@ TEST_CASE("ipm.random.feasible_socp_kkt") {
     check_optimal(prob, *r, 1e-7);
     CHECK(r->iterations <= 40);
   }
+}
+
+// Both start-point rules (Settings::start_point) reach the same KKT-certified optimum; a
+// problem whose least-squares points are s = z = 0 (h = 0, q = 0: s'z = 0) takes the unit
+// shift inside kBalanced and is still solved.
+TEST_CASE("ipm.random.start_points_reach_the_same_optimum") {
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    INFO("seed " << seed);
+    std::mt19937 rng(seed + 40);
+    const Problem prob = test::random_socp(10, 4, {3, 4, 3, 5}, seed % 2, seed % 3 == 0, 0.3, rng);
+    Settings balanced, unit;
+    balanced.start_point = StartPoint::kBalanced;
+    unit.start_point = StartPoint::kUnitShift;
+    auto rb = Solver(balanced).solve(prob);
+    auto ru = Solver(unit).solve(prob);
+    REQUIRE(rb.has_value());
+    REQUIRE(ru.has_value());
+    check_optimal(prob, *rb, 1e-7);
+    check_optimal(prob, *ru, 1e-7);
+    CHECK(rb->pcost == doctest::Approx(ru->pcost).epsilon(1e-6));
+  }
+  const int n = 5;
+  const Eigen::MatrixXd G = -Eigen::MatrixXd::Identity(n, n);
+  const Problem zero = test::make_problem(Eigen::MatrixXd(), Eigen::VectorXd::Zero(n), G,
+                                          Eigen::VectorXd::Zero(n), ConeDims{2, {3}});
+  auto r = Solver().solve(zero);
+  REQUIRE(r.has_value());
+  CHECK(r->status == Status::kSolved);
+  CHECK(std::abs(r->pcost) <= 1e-8);
+  CHECK(test::cone_violation(zero.cones, r->s) <= 1e-12);
+  CHECK(std::string(to_string(StartPoint::kBalanced)) == "balanced");
+  CHECK(std::string(to_string(StartPoint::kUnitShift)) == "unit_shift");
 }
 
 TEST_CASE("ipm.random.infeasible_and_unbounded_twins") {
