@@ -81,7 +81,8 @@ void decide_status(Report* r) {
   } else {
     r->status = Status::kFlat;
     r->message = r->scp.message + "; " + std::to_string(r->scp.iterations) + " SCP iterations" +
-                 (r->scp.cetm_accepted ? " + CETM" : "");
+                 (r->scp.cetm_accepted ? " + CETM" : "") + " (finisher " +
+                 scp::to_string(r->scp.finisher) + ")";
   }
 }
 

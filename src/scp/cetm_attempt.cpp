@@ -1,6 +1,7 @@
 // The CETM finisher of the SCP loop (detail::Loop, loop.h) [CLW16 §8.2; SSP08]: its gates
 // and one attempt from e_l. Invariant: e changes only to a flat valid metric inside the
-// bounds whose energy passes cetm_max_energy_growth.
+// bounds whose energy passes cetm_max_energy_growth; a flat one inside the bounds that fails
+// only that gate may become the fallback (cetm_fallback.cpp).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -42,11 +43,20 @@ bool Loop::try_cetm() {
       if (accepted) {
         e = res->e;
         err = err_c;
+        last_step = Finisher::kCetm;
         if (s.record_iterates) sum.iterates.push_back(e);
       } else if (!in_bounds) {
         rec.ipm_status += " (leaves the bounds: rejected)";
       } else if (!tame) {
-        rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected)";
+        rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected";
+        if (s.cetm_fallback && err_c <= s.flat_tol_abs) {
+          keep_fallback(res->e, rec.energy, rec.iteration);
+          rec.ipm_status += fallback_iteration == rec.iteration
+                                ? ", kept as fallback"
+                                : ", fallback of iteration " + std::to_string(fallback_iteration) +
+                                      " kept (lower E)";
+        }
+        rec.ipm_status += ")";
       }
     }
   } else {

@@ -3,6 +3,9 @@
 // (variants::BuilderSettings::min_change), a Newton-like step on the linearized curvature
 // [§7.1] inside the bounds. Invariant: the endgame builder shares the input and bounds of
 // the [CLW16] one, so its points pass the same bound checks in the line search.
+// The stall rule (Settings::endgame_stall_steps) ends an endgame that no longer makes progress.
+#include <string>
+
 #include "scp/loop.h"
 
 namespace bdflat::scp::detail {
@@ -25,6 +28,7 @@ void Loop::maybe_start_endgame() {
     end_builder.emplace(std::move(*b));
   }
   endgame = true;
+  slow_steps = 0;
   radius = 0.0;  // the endgame step is small by construction: no trust box on top
 }
 
@@ -32,6 +36,48 @@ void Loop::stop_endgame(IterationRecord& rec) {
   endgame = false;
   endgame_off = true;
   rec.ipm_status += " (endgame step failed: [CLW16] subproblem for the rest of the run)";
+}
+
+}  // namespace bdflat::scp::detail
+
+namespace bdflat::scp::detail {
+
+// A step is slow if err > (1 − f)·err_prev; k slow steps in a row are a stall.
+void Loop::count_slow_step(double err_prev, IterationRecord& rec) {
+  if (s.endgame_stall_steps == 0 || !(endgame || watch_after_stall)) return;
+  const bool slow = err > (1.0 - s.endgame_stall_fraction) * err_prev;
+  slow_steps = slow ? slow_steps + 1 : 0;
+  if (slow_steps < s.endgame_stall_steps) return;
+  rec.stalled = true;
+  rec.ipm_status += " (stalled: " + std::to_string(slow_steps) +
+                    " steps in a row each lowered the error by < " +
+                    fmt(100.0 * s.endgame_stall_fraction) + "%)";
+}
+
+bool Loop::on_stall() {
+  slow_steps = 0;
+  if (err <= s.flat_tol_abs) return true;  // the loop stops as flat
+  const std::string where = "iteration " + std::to_string(sum.iterations) + " (error " + fmt(err) +
+                            ", " + std::to_string(s.endgame_stall_steps) + " steps each < " +
+                            fmt(100.0 * s.endgame_stall_fraction) + "%)";
+  if (!endgame) {  // the [CLW16] steps after a stalled endgame
+    sum.reason = StopReason::kStalled;
+    sum.message = "stalled at " + where + " after the endgame had stalled";
+    return false;
+  }
+  ++sum.endgame_stalls;
+  endgame = false;
+  endgame_off = true;
+  // One more CETM attempt from the stalled metric (~1 s vs 15-25 s per endgame step on 30K
+  // faces): accepted, or flat inside the bounds with a (maybe lower-energy) fallback.
+  if (s.use_cetm && try_cetm()) return true;
+  if (fallback_e.size() > 0) {
+    sum.reason = StopReason::kStalled;
+    sum.message = "endgame stalled at " + where;
+    return false;
+  }
+  watch_after_stall = true;  // no fallback: the [CLW16] subproblem, watched by the same rule
+  return true;
 }
 
 }  // namespace bdflat::scp::detail

@@ -266,6 +266,11 @@ Expected<bool> Loop::step() {
     rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";
   }
   if (accepted && !endgame) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
+  if (accepted) {
+    last_step = endgame ? Finisher::kEndgame : Finisher::kScp;
+    count_slow_step(err_prev, rec);
+  }
+  const bool stalled = rec.stalled;
   const bool drop_endgame = endgame && !accepted && res->status != ipm::Status::kMaxTime;
   if (drop_endgame) stop_endgame(rec);
   // Settings::trust_drop_on_failure: an unusable box subproblem ends the trust region for
@@ -312,7 +317,7 @@ Expected<bool> Loop::step() {
                   fmt(err) + " (IPM " + ipm::to_string(res->status) + ")";
     return false;
   }
-  return true;
+  return stalled ? on_stall() : true;
 }
 
 // c·e0 strictly inside every bound, c from the uniform-scale range of e0 [§7.1]; empty

@@ -38,12 +38,33 @@ struct Loop {
   bool endgame_off = false;  // an endgame step failed: the [CLW16] subproblem for the rest
   std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem
   std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
+  Eigen::VectorXd fallback_e;       // flat CETM metric rejected only for energy (empty: none)
+  double fallback_energy = 0.0;     // E(fallback_e)
+  int32_t fallback_iteration = -1;  // its CETM record's iteration number
+  int32_t slow_steps = 0;           // consecutive slow steps (Settings::endgame_stall_steps)
+  bool watch_after_stall = false;   // [CLW16] steps after a stalled endgame: the rule watches them
+  Finisher last_step = Finisher::kStart;  // what produced e so far
 
   // Switches the endgame on if its gate holds (endgame.cpp): error below
   // Settings::endgame_threshold and CETM rejected (or CETM off).
   void maybe_start_endgame();
   // After an endgame step without an accepted point: back to the [CLW16] subproblem.
   void stop_endgame(IterationRecord& rec);
+
+  // Endgame stall rule (Settings::endgame_stall_steps), after an accepted step from err_prev
+  // (endgame.cpp): counts slow steps of the endgame (or of the [CLW16] steps after a stalled
+  // endgame) and marks rec.stalled once there are k in a row.
+  void count_slow_step(double err_prev, IterationRecord& rec);
+  // After a stalled step: finish with the fallback, or try CETM once more, or hand over to the
+  // [CLW16] subproblem; false (with sum.reason / message) if the run stops.
+  bool on_stall();
+
+  // Keeps a flat CETM metric x inside the bounds rejected only by the energy gate as the
+  // fallback if it has the lowest energy so far (Settings::cetm_fallback).
+  void keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration);
+  // At the end of a run that is not flat: e := the fallback, status flat (Summary::finisher
+  // kCetmFallback), with the replaced iterate's energy in the summary and a progress record.
+  void use_fallback_if_not_flat();
 
   // ipm::Settings of SCP step l: tol_l (see Settings::subproblem_tol_max; s.ipm's own
   // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so

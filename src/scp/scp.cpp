@@ -100,7 +100,13 @@ Expected<Summary> minimize(variants::BuilderInput input,
                     false,
                     false,
                     std::nullopt,
-                    std::nullopt};
+                    std::nullopt,
+                    Eigen::VectorXd(),
+                    0.0,
+                    -1,
+                    0,
+                    false,
+                    Finisher::kStart};
   loop.err = loop.error_of(loop.e);
   loop.find_anchor();
   if (settings.record_iterates) sum.iterates.push_back(loop.e);
@@ -134,6 +140,8 @@ Expected<Summary> minimize(variants::BuilderInput input,
   sum.status = sum.reason == StopReason::kFlat            ? Status::kFlat
                : sum.reason == StopReason::kSolverFailure ? Status::kError
                                                           : Status::kNotFlat;
+  sum.finisher = sum.status == Status::kFlat ? loop.last_step : Finisher::kNone;
+  loop.use_fallback_if_not_flat();  // Settings::cetm_fallback (cetm_fallback.cpp)
   sum.final_curvature_error = loop.err;
   sum.final_energy = builder.energy(loop.e);
   sum.e = std::move(loop.e);

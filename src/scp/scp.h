@@ -5,7 +5,9 @@
 // solved inexactly while the error is large (Settings::subproblem_tol_*); once SCP stalls
 // (an accepted step <= 1/16) a trust region on e/e_l with a ratio test takes over
 // (trust_region.h, opt-in), and pulled loose points must keep the linear model's decrease.
-// The loop itself is detail::Loop (loop.h).
+// Below 1° with CETM rejected, minimal-change endgame steps (endgame.cpp) with a stall rule;
+// a flat CETM metric rejected only for its energy is the fallback of a run that ends not
+// flat (Settings::cetm_fallback, cetm_fallback.cpp). The loop itself is detail::Loop (loop.h).
 // Invariant: every accepted SCP iterate lies in the bounded set (it is a convex combination
 // of e_l and e*, both in the convex set [§7.2]; an inexact e* slightly outside is first
 // pulled in toward c·e0, and every trial is re-checked); a CETM result that leaves it is
@@ -43,8 +45,22 @@ enum class StopReason {
   kTimeLimit,      // time_limit_s
   kNoProgress,     // max_halvings halvings did not lower the curvature error
   kSolverFailure,  // the IPM returned no usable point (infeasible / numerical error)
+  kStalled,        // the endgame stall rule (Settings::endgame_stall_steps) with a CETM fallback
+                   // at hand, or the [CLW16] steps after a stalled endgame stalled as well
 };
 const char* to_string(StopReason r) noexcept;
+
+// Which step produced the returned metric (Summary::finisher).
+enum class Finisher {
+  kNone,          // not flat: the last SCP iterate (partial result)
+  kStart,         // the start metric was flat already
+  kScp,           // an SCP step of the [CLW16] subproblem
+  kEndgame,       // a minimal-change (endgame) SCP step
+  kCetm,          // an accepted CETM attempt [§8.2]
+  kCetmFallback,  // a flat CETM metric rejected only by the energy gate, returned because the
+                  // run ended not flat (Settings::cetm_fallback)
+};
+const char* to_string(Finisher f) noexcept;  // "none", "start", "scp", "endgame", "cetm", ...
 
 struct Settings {
   int32_t max_iterations = 500;                                   // SCP iterations cap [§7.2]
@@ -67,6 +83,12 @@ struct Settings {
                                         // 2.3e4: the ∞-norm gate lets ~1e4 vertices carry error);
                                         // accepted CETM steps elsewhere changed E by <= 1%
                                         // (V1 face, V2 spothead) or 1.7x (V4 spothead)
+  // Flat fallback: a flat CETM metric inside the bounds that fails only the energy gate above
+  // is kept (the lowest-energy one if several); if the run then ends not flat (iteration or
+  // time limit, stall, solver failure) it is returned instead, status flat, finisher
+  // kCetmFallback. V4 on bff-input/cowhead: CETM gave a flat metric inside σb ≥ 1 with E 193
+  // (13x E(e_l) = 14.87) and SCP + endgame then stalled at 1.9e-4 rad until the time limit.
+  bool cetm_fallback = true;
   double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
   // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
   //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),
@@ -131,6 +153,16 @@ struct Settings {
   // Newton-like step whose linearization error is O(‖r‖²). A failed endgame step (no usable
   // point or no descent) returns to the [CLW16] subproblem for the rest of the run. 0: off.
   double endgame_threshold = 0.017453292519943295;  // 1° in radians
+  // Endgame stall rule: endgame_stall_steps consecutive accepted endgame steps that each lower
+  // the error by less than endgame_stall_fraction of it stop the endgame. With a CETM fallback
+  // the run ends at once (StopReason::kStalled, the fallback is returned); without one CETM is
+  // tried once more from the stalled metric (it may give a fallback: then the same), else the
+  // [CLW16] subproblem takes over, and if its steps stall by the same rule the run stops
+  // (kStalled, not flat) instead of crawling to the time limit. Measured on V4 cowhead /
+  // camelhead: endgame steps of 15-25 s lowered 1.87e-4 by 0.3% in 58 steps and 5.302e-4 by
+  // < 1e-4 relative per step. 0 steps: off.
+  int32_t endgame_stall_steps = 3;       // k consecutive slow steps (0: no stall rule)
+  double endgame_stall_fraction = 0.01;  // a step is slow if err_new > (1 − this)·err_old
   // Warm start: SCP starts at this metric instead of e0 (empty: e0), e.g. the saved result
   // of an earlier run (bdflat param --initial-metric). e0 stays the reference of the
   // distortion, of the anchor c·e0 and of the CETM gate (cetm_threshold_rel). minimize()
@@ -149,6 +181,8 @@ struct IterationRecord {
   int32_t iteration = 0;        // 1-based SCP iteration (CETM records carry the next number)
   bool cetm = false;            // true for the CETM finisher step
   bool endgame = false;         // true for a minimal-change (endgame) subproblem
+  bool fallback = false;        // the CETM fallback returned at the end (Settings::cetm_fallback)
+  bool stalled = false;         // this step completed a stall (Settings::endgame_stall_steps)
   double curvature_error = 0;   // ‖K − K0‖∞ after the step (radians)
   double energy = 0;            // E(e) of the variant after the step
   double lambda = 0;            // λ_l of the subproblem (0 for CETM)
@@ -174,6 +208,15 @@ struct Summary {
   double initial_energy = 0;             // E at the start
   double final_energy = 0;               // E(e)
   bool cetm_accepted = false;            // the final metric came from CETM
+  Finisher finisher = Finisher::kNone;   // which step produced e
+  // The CETM fallback (Settings::cetm_fallback): NaN / -1 if none was kept. iterate_* describe
+  // the last SCP iterate (the lowest-error non-flat one, what a not-flat run returns) when the
+  // fallback replaced it; energy_ratio = fallback_energy / iterate_energy.
+  int32_t fallback_iteration = -1;  // iteration number of the CETM record that made it
+  double fallback_energy = std::numeric_limits<double>::quiet_NaN();  // E of the fallback
+  double iterate_energy = std::numeric_limits<double>::quiet_NaN();   // E of the replaced iterate
+  double iterate_curvature_error = std::numeric_limits<double>::quiet_NaN();  // and its error
+  int32_t endgame_stalls = 0;  // times the endgame stall rule fired
   int32_t cetm_attempts = 0;
   double seconds = 0;                     // total wall time
   double ipm_seconds = 0;                 // time inside ipm::Solver::solve

@@ -31,6 +31,26 @@ const char* to_string(StopReason r) noexcept {
       return "no_progress";
     case StopReason::kSolverFailure:
       return "solver_failure";
+    case StopReason::kStalled:
+      return "stalled";
+  }
+  return "?";
+}
+
+const char* to_string(Finisher f) noexcept {
+  switch (f) {
+    case Finisher::kNone:
+      return "none";
+    case Finisher::kStart:
+      return "start";
+    case Finisher::kScp:
+      return "scp";
+    case Finisher::kEndgame:
+      return "endgame";
+    case Finisher::kCetm:
+      return "cetm";
+    case Finisher::kCetmFallback:
+      return "cetm_fallback";
   }
   return "?";
 }
@@ -76,6 +96,10 @@ bdflat::Status Settings::validate() const {
     return bad("scp.loose_pull_keep_min must be <= 1 (-inf: trust every pulled loose point)");
   }
   if (!(endgame_threshold >= 0.0)) return bad("scp.endgame_threshold must be >= 0 (0: off)");
+  if (endgame_stall_steps < 0) return bad("scp.endgame_stall_steps must be >= 0 (0: off)");
+  if (!(endgame_stall_fraction > 0.0 && endgame_stall_fraction < 1.0)) {
+    return bad("scp.endgame_stall_fraction must be in (0, 1)");
+  }
   if (trust_max_ipm_iter < 0) return bad("scp.trust_max_ipm_iter must be >= 0");
   if (auto st = builder.validate(); !st) return st;
   if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);

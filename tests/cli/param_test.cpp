@@ -282,3 +282,52 @@ TEST_CASE("cli.param.save_and_resume_metric") {
                         .c_str()) != 0);
   CHECK(slurp(log).find("of the mesh is missing") != std::string::npos);
 }
+
+// The CETM fallback end to end (scp::Settings::cetm_fallback): cube V4 with every CETM result
+// rejected by the energy gate and 12 SCP iterations (CETM first runs at iteration 10): the
+// fallback is returned, flat, verified by verify_uv.py, exit 0, the report names the
+// finisher; with --no-cetm-fallback the same run is not flat (exit 1, marked file).
+TEST_CASE("cli.param.cetm_fallback_finisher_in_report") {
+  const std::string base = kExe + " param " + kData + "/cube.obj --cones " + kData +
+                           "/cube_Th_hat --variant v4 --cetm-max-energy-growth 1e-9 "
+                           "--endgame-threshold 0 --max-iterations 12 ";
+  const std::string out = scratch("fb.obj").string(), rep = scratch("fb.json").string();
+  const std::string log = scratch("fb.log").string();
+  fs::remove(out);
+  const int raw = std::system((base + "-o " + out + " --report " + rep + " 2> " + log).c_str());
+  REQUIRE(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 0);
+  CHECK(fs::exists(out));
+  auto j = nlohmann::json::parse(slurp(rep));
+  CHECK(j["status"] == "flat");
+  CHECK(j["scp"]["finisher"] == "cetm_fallback");
+  CHECK(j["scp"]["stop_reason"] == "max_iterations");
+  CHECK(j["scp"]["cetm_fallback"]["used"] == true);
+  const double fe = j["scp"]["cetm_fallback"]["energy"].get<double>();
+  const double ie = j["scp"]["cetm_fallback"]["iterate_energy"].get<double>();
+  CHECK(j["scp"]["cetm_fallback"]["energy_ratio"].get<double>() == doctest::Approx(fe / ie));
+  CHECK(j["scp"]["final_energy"].get<double>() == doctest::Approx(fe));
+  CHECK(j["worst_angle_error"].get<double>() <= 1e-10);
+  CHECK(j["iterations"].back()["fallback"] == true);
+  CHECK(j["settings"]["cetm_fallback"] == true);
+  CHECK(j["message"].get<std::string>().find("finisher cetm_fallback") != std::string::npos);
+  CHECK(slurp(log).find("fallback   13") != std::string::npos);  // the progress line
+  if (have_verifier()) {
+    CHECK(run("python3 " + kVerify + " " + kData + "/cube.obj " + out + " --cones " +
+              th_hat_to_cones(kData + "/cube_Th_hat") + " --angle-tol 1e-8") == 0);
+  } else {
+    MESSAGE("verify_uv.py not found at " << kVerify << ": independent check skipped");
+  }
+  const std::string off = scratch("nofb.obj").string(), rep_off = scratch("nofb.json").string();
+  fs::remove(off);
+  CHECK(run(base + "--no-cetm-fallback --quiet -o " + off + " --report " + rep_off) == 1);
+  CHECK_FALSE(fs::exists(off));
+  CHECK(fs::exists(scratch("nofb.not_flat.obj")));
+  auto k = nlohmann::json::parse(slurp(rep_off));
+  CHECK(k["status"] == "not_flat");
+  CHECK(k["scp"]["finisher"] == "none");
+  CHECK(k["scp"]["cetm_fallback"]["kept"] == false);
+  CHECK(k["settings"]["cetm_fallback"] == false);
+  CHECK(run(kExe + " param " + kData + "/cube.obj -o " + off + " --endgame-stall-fraction 1") == 2);
+  CHECK(run(kExe + " param " + kData + "/cube.obj -o " + off + " --endgame-stall-steps -1") == 2);
+}

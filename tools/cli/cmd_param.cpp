@@ -60,6 +60,12 @@ constexpr const char* kUsage =
     "  --endgame-threshold DEG  minimal-change SCP steps once |K-K0| < DEG degrees and CETM\n"
     "                        was rejected (default 1; 0: off)\n"
     "  --endgame-lambda X    weight of the curvature residual in endgame steps (default 1e3)\n"
+    "  --endgame-stall-steps K  stop the endgame after K steps in a row that each lower the\n"
+    "                        error by less than --endgame-stall-fraction (default 3; 0: off)\n"
+    "  --endgame-stall-fraction F  (default 0.01)\n"
+    "  --cetm-max-energy-growth X  accept a flat CETM metric only if E <= X * E(e_l) (default 4)\n"
+    "  --no-cetm-fallback    do not return a flat CETM metric rejected only for its energy\n"
+    "                        when the run ends not flat (report: scp.finisher cetm_fallback)\n"
     "  Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
 
 int usage_error(const std::string& msg) {
@@ -119,8 +125,14 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
     s->scp.endgame_threshold = *x * std::acos(-1.0) / 180.0;
   }
   if (auto x = a.get_double("--endgame-lambda", &err)) s->scp.builder.min_change_lambda = *x;
+  if (auto x = a.get_double("--cetm-max-energy-growth", &err)) s->scp.cetm_max_energy_growth = *x;
+  if (auto n = a.get_int("--endgame-stall-steps", &err)) {
+    s->scp.endgame_stall_steps = static_cast<int32_t>(*n);
+  }
+  if (auto x = a.get_double("--endgame-stall-fraction", &err)) s->scp.endgame_stall_fraction = *x;
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
+  s->scp.cetm_fallback = !a.has("--no-cetm-fallback");
   s->scp.trust_region = a.has("--trust-region");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
   s->scp.builder.hard_curvature = a.has("--hard-curvature");
@@ -177,7 +189,7 @@ int run_param(const std::vector<std::string>& argv) {
   ArgSpec spec;
   spec.flags = {
       "--help",    "-h",      "--cones-one-based", "--cones-curvature", "--cones-renormalize",
-      "--no-cetm", "--quiet", "--hard-curvature",  "--trust-region"};
+      "--no-cetm", "--quiet", "--hard-curvature",  "--trust-region",    "--no-cetm-fallback"};
   spec.options = {"--cones",
                   "--variant",
                   "--reference",
@@ -198,7 +210,10 @@ int run_param(const std::vector<std::string>& argv) {
                   "--subproblem-max-iter",
                   "--cetm-threshold",
                   "--endgame-threshold",
-                  "--endgame-lambda"};
+                  "--endgame-lambda",
+                  "--cetm-max-energy-growth",
+                  "--endgame-stall-steps",
+                  "--endgame-stall-fraction"};
   Args a;
   std::string err;
   if (!parse_args(argv, spec, &a, &err)) return usage_error(err);
@@ -242,9 +257,11 @@ int run_param(const std::vector<std::string>& argv) {
     std::fprintf(stderr,
                  "%s %4d  |K-K0| %.3e  E %.6g  lambda %.3g  step %.4g  ipm %d %s (tol %.0e)  "
                  "%.2fs\n",
-                 r.cetm ? "cetm" : (r.endgame ? "end " : "scp "), r.iteration, r.curvature_error,
-                 r.energy, r.lambda, r.step, r.ipm_iterations, r.ipm_status.c_str(), r.ipm_tol,
-                 r.seconds);
+                 r.fallback ? "fallback"
+                 : r.cetm   ? "cetm"
+                            : (r.endgame ? "end " : "scp "),
+                 r.iteration, r.curvature_error, r.energy, r.lambda, r.step, r.ipm_iterations,
+                 r.ipm_status.c_str(), r.ipm_tol, r.seconds);
   };
   auto rep = pipeline::parametrize(loaded->mesh, topo, *theta, s, progress);
   if (!rep) return fail(rep.error().message);
