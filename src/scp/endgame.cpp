@@ -70,7 +70,10 @@ bool Loop::on_stall() {
   endgame_off = true;
   // One more CETM attempt from the stalled metric (~1 s vs 15-25 s per endgame step on 30K
   // faces): accepted, or flat inside the bounds with a (maybe lower-energy) fallback.
-  if (s.use_cetm && try_cetm()) return true;
+  if (s.use_cetm) {
+    if (try_cetm()) return true;
+    cetm_gate = stall_gate = err * s.cetm_retry_factor;  // as after any failed attempt
+  }
   if (fallback_e.size() > 0) {
     sum.reason = StopReason::kStalled;
     sum.message = "endgame stalled at " + where;
