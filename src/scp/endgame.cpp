@@ -38,10 +38,6 @@ void Loop::stop_endgame(IterationRecord& rec) {
   rec.ipm_status += " (endgame step failed: [CLW16] subproblem for the rest of the run)";
 }
 
-}  // namespace bdflat::scp::detail
-
-namespace bdflat::scp::detail {
-
 // A step is slow if err > (1 − f)·err_prev; k slow steps in a row are a stall.
 void Loop::count_slow_step(double err_prev, IterationRecord& rec) {
   if (s.endgame_stall_steps == 0 || !(endgame || watch_after_stall)) return;
