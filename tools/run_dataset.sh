@@ -4,7 +4,8 @@
 # disks, smallest first, verifies each output with verify_uv.py --angle-tol 1e-8, and prints
 # a Markdown table: model, faces, SCP iterations, IPM iterations (all SCP steps), seconds,
 # max sqrt(tau), layout length error, status, verified.
-# Usage: tools/run_dataset.sh [OUT_DIR] [MAX_FACES]   (env: BDFLAT, VARIANT, TIME_LIMIT, THREADS)
+# Usage: tools/run_dataset.sh [OUT_DIR] [MAX_FACES]   (env: BDFLAT, VARIANT, TIME_LIMIT, THREADS,
+#   MIN_FACES: skip the meshes with fewer faces, e.g. to run a size band beside another run)
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 DATA="${BDFLAT_SHARED_DATA:-$ROOT/../shared/data}"
@@ -14,6 +15,7 @@ OUT="${1:-$ROOT/out/dataset}"
 MAX_FACES="${2:-20000}"
 VARIANT="${VARIANT:-v1}"
 TIME_LIMIT="${TIME_LIMIT:-600}"
+MIN_FACES="${MIN_FACES:-0}"
 THREADS="${THREADS:-1}"  # 1: OpenMP spin-waiting is very slow on a shared, oversubscribed machine
 mkdir -p "$OUT"
 
@@ -51,7 +53,7 @@ echo "| model | faces | SCP iterations | IPM iterations | seconds | max sqrt(tau
 echo "|---|---|---|---|---|---|---|---|---|"
 for e in "${sorted[@]}"; do
   IFS='|' read -r faces name mesh cones flags <<< "$e"
-  (( faces > MAX_FACES )) && continue
+  (( faces > MAX_FACES || faces < MIN_FACES )) && continue
   tag="${name//\//_}"
   args=("$mesh" -o "$OUT/$tag.obj" --report "$OUT/$tag.json" --quiet --variant "$VARIANT"
         --time-limit "$TIME_LIMIT" --threads "$THREADS")
