@@ -77,8 +77,8 @@ kernels::FactorStatus KktSystem::factor_border(const Eigen::MatrixXd& C0, double
   C_ = C0;
   for (int32_t d = 0; d < kd; ++d) C_(d, d) += beta;
   for (int32_t r = 0; r < p_; ++r) C_(kd + r, kd + r) -= settings_.static_reg;
+  if (nr_ > 0) t.sparse_solves += B_.cols();
   if (nr_ > 0 && half_border()) {  // Z = L^{-1}P B, Vd = D^{-1} Z: B'H^{-1}B = Z' Vd
-    t.sparse_solves += B_.cols();
     if (sldl_.solve_lower(B_, Z_) != kernels::FactorStatus::kOk) {
       return kernels::FactorStatus::kFailed;
     }
@@ -86,7 +86,6 @@ kernels::FactorStatus KktSystem::factor_border(const Eigen::MatrixXd& C0, double
     sldl_.apply_inverse_pivots(Vd_);
     C_.noalias() -= Z_.transpose() * Vd_;
   } else if (nr_ > 0) {
-    t.sparse_solves += B_.cols();
     if (sparse_solve(B_, Z_) != kernels::FactorStatus::kOk) return kernels::FactorStatus::kFailed;
     C_.noalias() -= B_.transpose() * Z_;
   }

@@ -51,10 +51,10 @@ bool Loop::try_cetm() {
         rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected";
         if (s.cetm_fallback && err_c <= s.flat_tol_abs) {
           keep_fallback(res->e, rec.energy, rec.iteration);
-          rec.ipm_status += fallback_iteration == rec.iteration
+          rec.ipm_status += sum.fallback_iteration == rec.iteration
                                 ? ", kept as fallback"
-                                : ", fallback of iteration " + std::to_string(fallback_iteration) +
-                                      " kept (lower E)";
+                                : ", fallback of iteration " +
+                                      std::to_string(sum.fallback_iteration) + " kept (lower E)";
         }
         rec.ipm_status += ")";
       }

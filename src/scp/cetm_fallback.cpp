@@ -2,7 +2,8 @@
 // a flat CETM metric [CLW16 §8.2] inside the bounds that failed only the energy gate is kept
 // and returned if the run ends not flat. For V4 (min max |η| with σb ≥ 1 [§6, §8.1]) any flat
 // metric inside the bounds is a valid answer, just not a low-energy one.
-// Invariant: fallback_e is flat (≤ flat_tol_abs) and inside the bounds (bound_tol_rel).
+// Invariant: fallback_e (energy and iteration in sum.fallback_*) is flat (≤ flat_tol_abs) and
+// inside the bounds (bound_tol_rel).
 #include <cstdio>
 #include <string>
 
@@ -11,10 +12,8 @@
 namespace bdflat::scp::detail {
 
 void Loop::keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration) {
-  if (fallback_e.size() > 0 && !(energy < fallback_energy)) return;
+  if (fallback_e.size() > 0 && !(energy < sum.fallback_energy)) return;
   fallback_e = x;
-  fallback_energy = energy;
-  fallback_iteration = iteration;
   sum.fallback_energy = energy;
   sum.fallback_iteration = iteration;
 }
@@ -24,22 +23,22 @@ void Loop::use_fallback_if_not_flat() {
   const double energy_l = builder.energy(e);
   sum.iterate_energy = energy_l;
   sum.iterate_curvature_error = err;
-  const double ratio = fallback_energy / energy_l;
+  const double ratio = sum.fallback_energy / energy_l;
   e = fallback_e;
   err = error_of(e);
   sum.status = Status::kFlat;
   sum.finisher = Finisher::kCetmFallback;
   const std::string what =
-      "CETM fallback of iteration " + std::to_string(fallback_iteration) + " (flat " + fmt(err) +
-      " rad, E " + fmt(fallback_energy) + " = " + fmt(ratio) + "x the E " + fmt(energy_l) +
-      " of the last SCP iterate at " + fmt(sum.iterate_curvature_error) + " rad)";
+      "CETM fallback of iteration " + std::to_string(sum.fallback_iteration) + " (flat " +
+      fmt(err) + " rad, E " + fmt(sum.fallback_energy) + " = " + fmt(ratio) + "x the E " +
+      fmt(energy_l) + " of the last SCP iterate at " + fmt(sum.iterate_curvature_error) + " rad)";
   sum.message += "; returned the " + what;
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.cetm = true;
   rec.fallback = true;
   rec.curvature_error = err;
-  rec.energy = fallback_energy;
+  rec.energy = sum.fallback_energy;
   rec.step = 1.0;
   rec.ipm_status = "cetm_fallback: " + what;
   emit(std::move(rec));

@@ -38,11 +38,10 @@ struct Loop {
   bool endgame_off = false;  // an endgame step failed: the [CLW16] subproblem for the rest
   std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem
   std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
-  Eigen::VectorXd fallback_e;       // flat CETM metric rejected only for energy (empty: none)
-  double fallback_energy = 0.0;     // E(fallback_e)
-  int32_t fallback_iteration = -1;  // its CETM record's iteration number
-  int32_t slow_steps = 0;           // consecutive slow steps (Settings::endgame_stall_steps)
-  bool watch_after_stall = false;   // [CLW16] steps after a stalled endgame: the rule watches them
+  Eigen::VectorXd fallback_e;      // flat CETM metric rejected only for energy (empty: none);
+                                   // its energy and iteration: sum.fallback_energy / _iteration
+  int32_t slow_steps = 0;          // consecutive slow steps (Settings::endgame_stall_steps)
+  bool watch_after_stall = false;  // [CLW16] steps after a stalled endgame: the rule watches them
   Finisher last_step = Finisher::kStart;  // what produced e so far
 
   // Switches the endgame on if its gate holds (endgame.cpp): error below

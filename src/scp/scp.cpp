@@ -102,8 +102,6 @@ Expected<Summary> minimize(variants::BuilderInput input,
                     std::nullopt,
                     std::nullopt,
                     Eigen::VectorXd(),
-                    0.0,
-                    -1,
                     0,
                     false,
                     Finisher::kStart};
