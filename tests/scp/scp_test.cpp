@@ -398,14 +398,17 @@ TEST_CASE("scp.kkt_fallback_on_ipm_failure") {
 }
 
 TEST_CASE("scp.time_limit_reaches_inside_the_socp") {
-  // 7200 faces: one exact SOCP takes seconds. With a 0.3 s budget the IPM itself stops
-  // (status max_time, its time_limit_s is the remaining budget) instead of finishing the
-  // solve and only then noticing the limit. No timing is asserted, only who stopped.
-  const mesh::Mesh m = testing::bumpy_disk(60, 0.35);
+  // 12800 faces, exact subproblems (tol 1e-8): one SOCP takes seconds (the first loose one
+  // of 7200 faces finished in < 0.3 s once the IPM got its balanced start point). With a
+  // 0.3 s budget the IPM itself stops (status max_time, its time_limit_s is the remaining
+  // budget) instead of finishing the solve and only then noticing the limit. No timing is
+  // asserted, only who stopped.
+  const mesh::Mesh m = testing::bumpy_disk(80, 0.35);
   const mesh::Topology topo = *mesh::build_topology(m);
   const Eigen::VectorXd e0 = testing::squared_lengths(topo, m);
   scp::Settings s;
   s.time_limit_s = 0.3;
+  s.subproblem_tol_max = 1e-8;
   auto sum = scp::minimize(testing::builder_input(topo, e0, Variant::kV1, {}, {1.0, 0.0, 0.0}), s);
   REQUIRE(sum);
   INFO(sum->message);
