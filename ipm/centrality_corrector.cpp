@@ -20,18 +20,14 @@ void Solver::Impl::correct_centrality(const Metrics& mt, LoopState& st, Dir& dir
   const Settings& set = settings;
   const double target = st.sigma * mt.mu;
   const double lo = set.corrector_beta_min * target, hi = set.corrector_beta_max * target;
-  Eigen::VectorXd ws, wz, v, dv;
+  Eigen::VectorXd v, dv;
   for (int32_t c = 0; c < set.max_correctors; ++c) {
     const double boundary = st.alpha / set.max_step_fraction;  // step to the boundary (<= 1)
     if (boundary >= 1.0) return;
     const double a = std::min(1.0, boundary + set.corrector_step_increase);
     {
       kernels::ScopedTimer t(&timings->cones_s);
-      W.apply_winv(K, dir.s, ws);
-      W.apply_w(K, dir.z, wz);
-      ws = W.lambda + a * ws;
-      wz = W.lambda + a * wz;
-      K.product(ws, wz, v);
+      W.scaled_product(K, true, a, dir.s, dir.z, v);
       K.spectral_correction(v, lo, hi, dv);
     }
     const double vtk = (it.tau + a * dir.tau) * (it.kappa + a * dir.kappa);

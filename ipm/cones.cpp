@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ipm/jordan.h"
 #include "kernels/parallel_for.h"
 
 namespace bdflat::ipm {
@@ -92,11 +93,7 @@ void ConeSet::product(const Eigen::VectorXd& u,
   for (int32_t i = 0; i < l_; ++i) w[i] = u[i] * v[i];
   kernels::parallel_for(num_soc(), [&](int64_t k) {
     const int32_t o = off_[static_cast<size_t>(k)], n = dim_[static_cast<size_t>(k)];
-    const double *a = u.data() + o, *b = v.data() + o;
-    double dot = 0.0;
-    for (int32_t i = 0; i < n; ++i) dot += a[i] * b[i];
-    for (int32_t i = 1; i < n; ++i) w[o + i] = a[0] * b[i] + b[0] * a[i];
-    w[o] = dot;
+    soc_jordan_product(u.data() + o, v.data() + o, w.data() + o, n);
   });
 }
 

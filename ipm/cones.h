@@ -63,6 +63,17 @@ class ConeSet {
   std::vector<int32_t> off_, dim_;
 };
 
+// Operands of the fused W^{+-2} pass out = W^{+-2} (v - sub) + (add - less) over all K.rows()
+// rows; sub, add and less may be null (0). out must not alias sub, add or less; it may alias v
+// only when sub is null.
+struct W2Operands {
+  const double* v;
+  const double* sub;
+  const double* add;
+  const double* less;
+  double* out;
+};
+
 // NT scaling of all cones at (s, z).
 struct NtScaling {
   Eigen::VectorXd lambda;   // W z = W^{-1} s
@@ -76,6 +87,23 @@ struct NtScaling {
   void apply_winv(const ConeSet& K, const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
   void apply_w2(const ConeSet& K, const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
   void apply_winv2(const ConeSet& K, const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
+  // The fused forms (see W2Operands): one pass instead of a product and two or three vector
+  // operations with temporaries (the KKT solves' dz and refinement residual).
+  void apply_w2(const ConeSet& K, const W2Operands& a) const;
+  // out = (l + a W^{-1} ds) o (l + a W dz) with l = lambda, or l = 0 when with_lambda is false
+  // (the Mehrotra term and the corrector's trial products), in one pass.
+  void scaled_product(const ConeSet& K,
+                      bool with_lambda,
+                      double a,
+                      const Eigen::VectorXd& ds,
+                      const Eigen::VectorXd& dz,
+                      Eigen::VectorXd& out) const;
+  // out = -W (W v + t) in one pass (the s part of a Newton direction); out must not alias v or t.
+  void apply_ds(const ConeSet& K,
+                const Eigen::VectorXd& v,
+                const Eigen::VectorXd& t,
+                Eigen::VectorXd& out) const;
+  void apply_winv2(const ConeSet& K, const W2Operands& a) const;
   // W^{-1} of SOC k applied to the n x c column-major block X (in place).
   void soc_winv_block(const ConeSet& K, int32_t k, double* X, int32_t cols) const;
 };

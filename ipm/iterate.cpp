@@ -20,14 +20,19 @@ double Metrics::merit() const {
   return std::isfinite(m) ? m : kInf;
 }
 
-void compute_residuals(const ScaledProblem& sp, const Iterate& it, Residuals& r) {
+void compute_residuals(const ScaledProblem& sp,
+                       const RowSparseMatrix& G_rows,
+                       const Iterate& it,
+                       Residuals& r) {
   const Problem& d = sp.data;
   r.Px = sp.Pfull * it.x;
   r.xPx = it.x.dot(r.Px);
-  r.rx = r.Px + d.G.transpose() * it.z + d.q * it.tau;
+  r.Gtz = d.G.transpose() * it.z;
+  r.rx = r.Px + r.Gtz + d.q * it.tau;
   if (d.A.rows() > 0) r.rx.noalias() += d.A.transpose() * it.y;
   r.ry = d.A * it.x - d.b * it.tau;
-  r.rz = d.G * it.x + it.s - d.h * it.tau;
+  r.rz = G_rows * it.x;
+  r.rz = r.rz + it.s - d.h * it.tau;  // (G x + s) - h tau, as one expression before
   r.rtau = d.q.dot(it.x) + d.b.dot(it.y) + d.h.dot(it.z) + r.xPx / it.tau + it.kappa;
 }
 
@@ -59,7 +64,7 @@ Metrics compute_metrics(const ScaledProblem& sp,
   mt.pinf_sign = bh < 0.0;
   mt.pinf = kInf;
   if (mt.pinf_sign) {
-    Eigen::VectorXd g = d.G.transpose() * it.z;
+    Eigen::VectorXd g = r.Gtz;
     if (d.A.rows() > 0) g.noalias() += d.A.transpose() * it.y;
     const double scale = -bh;
     const double res = nrm(g.cwiseQuotient(eq.D)) / c / scale;

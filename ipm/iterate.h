@@ -21,6 +21,7 @@ struct Iterate {
 
 struct Residuals {
   Eigen::VectorXd rx, ry, rz, Px;  // Px = P~ x~ (scaled)
+  Eigen::VectorXd Gtz;             // G~' z~ (part of rx; reused by the infeasibility test)
   double rtau = 0.0, xPx = 0.0;
 };
 
@@ -40,7 +41,11 @@ struct Metrics {
   [[nodiscard]] double merit() const;
 };
 
-void compute_residuals(const ScaledProblem& sp, const Iterate& it, Residuals& r);
+// G_rows: sp.data.G in row-major order (KktSystem::g_rows()), for the parallel G x product.
+void compute_residuals(const ScaledProblem& sp,
+                       const RowSparseMatrix& G_rows,
+                       const Iterate& it,
+                       Residuals& r);
 Metrics compute_metrics(const ScaledProblem& sp,
                         const ConeSet& K,
                         const Iterate& it,

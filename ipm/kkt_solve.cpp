@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "ipm/kkt_system.h"
+#include "ipm/tall_skinny.h"
 #include "kernels/timer.h"
 
 namespace bdflat::ipm {
@@ -49,16 +50,16 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
     for (int32_t d = 0; d < kd; ++d) R.row(d) = F.row(dense_[static_cast<size_t>(d)]);
     R.bottomRows(p_) = G;
     if (half) {
-      R.noalias() -= Vd_.transpose() * Y;
+      subtract_at_b(Vd_, Y, R);
     } else if (nr_ > 0) {
-      R.noalias() -= B_.transpose() * U;
+      subtract_at_b(B_, U, R);
     }
     const Eigen::MatrixXd Wm = S_lu_.solve(R);
     if (half) {
-      Y.noalias() -= Z_ * Wm;
+      subtract_a_w(Z_, Wm, Y);
       (void)sldl_.solve_upper(Y, U);
     } else if (nr_ > 0) {
-      U.noalias() -= Z_ * Wm;
+      subtract_a_w(Z_, Wm, U);
     }
     for (int32_t d = 0; d < kd; ++d) DX.row(dense_[static_cast<size_t>(d)]) = Wm.row(d);
     DY = Wm.bottomRows(p_);
@@ -77,11 +78,10 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r,
   // G' T and G DX as one product each; G DX is returned for the refinement residual.
   Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg, &T = gdx;
   T.resize(m_, k);
-  Eigen::VectorXd t1;
   for (Eigen::Index c = 0; c < k; ++c) {
-    W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
-    for (int32_t q : slot_row_) t1[q] = 0.0;
-    T.col(c) = t1;
+    W_->apply_winv2(K_, W2Operands{r[static_cast<size_t>(c)]->z.data(), nullptr, nullptr, nullptr,
+                                   T.col(c).data()});
+    for (int32_t q : slot_row_) T(q, c) = 0.0;
     F.col(c).head(n_) = r[static_cast<size_t>(c)]->x;
     Gm.col(c) = r[static_cast<size_t>(c)]->y;
   }
@@ -96,8 +96,9 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r,
     KktVectors& o = d[static_cast<size_t>(c)];
     o.x = DX.col(c);
     o.y = DY.col(c);
-    t1 = T.col(c) - r[static_cast<size_t>(c)]->z;
-    W_->apply_winv2(K_, t1, o.z);
+    o.z.resize(m_);
+    W_->apply_winv2(K_, W2Operands{T.col(c).data(), r[static_cast<size_t>(c)]->z.data(), nullptr,
+                                   nullptr, o.z.data()});
     if (nl_ > 0) group_dz(r[static_cast<size_t>(c)]->z, Zg.col(c).data(), o.x, o.z);
   }
 }
@@ -110,9 +111,8 @@ void KktSystem::residual(const KktVectors& r,
   e.x = r.x - P_full_ * d.x - G_.transpose() * d.z;
   if (p_ > 0) e.x.noalias() -= A_.transpose() * d.y;
   e.y = r.y - A_ * d.x;
-  Eigen::VectorXd w2;
-  W_->apply_w2(K_, d.z, w2);
-  e.z = r.z - gdx + w2;
+  e.z.resize(m_);  // (r.z - gdx) + W^2 d.z in one pass
+  W_->apply_w2(K_, W2Operands{d.z.data(), nullptr, r.z.data(), gdx.data(), e.z.data()});
 }
 
 std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,

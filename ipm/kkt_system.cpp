@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ipm/tall_skinny.h"
 #include "kernels/parallel_for.h"
 #include "kernels/timer.h"
 
@@ -84,10 +85,10 @@ kernels::FactorStatus KktSystem::factor_border(const Eigen::MatrixXd& C0, double
     }
     Vd_ = Z_;
     sldl_.apply_inverse_pivots(Vd_);
-    C_.noalias() -= Z_.transpose() * Vd_;
+    subtract_at_b(Z_, Vd_, C_);
   } else if (nr_ > 0) {
     if (sparse_solve(B_, Z_) != kernels::FactorStatus::kOk) return kernels::FactorStatus::kFailed;
-    C_.noalias() -= B_.transpose() * Z_;
+    subtract_at_b(B_, Z_, C_);
   }
   S_lu_.compute(C_);
   if (!S_lu_.isInvertible() || !C_.allFinite()) return kernels::FactorStatus::kNotPositiveDefinite;

@@ -83,6 +83,8 @@ class KktSystem {
     if (!qd_) return KktMethod::kNormalCholmod;
     return own_ldl_ ? KktMethod::kQuasidefiniteSupernodal : KktMethod::kQuasidefiniteMumps;
   }
+  // G of the last load_values() in row-major order (parallel products).
+  [[nodiscard]] const RowSparseMatrix& g_rows() const noexcept { return G_rows_; }
   // Unreduced rows (row groups) of the quasidefinite variant; 0 for the normal equations.
   [[nodiscard]] int32_t num_unreduced_rows() const noexcept { return nl_; }
 
@@ -167,7 +169,7 @@ class KktSystem {
   Eigen::MatrixXd Vd_;           // half_border(): D^{-1} L^{-1}P B
   Eigen::FullPivLU<Eigen::MatrixXd> S_lu_;
   SparseMatrix P_full_, A_, G_;  // current values (P symmetric full)
-  Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t> G_rows_;  // G_ row-major: G x in parallel
+  RowSparseMatrix G_rows_;       // G_ row-major: G x in parallel
   const NtScaling* W_ = nullptr;
   double delta_ = 0.0;
   int64_t num_solves_ = 0;  // right-hand sides through sparse_solve()

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ipm/cones.h"
+#include "ipm/jordan.h"
 #include "kernels/parallel_for.h"
 
 namespace bdflat::ipm {
@@ -106,6 +107,69 @@ void NtScaling::apply_winv(const ConeSet& K, const Eigen::VectorXd& v, Eigen::Ve
   });
 }
 
+void NtScaling::apply_ds(const ConeSet& K,
+                         const Eigen::VectorXd& v,
+                         const Eigen::VectorXd& t,
+                         Eigen::VectorXd& out) const {
+  out.resize(K.rows());
+  for (int32_t i = 0; i < K.nonneg(); ++i) out[i] = -(w[i] * (w[i] * v[i] + t[i]));
+  kernels::parallel_for(K.num_soc(), [&](int64_t k) {
+    const int32_t o = K.soc_offset(static_cast<int32_t>(k)), n = K.soc_dim(static_cast<int32_t>(k));
+    const double e = eta[static_cast<size_t>(k)];
+    double* ok = out.data() + o;
+    if (n == 3) {
+      double u[3];
+      soc_w(w.data() + o, e, v.data() + o, u, 3);
+      for (int32_t i = 0; i < 3; ++i) u[i] += t[o + i];
+      soc_w(w.data() + o, e, u, ok, 3);
+      for (int32_t i = 0; i < 3; ++i) ok[i] = -ok[i];
+    } else {
+      thread_local std::vector<double> u;
+      u.resize(static_cast<size_t>(n));
+      soc_w(w.data() + o, e, v.data() + o, u.data(), n);
+      for (int32_t i = 0; i < n; ++i) u[static_cast<size_t>(i)] += t[o + i];
+      soc_w(w.data() + o, e, u.data(), ok, n);
+      for (int32_t i = 0; i < n; ++i) ok[i] = -ok[i];
+    }
+  });
+}
+
+void NtScaling::scaled_product(const ConeSet& K,
+                               bool with_lambda,
+                               double a,
+                               const Eigen::VectorXd& ds,
+                               const Eigen::VectorXd& dz,
+                               Eigen::VectorXd& out) const {
+  out.resize(K.rows());
+  for (int32_t i = 0; i < K.nonneg(); ++i) {
+    double u = ds[i] / w[i], v = w[i] * dz[i];
+    if (with_lambda) u = lambda[i] + a * u, v = lambda[i] + a * v;
+    out[i] = u * v;
+  }
+  kernels::parallel_for(K.num_soc(), [&](int64_t k) {
+    const int32_t o = K.soc_offset(static_cast<int32_t>(k)), n = K.soc_dim(static_cast<int32_t>(k));
+    const double e = eta[static_cast<size_t>(k)];
+    auto one = [&](double* u, double* v, int32_t nn) {
+      soc_winv(w.data() + o, e, ds.data() + o, u, nn);
+      soc_w(w.data() + o, e, dz.data() + o, v, nn);
+      if (with_lambda) {
+        for (int32_t i = 0; i < nn; ++i) u[i] = lambda[o + i] + a * u[i];
+        for (int32_t i = 0; i < nn; ++i) v[i] = lambda[o + i] + a * v[i];
+      }
+      soc_jordan_product(u, v, out.data() + o, nn);
+    };
+    if (n == 3) {
+      double u[3], v[3];
+      one(u, v, 3);
+    } else {
+      thread_local std::vector<double> u, v;
+      u.resize(static_cast<size_t>(n));
+      v.resize(static_cast<size_t>(n));
+      one(u.data(), v.data(), n);
+    }
+  });
+}
+
 namespace {
 
 // W^2 = eta^2 (2 wb wb' - J) and W^{-2} = eta^{-2} (2 Jwb (Jwb)' - J) with J = diag(1, -I)
@@ -121,17 +185,41 @@ inline void soc_w2(
   for (int32_t i = 1; i < n; ++i) out[i] = scale * (c * sign * wb[i] + v[i]);
 }
 
-void apply_w2_power(const NtScaling& W,
-                    const ConeSet& K,
-                    const Eigen::VectorXd& v,
-                    Eigen::VectorXd& out,
-                    bool inverse) {
-  out.resize(K.rows());
+// (add - less)[i] with null operands 0.
+inline double shift(const W2Operands& a, int32_t i) {
+  const double p = a.add != nullptr ? a.add[i] : 0.0;
+  return a.less != nullptr ? p - a.less[i] : p;
+}
+
+// One cone's rows [o, o+n) of out = W^{+-2} (v - sub) + (add - less); null operands are 0.
+// The operands are read once and out written once (the solves' dz and residual passes).
+template <int32_t N>
+inline void soc_w2_fused(const double* wb,
+                         double scale,
+                         double sign,
+                         const W2Operands& a,
+                         int32_t o,
+                         int32_t n,
+                         double* tmp) {
+  if constexpr (N > 0) n = N;
+  const double* v = a.v + o;
+  if (a.sub != nullptr) {
+    for (int32_t i = 0; i < n; ++i) tmp[i] = v[i] - a.sub[o + i];
+    v = tmp;
+  }
+  double* out = a.out + o;
+  soc_w2<N>(wb, scale, sign, v, out, n);
+  if (a.add != nullptr || a.less != nullptr) {
+    for (int32_t i = 0; i < n; ++i) out[i] = shift(a, o + i) + out[i];
+  }
+}
+
+void apply_w2_power(const NtScaling& W, const ConeSet& K, const W2Operands& a, bool inverse) {
   const double* w = W.w.data();
-  if (inverse) {
-    for (int32_t i = 0; i < K.nonneg(); ++i) out[i] = v[i] / (w[i] * w[i]);
-  } else {
-    for (int32_t i = 0; i < K.nonneg(); ++i) out[i] = w[i] * w[i] * v[i];
+  for (int32_t i = 0; i < K.nonneg(); ++i) {
+    const double v = a.sub != nullptr ? a.v[i] - a.sub[i] : a.v[i];
+    const double o = inverse ? v / (w[i] * w[i]) : w[i] * w[i] * v;
+    a.out[i] = a.add != nullptr || a.less != nullptr ? shift(a, i) + o : o;
   }
   const double sign = inverse ? -1.0 : 1.0;
   kernels::parallel_for(K.num_soc(), [&](int64_t k) {
@@ -139,9 +227,12 @@ void apply_w2_power(const NtScaling& W,
     const double eta = W.eta[static_cast<size_t>(k)];
     const double scale = inverse ? 1.0 / (eta * eta) : eta * eta;
     if (n == 3) {
-      soc_w2<3>(w + o, scale, sign, v.data() + o, out.data() + o, 3);
+      double tmp[3];
+      soc_w2_fused<3>(w + o, scale, sign, a, o, 3, tmp);
     } else {
-      soc_w2<0>(w + o, scale, sign, v.data() + o, out.data() + o, n);
+      thread_local std::vector<double> tmp;
+      tmp.resize(static_cast<size_t>(n));
+      soc_w2_fused<0>(w + o, scale, sign, a, o, n, tmp.data());
     }
   });
 }
@@ -149,13 +240,23 @@ void apply_w2_power(const NtScaling& W,
 }  // namespace
 
 void NtScaling::apply_w2(const ConeSet& K, const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
-  apply_w2_power(*this, K, v, out, false);
+  out.resize(K.rows());
+  apply_w2_power(*this, K, W2Operands{v.data(), nullptr, nullptr, nullptr, out.data()}, false);
 }
 
 void NtScaling::apply_winv2(const ConeSet& K,
                             const Eigen::VectorXd& v,
                             Eigen::VectorXd& out) const {
-  apply_w2_power(*this, K, v, out, true);
+  out.resize(K.rows());
+  apply_w2_power(*this, K, W2Operands{v.data(), nullptr, nullptr, nullptr, out.data()}, true);
+}
+
+void NtScaling::apply_w2(const ConeSet& K, const W2Operands& a) const {
+  apply_w2_power(*this, K, a, false);
+}
+
+void NtScaling::apply_winv2(const ConeSet& K, const W2Operands& a) const {
+  apply_w2_power(*this, K, a, true);
 }
 
 void NtScaling::soc_winv_block(const ConeSet& K, int32_t k, double* X, int32_t cols) const {

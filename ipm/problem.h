@@ -17,6 +17,8 @@
 namespace bdflat::ipm {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int32_t>;
+// Row-major copy of a matrix: its products with vectors run in parallel (Eigen + OpenMP).
+using RowSparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t>;
 using Vector = Eigen::VectorXd;
 
 struct ConeDims {

@@ -171,12 +171,8 @@ void Solver::Impl::direction_finish(double one_minus_sigma,
   d.y = v2.y + d.tau * y1;
   d.z = v2.z + d.tau * z1;
   d.kappa = -(dkappa_rhs + it.kappa * d.tau) / tau;
-  Eigen::VectorXd wdz;
   kernels::ScopedTimer st(&timings->cones_s);
-  W.apply_w(K, d.z, wdz);
-  wdz += t;
-  W.apply_w(K, wdz, d.s);
-  d.s = -d.s;
+  W.apply_ds(K, d.z, t, d.s);
 }
 
 // The constant system K v1 = [-q; b; h] and the affine system share one batched solve

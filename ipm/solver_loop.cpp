@@ -118,15 +118,13 @@ bool Solver::Impl::predictor_corrector(const Metrics& mt, LoopState& st) {
                      " retries");
   }
   // Constant solve and affine (predictor) direction: d_s = lambda o lambda, d_kappa = tau kappa.
-  Eigen::VectorXd ll, ws, wz, corr;
+  Eigen::VectorXd ll, corr;
   K.product(W.lambda, W.lambda, ll);
   Dir aff, dir;
   constant_and_affine(ll, aff);
   st.sigma = std::pow(1.0 - step_length(aff, 1.0), 3);
   // Combined (corrector) direction with the Mehrotra second-order term.
-  W.apply_winv(K, aff.s, ws);
-  W.apply_w(K, aff.z, wz);
-  K.product(ws, wz, corr);
+  W.scaled_product(K, false, 1.0, aff.s, aff.z, corr);
   Eigen::VectorXd ds = ll + corr;
   K.add_identity(ds, -st.sigma * mt.mu);
   const double dk = it.tau * it.kappa + aff.tau * aff.kappa - st.sigma * mt.mu;
@@ -202,7 +200,7 @@ Expected<Result> Solver::solve(const Problem& problem) {
          "numerical error: the initial KKT system could not be factored");
   }
   for (; started; ++st.k) {
-    detail::compute_residuals(S.sp, S.it, S.r);
+    detail::compute_residuals(S.sp, S.kkt.g_rows(), S.it, S.r);
     const Metrics mt = detail::compute_metrics(S.sp, S.K, S.it, S.r);
     res.history.push_back({st.k, mt.pcost, mt.dcost, mt.gap, mt.pres, mt.dres, mt.mu, st.sigma,
                            st.alpha, S.it.tau, S.it.kappa, st.refine, st.retries});

@@ -3,7 +3,7 @@
 // W^2 and W^{-2} against W W and W^{-1} W^{-1}, and the closed-form step to the boundary
 // against bisection; the spectral correction of the centrality correctors against the
 // eigenvalues of the arrow matrix Arw(v) = [[v0, v1'], [v1, v0 I]] (extreme eigenvalues
-// v0 -+ ||v1||, the Jordan spectrum).
+// v0 -+ ||v1||, the Jordan spectrum); the fused one-pass kernels against their compositions.
 #include "ipm/cones.h"
 
 #include <doctest/doctest.h>
@@ -52,6 +52,54 @@ TEST_CASE("ipm.soc.nt_scaling_identity") {
     W.apply_winv(K, once, twice);
     W.apply_winv2(K, v, fused);
     CHECK((fused - twice).norm() <= 1e-12 * (1 + twice.norm()));
+  }
+}
+
+// The one-pass kernels of the KKT solves and directions (W2Operands, apply_ds,
+// scaled_product) against the same algebra composed from the separate operations.
+TEST_CASE("ipm.soc.fused_passes_match_their_compositions") {
+  std::mt19937 rng(2024);
+  const ConeDims dims{3, {3, 2, 5, 3, 7}};  // the size-3 fast path and general sizes
+  const ConeSet K(dims);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd s = test::random_interior(dims, rng),
+                          z = test::random_interior(dims, rng);
+    NtScaling W;
+    REQUIRE(W.compute(K, s, z));
+    const Eigen::Index m = K.rows();
+    const Eigen::VectorXd v = Eigen::VectorXd::Random(m), u = Eigen::VectorXd::Random(m),
+                          a = Eigen::VectorXd::Random(m), b = Eigen::VectorXd::Random(m);
+    auto close = [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+      return (x - y).norm() <= 1e-13 * (1.0 + y.norm());
+    };
+    Eigen::VectorXd want, tmp, got(m);
+    // W^{-2} (v - u) and W^2 v + (a - b).
+    W.apply_winv2(K, Eigen::VectorXd(v - u), want);
+    W.apply_winv2(K, W2Operands{v.data(), u.data(), nullptr, nullptr, got.data()});
+    CHECK(close(got, want));
+    W.apply_w2(K, v, tmp);
+    want = (a - b) + tmp;
+    W.apply_w2(K, W2Operands{v.data(), nullptr, a.data(), b.data(), got.data()});
+    CHECK(close(got, want));
+    W.apply_w2(K, W2Operands{v.data(), nullptr, a.data(), nullptr, got.data()});
+    CHECK(close(got, a + tmp));
+    // ds = -W (W v + t).
+    W.apply_w(K, v, tmp);
+    tmp += u;
+    W.apply_w(K, tmp, want);
+    W.apply_ds(K, v, u, got);
+    CHECK(close(got, -want));
+    // (W^{-1} ds) o (W dz) and (lambda + a W^{-1} ds) o (lambda + a W dz).
+    Eigen::VectorXd ws, wz;
+    W.apply_winv(K, v, ws);
+    W.apply_w(K, u, wz);
+    K.product(ws, wz, want);
+    W.scaled_product(K, false, 1.0, v, u, got);
+    CHECK(close(got, want));
+    const double step = 0.37;
+    K.product(Eigen::VectorXd(W.lambda + step * ws), Eigen::VectorXd(W.lambda + step * wz), want);
+    W.scaled_product(K, true, step, v, u, got);
+    CHECK(close(got, want));
   }
 }
 
