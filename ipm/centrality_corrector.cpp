@@ -12,6 +12,7 @@
 #include <algorithm>
 
 #include "ipm/solver_impl.h"
+#include "ipm/vector_ops.h"
 #include "kernels/timer.h"
 
 namespace bdflat::ipm {
@@ -33,10 +34,10 @@ void Solver::Impl::correct_centrality(const Metrics& mt, LoopState& st, Dir& dir
     const double vtk = (it.tau + a * dir.tau) * (it.kappa + a * dir.kappa);
     Dir next;  // the correction, then dir + correction
     direction(0.0, -dv, -spectral_move(vtk, lo, hi), 0, next);
-    next.x += dir.x;
+    add_scaled(1.0, dir.x, next.x);
     next.y += dir.y;
-    next.z += dir.z;
-    next.s += dir.s;
+    add_scaled(1.0, dir.z, next.z);
+    add_scaled(1.0, dir.s, next.s);
     next.tau += dir.tau;
     next.kappa += dir.kappa;
     next.refine = dir.refine;

@@ -8,6 +8,7 @@
 
 #include "ipm/kkt_system.h"
 #include "ipm/tall_skinny.h"
+#include "ipm/vector_ops.h"
 #include "kernels/timer.h"
 
 namespace bdflat::ipm {
@@ -159,9 +160,9 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
     for (size_t q = 0; q < cols.size(); ++q) {
       const size_t c = cols[q];
       KktVectors& cv = corr[q];
-      cv.x += sol[c].x;
+      add_scaled(1.0, sol[c].x, cv.x);
       cv.y += sol[c].y;
-      cv.z += sol[c].z;
+      add_scaled(1.0, sol[c].z, cv.z);
       const auto col = static_cast<Eigen::Index>(c);
       Eigen::VectorXd gcv = gc.col(static_cast<Eigen::Index>(q)) + gs.col(col);
       KktVectors f;

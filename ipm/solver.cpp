@@ -18,8 +18,10 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ipm/solver_impl.h"
+#include "ipm/vector_ops.h"
 #include "kernels/parallel_for.h"
 #include "kernels/timer.h"
 
@@ -106,13 +108,15 @@ bool Solver::Impl::initialize() {
   if (!W.compute(K, e, e)) return false;
   int32_t retries = 0;
   if (!factor_kkt(W, retries)) return false;
-  Eigen::VectorXd xs, ys, zs, xd, yd, zd;
-  kkt.solve(Eigen::VectorXd::Zero(n), sp.data.b, sp.data.h, xs, ys, zs, *timings);
-  kkt.solve(-sp.data.q, Eigen::VectorXd::Zero(p), Eigen::VectorXd::Zero(m), xd, yd, zd, *timings);
-  it.x = xs;
-  it.s = -zs;
-  it.y = yd;
-  it.z = zd;
+  // Both systems in one batched solve (one pass through the factor per refinement round).
+  std::vector<KktVectors> sol;
+  kkt.solve_many({KktVectors{Eigen::VectorXd::Zero(n), sp.data.b, sp.data.h},
+                  KktVectors{-sp.data.q, Eigen::VectorXd::Zero(p), Eigen::VectorXd::Zero(m)}},
+                 sol, {-1, -1}, *timings);
+  it.x = std::move(sol[0].x);
+  it.s = -sol[0].z;
+  it.y = std::move(sol[1].y);
+  it.z = std::move(sol[1].z);
   shift_into_cones();
   it.tau = 1.0;
   it.kappa = 1.0;
@@ -167,9 +171,9 @@ void Solver::Impl::direction_finish(double one_minus_sigma,
   const double num = -g * r.rtau + dkappa_rhs / tau - (sp.data.q + 2.0 / tau * r.Px).dot(v2.x) -
                      sp.data.b.dot(v2.y) - sp.data.h.dot(v2.z);
   d.tau = num / den;
-  d.x = v2.x + d.tau * x1;
+  sum_scaled(v2.x, d.tau, x1, d.x);
   d.y = v2.y + d.tau * y1;
-  d.z = v2.z + d.tau * z1;
+  sum_scaled(v2.z, d.tau, z1, d.z);
   d.kappa = -(dkappa_rhs + it.kappa * d.tau) / tau;
   kernels::ScopedTimer st(&timings->cones_s);
   W.apply_ds(K, d.z, t, d.s);
@@ -212,10 +216,10 @@ double Solver::Impl::step_length(const Dir& d, double fraction) const {
 }
 
 void Solver::Impl::take_step(const Dir& d, double alpha) {
-  it.x += alpha * d.x;
+  add_scaled(alpha, d.x, it.x);
   it.y += alpha * d.y;
-  it.z += alpha * d.z;
-  it.s += alpha * d.s;
+  add_scaled(alpha, d.z, it.z);
+  add_scaled(alpha, d.s, it.s);
   it.tau += alpha * d.tau;
   it.kappa += alpha * d.kappa;
 }

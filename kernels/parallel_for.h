@@ -34,6 +34,17 @@ void parallel_for(int64_t n, F&& f, int64_t serial_threshold = kSerialThreshold)
   for (int64_t i = 0; i < n; ++i) f(i);
 }
 
+inline constexpr int64_t kVectorChunk = 32768;  // elements per task of parallel_blocks
+
+// Calls f(lo, hi) for the fixed blocks [lo, hi) of [0, n) (kVectorChunk each), in parallel:
+// element-wise vector work (axpy and the like), whose result is independent of the blocks.
+template <class F>
+void parallel_blocks(int64_t n, F&& f) {
+  const int64_t blocks = (n + kVectorChunk - 1) / kVectorChunk;
+  parallel_for(
+      blocks, [&](int64_t b) { f(b * kVectorChunk, std::min(n, (b + 1) * kVectorChunk)); }, 4);
+}
+
 // Returns sum_i f(i), summed in a fixed order (see the file comment).
 template <class F>
 double parallel_sum(int64_t n, F&& f) {

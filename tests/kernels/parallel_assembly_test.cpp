@@ -1,8 +1,10 @@
-// parallel_for / parallel_sum determinism (bit-identical at 1 and 2 threads) and the
-// fixed-pattern GatherMap / upper_pattern helpers against direct dense summation.
+// parallel_for / parallel_sum determinism (bit-identical at 1 and 2 threads), the
+// parallel_blocks partition, and the fixed-pattern GatherMap / upper_pattern helpers against direct
+// dense summation.
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -41,6 +43,24 @@ TEST_CASE("kernels.parallel.sum_independent_of_threads") {
   bool all = true;
   for (int64_t i = 0; i < n; ++i) all = all && out[static_cast<size_t>(i)] == 2 * i;
   CHECK(all);
+}
+
+TEST_CASE("kernels.parallel.blocks_cover_each_index_once") {
+  for (const int64_t n : {int64_t{0}, int64_t{5}, kVectorChunk, 3 * kVectorChunk + 17}) {
+    for (const int32_t threads : {1, 2}) {
+      ScopedNumThreads t(threads);
+      std::vector<int32_t> hits(static_cast<size_t>(n), 0);
+      std::vector<char> bad(static_cast<size_t>(n / kVectorChunk + 1), 0);
+      parallel_blocks(n, [&](int64_t lo, int64_t hi) {  // no doctest macros on worker threads
+        if (!(lo < hi && hi - lo <= kVectorChunk && lo % kVectorChunk == 0)) {
+          bad[static_cast<size_t>(lo / kVectorChunk)] = 1;
+        }
+        for (int64_t i = lo; i < hi; ++i) ++hits[static_cast<size_t>(i)];
+      });
+      CHECK(std::count(bad.begin(), bad.end(), 1) == 0);
+      CHECK(std::count(hits.begin(), hits.end(), 1) == n);
+    }
+  }
 }
 
 TEST_CASE("kernels.assembly.gather_matches_direct_sum") {
