@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "ipm/sparse_products.h"
+
 namespace bdflat::ipm::detail {
 namespace {
 
@@ -27,11 +29,11 @@ void compute_residuals(const ScaledProblem& sp,
   const Problem& d = sp.data;
   r.Px = sp.Pfull * it.x;
   r.xPx = it.x.dot(r.Px);
-  r.Gtz = d.G.transpose() * it.z;
+  transpose_multiply(d.G, it.z, r.Gtz);
   r.rx = r.Px + r.Gtz + d.q * it.tau;
   if (d.A.rows() > 0) r.rx.noalias() += d.A.transpose() * it.y;
   r.ry = d.A * it.x - d.b * it.tau;
-  r.rz = G_rows * it.x;
+  multiply(G_rows, it.x, r.rz);
   r.rz = r.rz + it.s - d.h * it.tau;  // (G x + s) - h tau, as one expression before
   r.rtau = d.q.dot(it.x) + d.b.dot(it.y) + d.h.dot(it.z) + r.xPx / it.tau + it.kappa;
 }

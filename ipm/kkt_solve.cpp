@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "ipm/kkt_system.h"
+#include "ipm/sparse_products.h"
 #include "ipm/tall_skinny.h"
 #include "ipm/vector_ops.h"
 #include "kernels/timer.h"
@@ -86,12 +87,12 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r,
     F.col(c).head(n_) = r[static_cast<size_t>(c)]->x;
     Gm.col(c) = r[static_cast<size_t>(c)]->y;
   }
-  F.topRows(n_).noalias() += G_.transpose() * T;
+  add_transpose_product(G_, T.data(), T.rows(), k, F.data(), F.rows());
   for (Eigen::Index c = 0; c < k; ++c) {
     if (nl_ > 0) group_rhs(r[static_cast<size_t>(c)]->z, F.col(c).data() + n_, F.col(c).data());
   }
   solve_reduced(F, Gm, DX, DY, Zg);
-  T.noalias() = G_rows_ * DX;
+  multiply(G_rows_, DX, T);
   d.resize(r.size());
   for (Eigen::Index c = 0; c < k; ++c) {
     KktVectors& o = d[static_cast<size_t>(c)];
@@ -109,7 +110,9 @@ void KktSystem::residual(const KktVectors& r,
                          const KktVectors& d,
                          const Eigen::Ref<const Eigen::VectorXd>& gdx,
                          KktVectors& e) const {
-  e.x = r.x - P_full_ * d.x - G_.transpose() * d.z;
+  Eigen::VectorXd gz;
+  transpose_multiply(G_, d.z, gz);
+  e.x = r.x - P_full_ * d.x - gz;
   if (p_ > 0) e.x.noalias() -= A_.transpose() * d.y;
   e.y = r.y - A_ * d.x;
   e.z.resize(m_);  // (r.z - gdx) + W^2 d.z in one pass

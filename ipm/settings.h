@@ -60,13 +60,15 @@ struct Settings {
   // spectrum]: the complementarity products at a longer trial step are pulled into
   // [beta_min, beta_max] * sigma mu and the correction is kept if it lengthens the step.
   // V1 synthetic (1e-8): 36 -> 30 IPM iterations at 10K and 35 -> 30 at 100K with 1.
-  int32_t max_correctors = 1;            // correctors per iteration (0 = plain Mehrotra)
-  double corrector_step_increase = 0.3;  // trial step = min(1, alpha + this)
-  double corrector_beta_min = 0.1;       // lower end of the target band (times sigma mu)
-  double corrector_beta_max = 10.0;      // upper end (a correction is at least -beta_max sigma mu)
-  double corrector_min_gain = 1.01;      // kept only if the step grows by this factor
-  int32_t verbosity = 0;                 // 0 silent, 1 one line per iteration to stdout
-  int32_t num_threads = 0;               // OpenMP threads for assembly/cones; 0 = runtime default
+  int32_t max_correctors = 1;  // correctors per iteration (0 = plain Mehrotra)
+  // trial step = min(1, alpha + this). 0.6, not 0.3: 100K synthetic 28 -> 26 IPM iterations,
+  // 27 SCP / synthetic dumps 704 -> 684 (0.5: 688, 0.7: 688 but 100K 24, 0.75: 100K 30).
+  double corrector_step_increase = 0.6;
+  double corrector_beta_min = 0.1;   // lower end of the target band (times sigma mu)
+  double corrector_beta_max = 10.0;  // upper end (a correction is at least -beta_max sigma mu)
+  double corrector_min_gain = 1.01;  // kept only if the step grows by this factor
+  int32_t verbosity = 0;             // 0 silent, 1 one line per iteration to stdout
+  int32_t num_threads = 0;           // OpenMP threads for assembly/cones; 0 = runtime default
   // --- KKT linear algebra ---
   double static_reg = 1e-10;  // delta = static_reg + static_reg_proportional * max diag(H);
                               // 1e-8 needed ~25% more refinement solves (V1 synthetic, SCP dumps)

@@ -281,16 +281,28 @@ void for_each_subtree(const Impl& s, F&& f) {
   }
 }
 
-// Forward substitution of supernode t on Y (n x k, permuted order). Rows at or beyond `split`
-// (the end of t's parallel subtree) belong to top supernodes: their updates go to buf (indexed
-// by top_pos, ntop per right-hand side) instead, so that concurrent subtrees never write the
-// same entry. split = n: no buffer (the top itself).
+// Per-thread scratch of the triangular passes: the below-diagonal rows of one supernode for
+// each right-hand side (grown on demand, never shrunk).
+double* pass_scratch(int64_t size) {
+  thread_local std::vector<double> scratch;
+  if (static_cast<int64_t>(scratch.size()) < size) scratch.resize(static_cast<size_t>(size));
+  return scratch.data();
+}
+
+// Forward substitution of supernode t on Y (n x k, permuted order): the unit lower diagonal
+// block column by column, and the rows below it as one contiguous product u = L(nc:, :) y(t)
+// per right-hand side (vectorizable; one scattered update of each row instead of ncol(t)).
+// Rows at or beyond `split` (the end of t's parallel subtree) belong to top supernodes: their
+// updates go to buf (indexed by top_pos, ntop per right-hand side) instead, so that
+// concurrent subtrees never write the same entry. split = n: no buffer (the top itself).
 void forward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, int32_t split, double* buf) {
   const int64_t n = s.n, ntop = static_cast<int64_t>(s.top_cols.size());
-  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
   const double* Lt = s.x.data() + s.px[t];
   const int32_t* rt = s.rows.data() + s.pi[t];
   const int32_t mid = static_cast<int32_t>(std::lower_bound(rt + nc, rt + nr, split) - rt);
+  double* U = pass_scratch(static_cast<int64_t>(nb) * k);
+  std::fill(U, U + static_cast<int64_t>(nb) * k, 0.0);
   for (int32_t j = 0; j < nc; ++j) {
     const double* lj = Lt + static_cast<int64_t>(j) * nr;
     for (int64_t r = 0; r < k; ++r) {
@@ -298,27 +310,56 @@ void forward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, int32_t s
       const double yj = y[c0 + j];
       if (yj == 0.0) continue;
       for (int32_t i = j + 1; i < nc; ++i) y[c0 + i] -= lj[i] * yj;
-      for (int32_t i = nc; i < mid; ++i) y[rt[i]] -= lj[i] * yj;
-      if (mid == nr) continue;
-      double* b = buf + r * ntop;
-      for (int32_t i = mid; i < nr; ++i) b[s.top_pos[static_cast<size_t>(rt[i])]] -= lj[i] * yj;
+      double* u = U + r * nb;
+      const double* lb = lj + nc;
+      for (int32_t i = 0; i < nb; ++i) u[i] += lb[i] * yj;
     }
+  }
+  for (int64_t r = 0; r < k; ++r) {
+    double* y = Y + r * n;
+    const double* u = U + r * nb;
+    for (int32_t i = nc; i < mid; ++i) y[rt[i]] -= u[i - nc];
+    if (mid == nr) continue;
+    double* b = buf + r * ntop;
+    for (int32_t i = mid; i < nr; ++i) b[s.top_pos[static_cast<size_t>(rt[i])]] -= u[i - nc];
   }
 }
 
+// sum_i a[i] b[i] with four interleaved partial sums, added in a fixed order (the same at
+// any thread count; the independent sums let the loop pipeline and vectorize).
+inline double dot4(const double* a, const double* b, int32_t len) {
+  double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0;
+  int32_t i = 0;
+  for (; i + 4 <= len; i += 4) {
+    p0 += a[i] * b[i];
+    p1 += a[i + 1] * b[i + 1];
+    p2 += a[i + 2] * b[i + 2];
+    p3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < len; ++i) p0 += a[i] * b[i];
+  return (p0 + p1) + (p2 + p3);
+}
+
+// Backward substitution of supernode t: the rows below its diagonal block (ancestors, already
+// final) are gathered once per right-hand side, then each column is one contiguous dot.
 void backward_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
   const int64_t n = s.n;
-  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
   const double* Lt = s.x.data() + s.px[t];
   const int32_t* rt = s.rows.data() + s.pi[t];
+  double* G = pass_scratch(static_cast<int64_t>(nb) * k);
+  for (int64_t r = 0; r < k; ++r) {
+    const double* y = Y + r * n;
+    double* g = G + r * nb;
+    for (int32_t i = 0; i < nb; ++i) g[i] = y[rt[nc + i]];
+  }
   for (int32_t j = nc - 1; j >= 0; --j) {
     const double* lj = Lt + static_cast<int64_t>(j) * nr;
     for (int64_t r = 0; r < k; ++r) {
-      const double* y = Y + r * n;
-      double acc = y[c0 + j];
+      double* y = Y + r * n;
+      double acc = y[c0 + j] - dot4(lj + nc, G + r * nb, nb);
       for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
-      for (int32_t i = nc; i < nr; ++i) acc -= lj[i] * y[rt[i]];
-      Y[r * n + c0 + j] = acc;
+      y[c0 + j] = acc;
     }
   }
 }
