@@ -12,6 +12,7 @@
 #include <algorithm>
 
 #include "ipm/solver_impl.h"
+#include "ipm/vector_ops.h"
 #include "kernels/timer.h"
 
 namespace bdflat::ipm {
@@ -20,27 +21,23 @@ void Solver::Impl::correct_centrality(const Metrics& mt, LoopState& st, Dir& dir
   const Settings& set = settings;
   const double target = st.sigma * mt.mu;
   const double lo = set.corrector_beta_min * target, hi = set.corrector_beta_max * target;
-  Eigen::VectorXd ws, wz, v, dv;
+  Eigen::VectorXd v, dv;
   for (int32_t c = 0; c < set.max_correctors; ++c) {
     const double boundary = st.alpha / set.max_step_fraction;  // step to the boundary (<= 1)
     if (boundary >= 1.0) return;
     const double a = std::min(1.0, boundary + set.corrector_step_increase);
     {
       kernels::ScopedTimer t(&timings->cones_s);
-      W.apply_winv(K, dir.s, ws);
-      W.apply_w(K, dir.z, wz);
-      ws = W.lambda + a * ws;
-      wz = W.lambda + a * wz;
-      K.product(ws, wz, v);
+      W.scaled_product(K, true, a, dir.s, dir.z, v);
       K.spectral_correction(v, lo, hi, dv);
     }
     const double vtk = (it.tau + a * dir.tau) * (it.kappa + a * dir.kappa);
     Dir next;  // the correction, then dir + correction
     direction(0.0, -dv, -spectral_move(vtk, lo, hi), 0, next);
-    next.x += dir.x;
+    add_scaled(1.0, dir.x, next.x);
     next.y += dir.y;
-    next.z += dir.z;
-    next.s += dir.s;
+    add_scaled(1.0, dir.z, next.z);
+    add_scaled(1.0, dir.s, next.s);
     next.tau += dir.tau;
     next.kappa += dir.kappa;
     next.refine = dir.refine;

@@ -7,6 +7,9 @@
 #include <limits>
 
 #include "ipm/kkt_system.h"
+#include "ipm/sparse_products.h"
+#include "ipm/tall_skinny.h"
+#include "ipm/vector_ops.h"
 #include "kernels/timer.h"
 
 namespace bdflat::ipm {
@@ -49,16 +52,16 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
     for (int32_t d = 0; d < kd; ++d) R.row(d) = F.row(dense_[static_cast<size_t>(d)]);
     R.bottomRows(p_) = G;
     if (half) {
-      R.noalias() -= Vd_.transpose() * Y;
+      subtract_at_b(Vd_, Y, R);
     } else if (nr_ > 0) {
-      R.noalias() -= B_.transpose() * U;
+      subtract_at_b(B_, U, R);
     }
     const Eigen::MatrixXd Wm = S_lu_.solve(R);
     if (half) {
-      Y.noalias() -= Z_ * Wm;
+      subtract_a_w(Z_, Wm, Y);
       (void)sldl_.solve_upper(Y, U);
     } else if (nr_ > 0) {
-      U.noalias() -= Z_ * Wm;
+      subtract_a_w(Z_, Wm, U);
     }
     for (int32_t d = 0; d < kd; ++d) DX.row(dense_[static_cast<size_t>(d)]) = Wm.row(d);
     DY = Wm.bottomRows(p_);
@@ -77,27 +80,27 @@ void KktSystem::solve_once(const std::vector<const KktVectors*>& r,
   // G' T and G DX as one product each; G DX is returned for the refinement residual.
   Eigen::MatrixXd F(n_ + nl_, k), Gm(p_, k), DX, DY, Zg, &T = gdx;
   T.resize(m_, k);
-  Eigen::VectorXd t1;
   for (Eigen::Index c = 0; c < k; ++c) {
-    W_->apply_winv2(K_, r[static_cast<size_t>(c)]->z, t1);
-    for (int32_t q : slot_row_) t1[q] = 0.0;
-    T.col(c) = t1;
+    W_->apply_winv2(K_, W2Operands{r[static_cast<size_t>(c)]->z.data(), nullptr, nullptr, nullptr,
+                                   T.col(c).data()});
+    for (int32_t q : slot_row_) T(q, c) = 0.0;
     F.col(c).head(n_) = r[static_cast<size_t>(c)]->x;
     Gm.col(c) = r[static_cast<size_t>(c)]->y;
   }
-  F.topRows(n_).noalias() += G_.transpose() * T;
+  add_transpose_product(G_, T.data(), T.rows(), k, F.data(), F.rows());
   for (Eigen::Index c = 0; c < k; ++c) {
     if (nl_ > 0) group_rhs(r[static_cast<size_t>(c)]->z, F.col(c).data() + n_, F.col(c).data());
   }
   solve_reduced(F, Gm, DX, DY, Zg);
-  T.noalias() = G_rows_ * DX;
+  multiply(G_rows_, DX, T);
   d.resize(r.size());
   for (Eigen::Index c = 0; c < k; ++c) {
     KktVectors& o = d[static_cast<size_t>(c)];
     o.x = DX.col(c);
     o.y = DY.col(c);
-    t1 = T.col(c) - r[static_cast<size_t>(c)]->z;
-    W_->apply_winv2(K_, t1, o.z);
+    o.z.resize(m_);
+    W_->apply_winv2(K_, W2Operands{T.col(c).data(), r[static_cast<size_t>(c)]->z.data(), nullptr,
+                                   nullptr, o.z.data()});
     if (nl_ > 0) group_dz(r[static_cast<size_t>(c)]->z, Zg.col(c).data(), o.x, o.z);
   }
 }
@@ -107,12 +110,13 @@ void KktSystem::residual(const KktVectors& r,
                          const KktVectors& d,
                          const Eigen::Ref<const Eigen::VectorXd>& gdx,
                          KktVectors& e) const {
-  e.x = r.x - P_full_ * d.x - G_.transpose() * d.z;
+  Eigen::VectorXd gz;
+  transpose_multiply(G_, d.z, gz);
+  e.x = r.x - P_full_ * d.x - gz;
   if (p_ > 0) e.x.noalias() -= A_.transpose() * d.y;
   e.y = r.y - A_ * d.x;
-  Eigen::VectorXd w2;
-  W_->apply_w2(K_, d.z, w2);
-  e.z = r.z - gdx + w2;
+  e.z.resize(m_);  // (r.z - gdx) + W^2 d.z in one pass
+  W_->apply_w2(K_, W2Operands{d.z.data(), nullptr, r.z.data(), gdx.data(), e.z.data()});
 }
 
 std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
@@ -159,9 +163,9 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
     for (size_t q = 0; q < cols.size(); ++q) {
       const size_t c = cols[q];
       KktVectors& cv = corr[q];
-      cv.x += sol[c].x;
+      add_scaled(1.0, sol[c].x, cv.x);
       cv.y += sol[c].y;
-      cv.z += sol[c].z;
+      add_scaled(1.0, sol[c].z, cv.z);
       const auto col = static_cast<Eigen::Index>(c);
       Eigen::VectorXd gcv = gc.col(static_cast<Eigen::Index>(q)) + gs.col(col);
       KktVectors f;
