@@ -7,13 +7,17 @@
 #include <limits>
 
 #include "ipm/sparse_products.h"
+#include "ipm/vector_ops.h"
 
 namespace bdflat::ipm::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double nrm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+template <class E>
+double nrm(const Eigen::MatrixBase<E>& v) {
+  return inf_norm(v);
+}
 
 }  // namespace
 
@@ -28,14 +32,14 @@ void compute_residuals(const ScaledProblem& sp,
                        Residuals& r) {
   const Problem& d = sp.data;
   r.Px = sp.Pfull * it.x;
-  r.xPx = it.x.dot(r.Px);
+  r.xPx = dot(it.x, r.Px);
   transpose_multiply(d.G, it.z, r.Gtz);
   r.rx = r.Px + r.Gtz + d.q * it.tau;
   if (d.A.rows() > 0) r.rx.noalias() += d.A.transpose() * it.y;
   r.ry = d.A * it.x - d.b * it.tau;
   multiply(G_rows, it.x, r.rz);
   r.rz = r.rz + it.s - d.h * it.tau;  // (G x + s) - h tau, as one expression before
-  r.rtau = d.q.dot(it.x) + d.b.dot(it.y) + d.h.dot(it.z) + r.xPx / it.tau + it.kappa;
+  r.rtau = dot(d.q, it.x) + d.b.dot(it.y) + dot(d.h, it.z) + r.xPx / it.tau + it.kappa;
 }
 
 Metrics compute_metrics(const ScaledProblem& sp,
@@ -46,9 +50,9 @@ Metrics compute_metrics(const ScaledProblem& sp,
   const Equilibration& eq = sp.eq;
   const double c = eq.c, tau = it.tau;
   Metrics mt;
-  mt.mu = (it.s.dot(it.z) + it.tau * it.kappa) / (K.degree() + 1);
-  const double qx = d.q.dot(it.x) / c, xPx = r.xPx / c;  // unnormalized (no tau)
-  const double bh = (d.b.dot(it.y) + d.h.dot(it.z)) / c;
+  mt.mu = (dot(it.s, it.z) + it.tau * it.kappa) / (K.degree() + 1);
+  const double qx = dot(d.q, it.x) / c, xPx = r.xPx / c;  // unnormalized (no tau)
+  const double bh = (d.b.dot(it.y) + dot(d.h, it.z)) / c;
   mt.pcost = 0.5 * xPx / (tau * tau) + qx / tau;
   mt.dcost = -0.5 * xPx / (tau * tau) - bh / tau;
   mt.gap = std::abs(mt.pcost - mt.dcost);
@@ -79,7 +83,8 @@ Metrics compute_metrics(const ScaledProblem& sp,
   if (mt.dinf_sign) {
     const Eigen::VectorXd gs = d.G * it.x + it.s;
     const double scale = -qx;
-    const double res = std::max({nrm(gs.cwiseQuotient(eq.E)), nrm((d.A * it.x).cwiseQuotient(eq.F)),
+    const Eigen::VectorXd ax = d.A * it.x;
+    const double res = std::max({nrm(gs.cwiseQuotient(eq.E)), nrm(ax.cwiseQuotient(eq.F)),
                                  nrm(r.Px.cwiseQuotient(eq.D)) / c}) /
                        scale;
     const double size = (nrm(eq.D.cwiseProduct(it.x)) + nrm(it.s.cwiseQuotient(eq.E))) / scale;

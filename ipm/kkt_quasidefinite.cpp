@@ -19,8 +19,10 @@
 #include <cmath>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "ipm/kkt_system.h"
+#include "kernels/parallel_for.h"
 
 namespace bdflat::ipm {
 namespace {
@@ -226,23 +228,38 @@ void KktSystem::assemble_row_groups(const NtScaling& W) {
 // v_r - ĉ_g = Σ_q μ_q (v_r - v_q) / ω_g (no cancellation).
 void KktSystem::group_rhs(const Eigen::VectorXd& rz, double* rho, double* fx) const {
   const int32_t kd = num_dense_columns();
-  for (int32_t g = 0; g < nl_; ++g) {
-    const int32_t q0 = group_ptr_[static_cast<size_t>(g)],
-                  q1 = group_ptr_[static_cast<size_t>(g) + 1];
-    const double om = omega_[static_cast<size_t>(g)];
-    double acc = 0.0;
-    for (int32_t a = q0; a < q1; ++a) {
-      const auto sa = static_cast<size_t>(a);
-      const double t = slot_mu_[sa] * rz[slot_row_[sa]] / slot_alpha_[sa];
-      acc += t;
-      for (int32_t b = q0; b < q1 && kd > 0; ++b) {
-        if (b == a) continue;
-        const double f = t * slot_mu_[static_cast<size_t>(b)] / om;
-        for (int32_t d = 0; d < kd; ++d)
-          fx[dense_[static_cast<size_t>(d)]] += f * (dense_coef_(a, d) - dense_coef_(b, d));
-      }
+  // Groups in fixed chunks; each chunk sums its dense-column terms, the chunk sums are added
+  // to fx in chunk order (the same result at any thread count).
+  const int64_t chunks = (nl_ + kernels::kReductionChunk - 1) / kernels::kReductionChunk;
+  std::vector<double> part(static_cast<size_t>(chunks * kd), 0.0);
+  kernels::parallel_for(
+      chunks,
+      [&](int64_t ch) {
+        double* px = part.data() + ch * kd;
+        const int64_t g1 = std::min<int64_t>(nl_, (ch + 1) * kernels::kReductionChunk);
+        for (int64_t g = ch * kernels::kReductionChunk; g < g1; ++g) {
+          const int32_t q0 = group_ptr_[static_cast<size_t>(g)],
+                        q1 = group_ptr_[static_cast<size_t>(g) + 1];
+          const double om = omega_[static_cast<size_t>(g)];
+          double acc = 0.0;
+          for (int32_t a = q0; a < q1; ++a) {
+            const auto sa = static_cast<size_t>(a);
+            const double t = slot_mu_[sa] * rz[slot_row_[sa]] / slot_alpha_[sa];
+            acc += t;
+            for (int32_t b = q0; b < q1 && kd > 0; ++b) {
+              if (b == a) continue;
+              const double f = t * slot_mu_[static_cast<size_t>(b)] / om;
+              for (int32_t d = 0; d < kd; ++d) px[d] += f * (dense_coef_(a, d) - dense_coef_(b, d));
+            }
+          }
+          rho[g] = acc / om;
+        }
+      },
+      2);
+  for (int64_t ch = 0; ch < chunks; ++ch) {
+    for (int32_t d = 0; d < kd; ++d) {
+      fx[dense_[static_cast<size_t>(d)]] += part[static_cast<size_t>(ch * kd + d)];
     }
-    rho[g] = acc / om;
   }
 }
 
@@ -253,7 +270,7 @@ void KktSystem::group_dz(const Eigen::VectorXd& rz,
                          const Eigen::VectorXd& dx,
                          Eigen::VectorXd& dz) const {
   const int32_t kd = num_dense_columns();
-  for (int32_t g = 0; g < nl_; ++g) {
+  kernels::parallel_for(nl_, [&](int64_t g) {  // each group writes only its own rows
     const int32_t q0 = group_ptr_[static_cast<size_t>(g)],
                   q1 = group_ptr_[static_cast<size_t>(g) + 1];
     const double om = omega_[static_cast<size_t>(g)];
@@ -272,7 +289,7 @@ void KktSystem::group_dz(const Eigen::VectorXd& rz,
       }
       dz[ra] = slot_mu_[sa] / (slot_alpha_[sa] * om) * v;
     }
-  }
+  });
 }
 
 kernels::FactorStatus KktSystem::factor_sparse(double beta) {

@@ -10,12 +10,11 @@
 #include "ipm/sparse_products.h"
 #include "ipm/tall_skinny.h"
 #include "ipm/vector_ops.h"
+#include "kernels/parallel_for.h"
 #include "kernels/timer.h"
 
 namespace bdflat::ipm {
 namespace {
-
-double inf_norm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 
 double max_norm(const KktVectors& v) {
   return std::max({inf_norm(v.x), inf_norm(v.y), inf_norm(v.z)});
@@ -33,7 +32,8 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
   const int32_t kd = num_dense_columns(), kb = kd + p_;
   const auto k = F.cols();
   Eigen::MatrixXd Fs(nr_, k), U, Y;
-  for (int32_t i = 0; i < ns_; ++i) Fs.row(i) = F.row(sparse_vars_[static_cast<size_t>(i)]);
+  kernels::parallel_for(
+      ns_, [&](int64_t i) { Fs.row(i) = F.row(sparse_vars_[static_cast<size_t>(i)]); });
   Fs.bottomRows(nl_) = F.bottomRows(nl_);
   // Half solves (our LDL'): Y = L^{-1}P Fs, B'H^{-1}Fs = Vd'Y, U = P'L^{-T}D^{-1}(Y - Z W).
   const bool half = nr_ > 0 && kb > 0 && half_border();
@@ -66,7 +66,8 @@ void KktSystem::solve_reduced(const Eigen::MatrixXd& F,
     for (int32_t d = 0; d < kd; ++d) DX.row(dense_[static_cast<size_t>(d)]) = Wm.row(d);
     DY = Wm.bottomRows(p_);
   }
-  for (int32_t i = 0; i < ns_; ++i) DX.row(sparse_vars_[static_cast<size_t>(i)]) = U.row(i);
+  kernels::parallel_for(
+      ns_, [&](int64_t i) { DX.row(sparse_vars_[static_cast<size_t>(i)]) = U.row(i); });
   Zg = U.bottomRows(nl_);
 }
 

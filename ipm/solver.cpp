@@ -135,13 +135,13 @@ void Solver::Impl::finish_constant(KktVectors& v1) {
   const Eigen::VectorXd dxt = x1 - it.x / it.tau;
   Eigen::VectorXd wz;
   W.apply_w(K, z1, wz);
-  const double stable = -(dxt.dot(sp.Pfull * dxt) + wz.squaredNorm() + it.kappa / it.tau);
+  const double stable = -(dxt.dot(sp.Pfull * dxt) + dot(wz, wz) + it.kappa / it.tau);
   // The direct form keeps the linearized tau row exact even when the K solves carry
   // small errors (the stable form above assumes exact solves); it equals `stable` in
   // exact arithmetic and is used unless rounding made it non-negative.
   const double tau = it.tau;
-  const double direct = (sp.data.q + 2.0 / tau * r.Px).dot(x1) + sp.data.b.dot(y1) +
-                        sp.data.h.dot(z1) - r.xPx / (tau * tau) - it.kappa / tau;
+  const double direct = dot(sp.data.q + 2.0 / tau * r.Px, x1) + sp.data.b.dot(y1) +
+                        dot(sp.data.h, z1) - r.xPx / (tau * tau) - it.kappa / tau;
   den = direct < 0.0 ? direct : stable;
 }
 
@@ -168,8 +168,8 @@ void Solver::Impl::direction_finish(double one_minus_sigma,
                                     Dir& d) {
   const double g = one_minus_sigma;
   const double tau = it.tau;
-  const double num = -g * r.rtau + dkappa_rhs / tau - (sp.data.q + 2.0 / tau * r.Px).dot(v2.x) -
-                     sp.data.b.dot(v2.y) - sp.data.h.dot(v2.z);
+  const double num = -g * r.rtau + dkappa_rhs / tau - dot(sp.data.q + 2.0 / tau * r.Px, v2.x) -
+                     sp.data.b.dot(v2.y) - dot(sp.data.h, v2.z);
   d.tau = num / den;
   sum_scaled(v2.x, d.tau, x1, d.x);
   d.y = v2.y + d.tau * y1;

@@ -1,7 +1,7 @@
 // Sparse times dense products of the KKT solves, G X and G' X for a few columns X, that read
 // the sparse matrix once for all columns (Eigen's parallel product reads it once per column).
-// Rows (G X) or columns (G' X) are split into fixed blocks run in parallel; each output entry
-// is one sum in index order, so results do not depend on the thread count.
+// Rows (G X) or columns (G' X) are split into fixed blocks of equal entry counts, run in parallel;
+// each output entry is one sum in index order, so results do not depend on the thread count.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,12 +26,20 @@ void sparse_dense_rows(const int32_t* outer,
                        double* Y,
                        int64_t ldy,
                        int64_t k) {
-  constexpr int64_t kBlock = 4096;
-  const int64_t blocks = (nout + kBlock - 1) / kBlock;
+  // Blocks of about kBlockNnz entries each (orthant rows of G have ~12 entries, cone rows ~3:
+  // blocks of equal row counts left one thread waiting), found from the pointer array.
+  constexpr int64_t kBlockNnz = 32768;
+  const int64_t nnz = nout > 0 ? outer[nout] : 0;
+  const int64_t blocks = std::max<int64_t>(1, (nnz + kBlockNnz - 1) / kBlockNnz);
+  auto start = [&](int64_t b) -> int64_t {
+    if (b >= blocks) return nout;
+    const int64_t target = b * nnz / blocks;
+    return std::lower_bound(outer, outer + nout, target) - outer;
+  };
   kernels::parallel_for(
       blocks,
       [&](int64_t b) {
-        const int64_t lo = b * kBlock, hi = std::min(nout, lo + kBlock);
+        const int64_t lo = start(b), hi = start(b + 1);
         for (int64_t o = lo; o < hi; ++o) {
           const int32_t p0 = outer[o], p1 = outer[o + 1];
           if (k == 1) {

@@ -1,9 +1,13 @@
-// Element-wise vector updates of the IPM loop (take_step, directions, refinement) over
-// fixed blocks in parallel (kernels::parallel_blocks): the per-element arithmetic is that
-// of the serial Eigen expression, so results do not depend on the thread count.
+// Vector operations of the IPM loop over fixed blocks in parallel (kernels::parallel_blocks):
+// element-wise updates (take_step, directions, refinement) with the per-element arithmetic
+// of the serial Eigen expression, max-norms (exact) and dot products (fixed block order), so
+// results do not depend on the thread count.
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <vector>
 
 #include "kernels/parallel_for.h"
 
@@ -25,6 +29,42 @@ inline void sum_scaled(const Eigen::VectorXd& u,
   kernels::parallel_blocks(u.size(), [&](int64_t lo, int64_t hi) {
     out.segment(lo, hi - lo) = u.segment(lo, hi - lo) + a * v.segment(lo, hi - lo);
   });
+}
+
+// max_i |v_i| of a vector expression (0 when empty; NaN if any entry is NaN), over fixed
+// blocks in parallel: exactly the serial maximum.
+template <class E>
+double inf_norm(const Eigen::MatrixBase<E>& v) {
+  const int64_t n = v.size();
+  if (n == 0) return 0.0;
+  const int64_t blocks = (n + kernels::kVectorChunk - 1) / kernels::kVectorChunk;
+  std::vector<double> part(static_cast<size_t>(blocks));
+  kernels::parallel_blocks(n, [&](int64_t lo, int64_t hi) {
+    part[static_cast<size_t>(lo / kernels::kVectorChunk)] =
+        v.segment(lo, hi - lo).cwiseAbs().template maxCoeff<Eigen::PropagateNaN>();
+  });
+  double m = 0.0;
+  for (double p : part) {
+    if (std::isnan(p)) return std::numeric_limits<double>::quiet_NaN();
+    m = std::max(m, p);
+  }
+  return m;
+}
+
+// a'b summed per fixed block, the block sums added in block order (the same at any thread
+// count).
+template <class A, class B>
+double dot(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  const int64_t n = a.size();
+  const int64_t blocks = (n + kernels::kVectorChunk - 1) / kernels::kVectorChunk;
+  std::vector<double> part(static_cast<size_t>(blocks), 0.0);
+  kernels::parallel_blocks(n, [&](int64_t lo, int64_t hi) {
+    part[static_cast<size_t>(lo / kernels::kVectorChunk)] =
+        a.segment(lo, hi - lo).dot(b.segment(lo, hi - lo));
+  });
+  double sum = 0.0;
+  for (double p : part) sum += p;
+  return sum;
 }
 
 }  // namespace bdflat::ipm

@@ -289,6 +289,23 @@ double* pass_scratch(int64_t size) {
   return scratch.data();
 }
 
+// y(t's columns) := L_tt^{-1} y for the unit lower diagonal block of supernode t, column by
+// column (zero entries skipped), for each of the k right-hand sides.
+void forward_diagonal(const Impl& s, int32_t t, double* Y, int64_t k) {
+  const int64_t n = s.n;
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t];
+  const double* Lt = s.x.data() + s.px[t];
+  for (int32_t j = 0; j < nc; ++j) {
+    const double* lj = Lt + static_cast<int64_t>(j) * nr;
+    for (int64_t r = 0; r < k; ++r) {
+      double* y = Y + r * n;
+      const double yj = y[c0 + j];
+      if (yj == 0.0) continue;
+      for (int32_t i = j + 1; i < nc; ++i) y[c0 + i] -= lj[i] * yj;
+    }
+  }
+}
+
 // Forward substitution of supernode t on Y (n x k, permuted order): the unit lower diagonal
 // block column by column, and the rows below it as one contiguous product u = L(nc:, :) y(t)
 // per right-hand side (vectorizable; one scattered update of each row instead of ncol(t)).
@@ -301,17 +318,15 @@ void forward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, int32_t s
   const double* Lt = s.x.data() + s.px[t];
   const int32_t* rt = s.rows.data() + s.pi[t];
   const int32_t mid = static_cast<int32_t>(std::lower_bound(rt + nc, rt + nr, split) - rt);
+  forward_diagonal(s, t, Y, k);
   double* U = pass_scratch(static_cast<int64_t>(nb) * k);
   std::fill(U, U + static_cast<int64_t>(nb) * k, 0.0);
   for (int32_t j = 0; j < nc; ++j) {
-    const double* lj = Lt + static_cast<int64_t>(j) * nr;
+    const double* lb = Lt + static_cast<int64_t>(j) * nr + nc;
     for (int64_t r = 0; r < k; ++r) {
-      double* y = Y + r * n;
-      const double yj = y[c0 + j];
+      const double yj = Y[r * n + c0 + j];
       if (yj == 0.0) continue;
-      for (int32_t i = j + 1; i < nc; ++i) y[c0 + i] -= lj[i] * yj;
       double* u = U + r * nb;
-      const double* lb = lj + nc;
       for (int32_t i = 0; i < nb; ++i) u[i] += lb[i] * yj;
     }
   }
@@ -364,6 +379,83 @@ void backward_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
   }
 }
 
+// Top supernodes (run one after another, all threads available): the same arithmetic as
+// forward_supernode / backward_supernode (the diagonal block first, then each below row's
+// sum over the columns in order; each column's dot unchanged), with the rows below the
+// diagonal block (forward) or the columns (backward) split into fixed blocks run in parallel.
+constexpr int32_t kTopRowBlock = 256;
+constexpr int64_t kTopParallelMin = 32768;  // below-diagonal entries of a supernode
+
+void forward_top_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
+  const int64_t n = s.n;
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
+  if (static_cast<int64_t>(nb) * nc < kTopParallelMin) {
+    forward_supernode(s, t, Y, k, s.n, nullptr);
+    return;
+  }
+  const double* Lt = s.x.data() + s.px[t];
+  const int32_t* rt = s.rows.data() + s.pi[t];
+  forward_diagonal(s, t, Y, k);
+  const int64_t blocks = (nb + kTopRowBlock - 1) / kTopRowBlock;
+  parallel_for(
+      blocks,
+      [&](int64_t b) {
+        const int32_t i0 = static_cast<int32_t>(b * kTopRowBlock);
+        const int32_t i1 = std::min(nb, i0 + kTopRowBlock);
+        double u[kTopRowBlock];
+        for (int64_t r = 0; r < k; ++r) {
+          double* y = Y + r * n;
+          std::fill(u, u + (i1 - i0), 0.0);
+          for (int32_t j = 0; j < nc; ++j) {
+            const double yj = y[c0 + j];
+            if (yj == 0.0) continue;
+            const double* lb = Lt + static_cast<int64_t>(j) * nr + nc + i0;
+            for (int32_t i = 0; i < i1 - i0; ++i) u[i] += lb[i] * yj;
+          }
+          for (int32_t i = i0; i < i1; ++i) y[rt[nc + i]] -= u[i - i0];
+        }
+      },
+      2);
+}
+
+void backward_top_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
+  const int64_t n = s.n;
+  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
+  if (static_cast<int64_t>(nb) * nc < kTopParallelMin) {
+    backward_supernode(s, t, Y, k);
+    return;
+  }
+  const double* Lt = s.x.data() + s.px[t];
+  const int32_t* rt = s.rows.data() + s.pi[t];
+  double* G = pass_scratch(static_cast<int64_t>(nb + nc) * k);
+  double* V = G + static_cast<int64_t>(nb) * k;  // V(j, r) = L(nc:, j)' g_r
+  for (int64_t r = 0; r < k; ++r) {
+    const double* y = Y + r * n;
+    double* g = G + r * nb;
+    for (int32_t i = 0; i < nb; ++i) g[i] = y[rt[nc + i]];
+  }
+  const int64_t blocks = (nc + kTopRowBlock - 1) / kTopRowBlock;
+  parallel_for(
+      blocks,
+      [&](int64_t b) {
+        const int32_t j1 = std::min<int32_t>(nc, static_cast<int32_t>((b + 1) * kTopRowBlock));
+        for (auto j = static_cast<int32_t>(b * kTopRowBlock); j < j1; ++j) {
+          const double* lj = Lt + static_cast<int64_t>(j) * nr;
+          for (int64_t r = 0; r < k; ++r) V[r * nc + j] = dot4(lj + nc, G + r * nb, nb);
+        }
+      },
+      2);
+  for (int32_t j = nc - 1; j >= 0; --j) {
+    const double* lj = Lt + static_cast<int64_t>(j) * nr;
+    for (int64_t r = 0; r < k; ++r) {
+      double* y = Y + r * n;
+      double acc = y[c0 + j] - V[r * nc + j];
+      for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
+      y[c0 + j] = acc;
+    }
+  }
+}
+
 // Y (n x k, permuted order) := L^{-1} Y in place. The subtrees of the schedule run in parallel
 // (their updates of top rows are buffered per subtree and added in subtree order), then the
 // top, so the arithmetic is the same at any thread count.
@@ -382,7 +474,7 @@ void forward_permuted(const Impl& s, double* Y, int64_t k) {
         Y[r * n + s.top_cols[static_cast<size_t>(p)]] += b[r * ntop + p];
     }
   }
-  for (int32_t t : s.top) forward_supernode(s, t, Y, k, s.n, nullptr);
+  for (int32_t t : s.top) forward_top_supernode(s, t, Y, k);
 }
 
 // Y (n x k, permuted order) := L^{-T} D^{-1} Y in place (the top first, then the subtrees in
@@ -393,7 +485,7 @@ void backward_permuted(const Impl& s, double* Y, int64_t k) {
     const double inv = 1.0 / s.d[static_cast<size_t>(i)];
     for (int64_t r = 0; r < k; ++r) Y[r * n + i] *= inv;
   });
-  for (auto it = s.top.rbegin(); it != s.top.rend(); ++it) backward_supernode(s, *it, Y, k);
+  for (auto it = s.top.rbegin(); it != s.top.rend(); ++it) backward_top_supernode(s, *it, Y, k);
   for_each_subtree(s, [&](int32_t /*task*/, int32_t lo, int32_t hi) {
     for (int32_t t = hi; t >= lo; --t) backward_supernode(s, t, Y, k);
   });
