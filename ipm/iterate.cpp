@@ -27,7 +27,7 @@ double Metrics::merit() const {
 }
 
 void compute_residuals(const ScaledProblem& sp,
-                       const RowSparseMatrix& G_rows,
+                       const RowSparseMatrix& g_rows,
                        const Iterate& it,
                        Residuals& r) {
   const Problem& d = sp.data;
@@ -37,7 +37,7 @@ void compute_residuals(const ScaledProblem& sp,
   r.rx = r.Px + r.Gtz + d.q * it.tau;
   if (d.A.rows() > 0) r.rx.noalias() += d.A.transpose() * it.y;
   r.ry = d.A * it.x - d.b * it.tau;
-  multiply(G_rows, it.x, r.rz);
+  multiply(g_rows, it.x, r.rz);
   r.rz = r.rz + it.s - d.h * it.tau;  // (G x + s) - h tau, as one expression before
   r.rtau = dot(d.q, it.x) + d.b.dot(it.y) + dot(d.h, it.z) + r.xPx / it.tau + it.kappa;
 }

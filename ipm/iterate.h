@@ -41,9 +41,9 @@ struct Metrics {
   [[nodiscard]] double merit() const;
 };
 
-// G_rows: sp.data.G in row-major order (KktSystem::g_rows()), for the parallel G x product.
+// g_rows: sp.data.G in row-major order (KktSystem::g_rows()), for the parallel G x product.
 void compute_residuals(const ScaledProblem& sp,
-                       const RowSparseMatrix& G_rows,
+                       const RowSparseMatrix& g_rows,
                        const Iterate& it,
                        Residuals& r);
 Metrics compute_metrics(const ScaledProblem& sp,
