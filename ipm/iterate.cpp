@@ -14,11 +14,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <class E>
-double nrm(const Eigen::MatrixBase<E>& v) {
-  return inf_norm(v);
-}
-
 }  // namespace
 
 double Metrics::merit() const {
@@ -38,7 +33,7 @@ void compute_residuals(const ScaledProblem& sp,
   if (d.A.rows() > 0) r.rx.noalias() += d.A.transpose() * it.y;
   r.ry = d.A * it.x - d.b * it.tau;
   multiply(g_rows, it.x, r.rz);
-  r.rz = r.rz + it.s - d.h * it.tau;  // (G x + s) - h tau, as one expression before
+  r.rz = r.rz + it.s - d.h * it.tau;  // (G x + s) - h tau
   r.rtau = dot(d.q, it.x) + d.b.dot(it.y) + dot(d.h, it.z) + r.xPx / it.tau + it.kappa;
 }
 
@@ -57,13 +52,13 @@ Metrics compute_metrics(const ScaledProblem& sp,
   mt.dcost = -0.5 * xPx / (tau * tau) - bh / tau;
   mt.gap = std::abs(mt.pcost - mt.dcost);
   mt.gap_rel = mt.gap / std::max(1.0, std::min(std::abs(mt.pcost), std::abs(mt.dcost)));
-  const double nx = nrm(eq.D.cwiseProduct(it.x)) / tau;
-  const double ns = nrm(it.s.cwiseQuotient(eq.E)) / tau;
-  const double nz = nrm(eq.E.cwiseProduct(it.z)) / (c * tau);
-  const double ny = nrm(eq.F.cwiseProduct(it.y)) / (c * tau);
-  const double pz = nrm(r.rz.cwiseQuotient(eq.E)) / tau;
-  const double py = nrm(r.ry.cwiseQuotient(eq.F)) / tau;
-  const double dx = nrm(r.rx.cwiseQuotient(eq.D)) / (c * tau);
+  const double nx = inf_norm(eq.D.cwiseProduct(it.x)) / tau;
+  const double ns = inf_norm(it.s.cwiseQuotient(eq.E)) / tau;
+  const double nz = inf_norm(eq.E.cwiseProduct(it.z)) / (c * tau);
+  const double ny = inf_norm(eq.F.cwiseProduct(it.y)) / (c * tau);
+  const double pz = inf_norm(r.rz.cwiseQuotient(eq.E)) / tau;
+  const double py = inf_norm(r.ry.cwiseQuotient(eq.F)) / tau;
+  const double dx = inf_norm(r.rx.cwiseQuotient(eq.D)) / (c * tau);
   mt.pres = std::max(pz, py) / std::max(1.0, sp.norm_h + sp.norm_b + nx + ns);
   mt.dres = dx / std::max(1.0, sp.norm_q + nx + nz + ny);
   // Primal infeasibility: z^ = z/|h'z + b'y| with G'z^ + A'y^ ~ 0.
@@ -73,8 +68,9 @@ Metrics compute_metrics(const ScaledProblem& sp,
     Eigen::VectorXd g = r.Gtz;
     if (d.A.rows() > 0) g.noalias() += d.A.transpose() * it.y;
     const double scale = -bh;
-    const double res = nrm(g.cwiseQuotient(eq.D)) / c / scale;
-    const double size = (nrm(eq.E.cwiseProduct(it.z)) + nrm(eq.F.cwiseProduct(it.y))) / c / scale;
+    const double res = inf_norm(g.cwiseQuotient(eq.D)) / c / scale;
+    const double size =
+        (inf_norm(eq.E.cwiseProduct(it.z)) + inf_norm(eq.F.cwiseProduct(it.y))) / c / scale;
     mt.pinf = res / std::max(1.0, size);
   }
   // Dual infeasibility: x^ = x/|q'x| with G x^ + s^ ~ 0, A x^ ~ 0, P x^ ~ 0.
@@ -84,10 +80,11 @@ Metrics compute_metrics(const ScaledProblem& sp,
     const Eigen::VectorXd gs = d.G * it.x + it.s;
     const double scale = -qx;
     const Eigen::VectorXd ax = d.A * it.x;
-    const double res = std::max({nrm(gs.cwiseQuotient(eq.E)), nrm(ax.cwiseQuotient(eq.F)),
-                                 nrm(r.Px.cwiseQuotient(eq.D)) / c}) /
+    const double res = std::max({inf_norm(gs.cwiseQuotient(eq.E)), inf_norm(ax.cwiseQuotient(eq.F)),
+                                 inf_norm(r.Px.cwiseQuotient(eq.D)) / c}) /
                        scale;
-    const double size = (nrm(eq.D.cwiseProduct(it.x)) + nrm(it.s.cwiseQuotient(eq.E))) / scale;
+    const double size =
+        (inf_norm(eq.D.cwiseProduct(it.x)) + inf_norm(it.s.cwiseQuotient(eq.E))) / scale;
     mt.dinf = res / std::max(1.0, size);
   }
   return mt;

@@ -117,19 +117,19 @@ void NtScaling::apply_ds(const ConeSet& K,
     const int32_t o = K.soc_offset(static_cast<int32_t>(k)), n = K.soc_dim(static_cast<int32_t>(k));
     const double e = eta[static_cast<size_t>(k)];
     double* ok = out.data() + o;
+    auto one = [&](double* u, int32_t nn) {  // u = W v + t, out = -W u
+      soc_w(w.data() + o, e, v.data() + o, u, nn);
+      for (int32_t i = 0; i < nn; ++i) u[i] += t[o + i];
+      soc_w(w.data() + o, e, u, ok, nn);
+      for (int32_t i = 0; i < nn; ++i) ok[i] = -ok[i];
+    };
     if (n == 3) {
       double u[3];
-      soc_w(w.data() + o, e, v.data() + o, u, 3);
-      for (int32_t i = 0; i < 3; ++i) u[i] += t[o + i];
-      soc_w(w.data() + o, e, u, ok, 3);
-      for (int32_t i = 0; i < 3; ++i) ok[i] = -ok[i];
+      one(u, 3);
     } else {
       thread_local std::vector<double> u;
       u.resize(static_cast<size_t>(n));
-      soc_w(w.data() + o, e, v.data() + o, u.data(), n);
-      for (int32_t i = 0; i < n; ++i) u[static_cast<size_t>(i)] += t[o + i];
-      soc_w(w.data() + o, e, u.data(), ok, n);
-      for (int32_t i = 0; i < n; ++i) ok[i] = -ok[i];
+      one(u.data(), n);
     }
   });
 }

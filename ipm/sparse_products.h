@@ -42,7 +42,7 @@ void sparse_dense_rows(const int32_t* outer,
         const int64_t lo = start(b), hi = start(b + 1);
         for (int64_t o = lo; o < hi; ++o) {
           const int32_t p0 = outer[o], p1 = outer[o + 1];
-          if (k == 1) {
+          if (k == 1) {  // the common single column: no column loop around the gather
             double acc = 0.0;
             for (int32_t p = p0; p < p1; ++p) acc += val[p] * X[inner[p]];
             Y[o] = Accumulate ? Y[o] + acc : acc;
@@ -62,12 +62,11 @@ void sparse_dense_rows(const int32_t* outer,
 
 }  // namespace detail
 
-// Y = A X (A row-major m x n, X n x k): Y is resized to m x k (also for vectors).
-template <class Dense>
-void multiply(const RowSparseMatrix& A, const Eigen::MatrixBase<Dense>& X, Eigen::MatrixXd& Y) {
+// Y = A X (A row-major m x n, X n x k): Y is resized to m x k.
+inline void multiply(const RowSparseMatrix& A, const Eigen::MatrixXd& X, Eigen::MatrixXd& Y) {
   Y.resize(A.rows(), X.cols());
   detail::sparse_dense_rows<false>(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), A.rows(),
-                                   X.derived().data(), X.rows(), Y.data(), Y.rows(), X.cols());
+                                   X.data(), X.rows(), Y.data(), Y.rows(), X.cols());
 }
 inline void multiply(const RowSparseMatrix& A, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
   y.resize(A.rows());

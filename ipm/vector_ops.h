@@ -1,7 +1,7 @@
-// Vector operations of the IPM loop over fixed blocks in parallel (kernels::parallel_blocks):
-// element-wise updates (take_step, directions, refinement) with the per-element arithmetic
-// of the serial Eigen expression, max-norms (exact) and dot products (fixed block order), so
-// results do not depend on the thread count.
+// Vector operations of the IPM loop in parallel over fixed blocks (kernels::parallel_blocks,
+// parallel_sum): element-wise updates (take_step, directions, refinement) with the
+// per-element arithmetic of the serial Eigen expression, max-norms (exact, NaN propagated) and
+// dot products (fixed order), so results do not depend on the thread count.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,20 +51,11 @@ double inf_norm(const Eigen::MatrixBase<E>& v) {
   return m;
 }
 
-// a'b summed per fixed block, the block sums added in block order (the same at any thread
+// a'b of vector expressions in kernels::parallel_sum's fixed order (the same at any thread
 // count).
 template <class A, class B>
 double dot(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
-  const int64_t n = a.size();
-  const int64_t blocks = (n + kernels::kVectorChunk - 1) / kernels::kVectorChunk;
-  std::vector<double> part(static_cast<size_t>(blocks), 0.0);
-  kernels::parallel_blocks(n, [&](int64_t lo, int64_t hi) {
-    part[static_cast<size_t>(lo / kernels::kVectorChunk)] =
-        a.segment(lo, hi - lo).dot(b.segment(lo, hi - lo));
-  });
-  double sum = 0.0;
-  for (double p : part) sum += p;
-  return sum;
+  return kernels::parallel_sum(a.size(), [&](int64_t i) { return a.coeff(i) * b.coeff(i); });
 }
 
 }  // namespace bdflat::ipm

@@ -306,13 +306,38 @@ void forward_diagonal(const Impl& s, int32_t t, double* Y, int64_t k) {
   }
 }
 
+// A large top supernode (run one after another, all threads available) splits the products
+// below its diagonal block into fixed blocks of kPassBlock rows (forward) or columns
+// (backward) over the threads. Each entry is the same sum either way, so the result does
+// not depend on the split.
+constexpr int32_t kPassBlock = 256;
+constexpr int64_t kTopParallelMin = 32768;  // below-diagonal entries of a supernode
+
+// Calls f(lo, hi) once for [0, count), or with `parallel` for its fixed blocks on all threads.
+template <class F>
+void pass_ranges(int32_t count, bool parallel, F&& f) {
+  if (!parallel) {
+    f(0, count);
+    return;
+  }
+  const int64_t blocks = (count + kPassBlock - 1) / kPassBlock;
+  parallel_for(
+      blocks,
+      [&](int64_t b) {
+        const auto lo = static_cast<int32_t>(b * kPassBlock);
+        f(lo, std::min(count, lo + kPassBlock));
+      },
+      2);
+}
+
 // Forward substitution of supernode t on Y (n x k, permuted order): the unit lower diagonal
-// block column by column, and the rows below it as one contiguous product u = L(nc:, :) y(t)
+// block column by column, then the rows below it as one contiguous product u = L(nc:, :) y(t)
 // per right-hand side (vectorizable; one scattered update of each row instead of ncol(t)).
 // Rows at or beyond `split` (the end of t's parallel subtree) belong to top supernodes: their
 // updates go to buf (indexed by top_pos, ntop per right-hand side) instead, so that
 // concurrent subtrees never write the same entry. split = n: no buffer (the top itself).
-void forward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, int32_t split, double* buf) {
+void forward_supernode(
+    const Impl& s, int32_t t, double* Y, int64_t k, int32_t split, double* buf, bool parallel) {
   const int64_t n = s.n, ntop = static_cast<int64_t>(s.top_cols.size());
   const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
   const double* Lt = s.x.data() + s.px[t];
@@ -320,16 +345,18 @@ void forward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, int32_t s
   const int32_t mid = static_cast<int32_t>(std::lower_bound(rt + nc, rt + nr, split) - rt);
   forward_diagonal(s, t, Y, k);
   double* U = pass_scratch(static_cast<int64_t>(nb) * k);
-  std::fill(U, U + static_cast<int64_t>(nb) * k, 0.0);
-  for (int32_t j = 0; j < nc; ++j) {
-    const double* lb = Lt + static_cast<int64_t>(j) * nr + nc;
-    for (int64_t r = 0; r < k; ++r) {
-      const double yj = Y[r * n + c0 + j];
-      if (yj == 0.0) continue;
-      double* u = U + r * nb;
-      for (int32_t i = 0; i < nb; ++i) u[i] += lb[i] * yj;
+  pass_ranges(nb, parallel, [&](int32_t i0, int32_t i1) {
+    for (int64_t r = 0; r < k; ++r) std::fill(U + r * nb + i0, U + r * nb + i1, 0.0);
+    for (int32_t j = 0; j < nc; ++j) {  // each column of L read once for all right-hand sides
+      const double* lb = Lt + static_cast<int64_t>(j) * nr + nc;
+      for (int64_t r = 0; r < k; ++r) {
+        const double yj = Y[r * n + c0 + j];
+        if (yj == 0.0) continue;
+        double* u = U + r * nb;
+        for (int32_t i = i0; i < i1; ++i) u[i] += lb[i] * yj;
+      }
     }
-  }
+  });
   for (int64_t r = 0; r < k; ++r) {
     double* y = Y + r * n;
     const double* u = U + r * nb;
@@ -356,104 +383,44 @@ inline double dot4(const double* a, const double* b, int32_t len) {
 }
 
 // Backward substitution of supernode t: the rows below its diagonal block (ancestors, already
-// final) are gathered once per right-hand side, then each column is one contiguous dot.
-void backward_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
+// final) are gathered once per right-hand side, then each column is one contiguous dot with
+// them plus the diagonal block. With `parallel` (a large top supernode) the dots of all
+// columns are computed first, in column blocks on all threads; the arithmetic is the same.
+void backward_supernode(const Impl& s, int32_t t, double* Y, int64_t k, bool parallel) {
   const int64_t n = s.n;
   const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
   const double* Lt = s.x.data() + s.px[t];
   const int32_t* rt = s.rows.data() + s.pi[t];
-  double* G = pass_scratch(static_cast<int64_t>(nb) * k);
+  double* G = pass_scratch(static_cast<int64_t>(nb + (parallel ? nc : 0)) * k);
+  double* V = G + static_cast<int64_t>(nb) * k;  // parallel: V(j, r) = L(nc:, j)' g_r
   for (int64_t r = 0; r < k; ++r) {
     const double* y = Y + r * n;
     double* g = G + r * nb;
     for (int32_t i = 0; i < nb; ++i) g[i] = y[rt[nc + i]];
   }
+  if (parallel) {
+    pass_ranges(nc, true, [&](int32_t j0, int32_t j1) {
+      for (int32_t j = j0; j < j1; ++j) {
+        const double* lj = Lt + static_cast<int64_t>(j) * nr;
+        for (int64_t r = 0; r < k; ++r) V[r * nc + j] = dot4(lj + nc, G + r * nb, nb);
+      }
+    });
+  }
   for (int32_t j = nc - 1; j >= 0; --j) {
     const double* lj = Lt + static_cast<int64_t>(j) * nr;
     for (int64_t r = 0; r < k; ++r) {
       double* y = Y + r * n;
-      double acc = y[c0 + j] - dot4(lj + nc, G + r * nb, nb);
+      const double below = parallel ? V[r * nc + j] : dot4(lj + nc, G + r * nb, nb);
+      double acc = y[c0 + j] - below;
       for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
       y[c0 + j] = acc;
     }
   }
 }
 
-// Top supernodes (run one after another, all threads available): the same arithmetic as
-// forward_supernode / backward_supernode (the diagonal block first, then each below row's
-// sum over the columns in order; each column's dot unchanged), with the rows below the
-// diagonal block (forward) or the columns (backward) split into fixed blocks run in parallel.
-constexpr int32_t kTopRowBlock = 256;
-constexpr int64_t kTopParallelMin = 32768;  // below-diagonal entries of a supernode
-
-void forward_top_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
-  const int64_t n = s.n;
-  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
-  if (static_cast<int64_t>(nb) * nc < kTopParallelMin) {
-    forward_supernode(s, t, Y, k, s.n, nullptr);
-    return;
-  }
-  const double* Lt = s.x.data() + s.px[t];
-  const int32_t* rt = s.rows.data() + s.pi[t];
-  forward_diagonal(s, t, Y, k);
-  const int64_t blocks = (nb + kTopRowBlock - 1) / kTopRowBlock;
-  parallel_for(
-      blocks,
-      [&](int64_t b) {
-        const int32_t i0 = static_cast<int32_t>(b * kTopRowBlock);
-        const int32_t i1 = std::min(nb, i0 + kTopRowBlock);
-        double u[kTopRowBlock];
-        for (int64_t r = 0; r < k; ++r) {
-          double* y = Y + r * n;
-          std::fill(u, u + (i1 - i0), 0.0);
-          for (int32_t j = 0; j < nc; ++j) {
-            const double yj = y[c0 + j];
-            if (yj == 0.0) continue;
-            const double* lb = Lt + static_cast<int64_t>(j) * nr + nc + i0;
-            for (int32_t i = 0; i < i1 - i0; ++i) u[i] += lb[i] * yj;
-          }
-          for (int32_t i = i0; i < i1; ++i) y[rt[nc + i]] -= u[i - i0];
-        }
-      },
-      2);
-}
-
-void backward_top_supernode(const Impl& s, int32_t t, double* Y, int64_t k) {
-  const int64_t n = s.n;
-  const int32_t nc = s.ncol(t), nr = s.nrow(t), c0 = s.super[t], nb = nr - nc;
-  if (static_cast<int64_t>(nb) * nc < kTopParallelMin) {
-    backward_supernode(s, t, Y, k);
-    return;
-  }
-  const double* Lt = s.x.data() + s.px[t];
-  const int32_t* rt = s.rows.data() + s.pi[t];
-  double* G = pass_scratch(static_cast<int64_t>(nb + nc) * k);
-  double* V = G + static_cast<int64_t>(nb) * k;  // V(j, r) = L(nc:, j)' g_r
-  for (int64_t r = 0; r < k; ++r) {
-    const double* y = Y + r * n;
-    double* g = G + r * nb;
-    for (int32_t i = 0; i < nb; ++i) g[i] = y[rt[nc + i]];
-  }
-  const int64_t blocks = (nc + kTopRowBlock - 1) / kTopRowBlock;
-  parallel_for(
-      blocks,
-      [&](int64_t b) {
-        const int32_t j1 = std::min<int32_t>(nc, static_cast<int32_t>((b + 1) * kTopRowBlock));
-        for (auto j = static_cast<int32_t>(b * kTopRowBlock); j < j1; ++j) {
-          const double* lj = Lt + static_cast<int64_t>(j) * nr;
-          for (int64_t r = 0; r < k; ++r) V[r * nc + j] = dot4(lj + nc, G + r * nb, nb);
-        }
-      },
-      2);
-  for (int32_t j = nc - 1; j >= 0; --j) {
-    const double* lj = Lt + static_cast<int64_t>(j) * nr;
-    for (int64_t r = 0; r < k; ++r) {
-      double* y = Y + r * n;
-      double acc = y[c0 + j] - V[r * nc + j];
-      for (int32_t i = j + 1; i < nc; ++i) acc -= lj[i] * y[c0 + i];
-      y[c0 + j] = acc;
-    }
-  }
+// A top supernode's passes run on all threads when its block below the diagonal is large.
+bool split_top_pass(const Impl& s, int32_t t) {
+  return static_cast<int64_t>(s.nrow(t) - s.ncol(t)) * s.ncol(t) >= kTopParallelMin;
 }
 
 // Y (n x k, permuted order) := L^{-1} Y in place. The subtrees of the schedule run in parallel
@@ -465,7 +432,7 @@ void forward_permuted(const Impl& s, double* Y, int64_t k) {
   std::vector<double> buf(static_cast<size_t>(ntasks * ntop * k), 0.0);
   for_each_subtree(s, [&](int32_t task, int32_t lo, int32_t hi) {
     double* b = buf.data() + static_cast<int64_t>(task) * ntop * k;
-    for (int32_t t = lo; t <= hi; ++t) forward_supernode(s, t, Y, k, s.super[hi + 1], b);
+    for (int32_t t = lo; t <= hi; ++t) forward_supernode(s, t, Y, k, s.super[hi + 1], b, false);
   });
   for (int32_t task = 0; task < ntasks; ++task) {
     const double* b = buf.data() + static_cast<int64_t>(task) * ntop * k;
@@ -474,7 +441,7 @@ void forward_permuted(const Impl& s, double* Y, int64_t k) {
         Y[r * n + s.top_cols[static_cast<size_t>(p)]] += b[r * ntop + p];
     }
   }
-  for (int32_t t : s.top) forward_top_supernode(s, t, Y, k);
+  for (int32_t t : s.top) forward_supernode(s, t, Y, k, s.n, nullptr, split_top_pass(s, t));
 }
 
 // Y (n x k, permuted order) := L^{-T} D^{-1} Y in place (the top first, then the subtrees in
@@ -485,9 +452,11 @@ void backward_permuted(const Impl& s, double* Y, int64_t k) {
     const double inv = 1.0 / s.d[static_cast<size_t>(i)];
     for (int64_t r = 0; r < k; ++r) Y[r * n + i] *= inv;
   });
-  for (auto it = s.top.rbegin(); it != s.top.rend(); ++it) backward_top_supernode(s, *it, Y, k);
+  for (auto it = s.top.rbegin(); it != s.top.rend(); ++it) {
+    backward_supernode(s, *it, Y, k, split_top_pass(s, *it));
+  }
   for_each_subtree(s, [&](int32_t /*task*/, int32_t lo, int32_t hi) {
-    for (int32_t t = hi; t >= lo; --t) backward_supernode(s, t, Y, k);
+    for (int32_t t = hi; t >= lo; --t) backward_supernode(s, t, Y, k, false);
   });
 }
 
