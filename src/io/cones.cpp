@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 #include "io/text_scan.h"
 #include "mesh/topology.h"
@@ -278,6 +279,22 @@ std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topo,
     res[c] = free_bdry[c] != 0 ? kNaN : sums[c].value();
   }
   return res;
+}
+
+Expected<std::vector<double>> flat_targets(const mesh::Topology& topo) {
+  std::vector<double> theta(static_cast<size_t>(topo.num_vertices), 2.0 * M_PI);
+  for (size_t v = 0; v < theta.size(); ++v) {
+    if (topo.vertex_on_boundary[v] != 0 || topo.vertex_referenced[v] == 0) theta[v] = kNaN;
+  }
+  for (double r : gauss_bonnet_residuals(topo, theta)) {
+    if (std::isfinite(r) && std::abs(r) > 1e-6) {
+      return make_error(ErrorCode::kInvalidCones,
+                        "no --cones given and a closed component is not a torus: a flat metric "
+                        "needs cones (Gauss-Bonnet residual " +
+                            std::to_string(r) + ")");
+    }
+  }
+  return theta;
 }
 
 Expected<ConeTargets> parse_cones(std::string_view text,

@@ -69,4 +69,9 @@ Expected<ConeTargets> parse_cones(std::string_view text,
 std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topology,
                                            const std::vector<double>& theta_hat);
 
+// Targets without a cone file: every referenced interior vertex flat (2pi), boundary and
+// unreferenced vertices free (NaN). Error kInvalidCones when a closed component is not a
+// torus (Gauss-Bonnet: a flat metric there needs cones).
+Expected<std::vector<double>> flat_targets(const mesh::Topology& topology);
+
 }  // namespace bdflat::io

@@ -151,4 +151,24 @@ nlohmann::json report_json(const Report& r) {
   };
 }
 
+nlohmann::json report_json(const Report& r,
+                           const mesh::Topology& topo,
+                           const std::vector<double>& theta_hat,
+                           const RunInputs& inputs) {
+  nlohmann::json j = report_json(r);
+  j["input"] = {{"mesh", inputs.mesh_path},      {"cones", inputs.cones_path},
+                {"vertices", topo.num_vertices}, {"faces", topo.num_faces},
+                {"edges", topo.num_edges},       {"components", topo.num_components},
+                {"genus", topo.genus()},         {"boundary_loops", topo.boundary_loops.size()}};
+  j["output"] = inputs.output;
+  nlohmann::json targets = nlohmann::json::array();
+  const double two_pi = 2 * std::acos(-1.0);
+  for (size_t v = 0; v < theta_hat.size(); ++v) {
+    const double t = theta_hat[v];
+    if (!std::isnan(t) && std::abs(t - two_pi) > 1e-12) targets.push_back({v, t});
+  }
+  j["targets"] = std::move(targets);
+  return j;
+}
+
 }  // namespace bdflat::pipeline

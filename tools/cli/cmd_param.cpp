@@ -152,23 +152,7 @@ Expected<std::vector<double>> read_targets(const Args& a, const io::LoadedMesh& 
     if (!c) return c.error();
     return c->theta_hat;
   }
-  const double pi = std::acos(-1.0);
-  std::vector<double> theta(static_cast<size_t>(topo.num_vertices), 2 * pi);
-  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
-    const auto vs = static_cast<size_t>(v);
-    if (topo.vertex_on_boundary[vs] || !topo.vertex_referenced[vs]) {
-      theta[vs] = std::numeric_limits<double>::quiet_NaN();
-    }
-  }
-  for (double r : io::gauss_bonnet_residuals(topo, theta)) {
-    if (std::isfinite(r) && std::abs(r) > 1e-6) {
-      return make_error(ErrorCode::kInvalidCones,
-                        "no --cones given and a closed component is not a torus: a flat metric "
-                        "needs cones (Gauss-Bonnet residual " +
-                            std::to_string(r) + ")");
-    }
-  }
-  return theta;
+  return io::flat_targets(topo);
 }
 
 Status write_json(const std::string& path, const nlohmann::json& j) {
@@ -274,21 +258,8 @@ int run_param(const std::vector<std::string>& argv) {
       io::write_uv_obj(target, loaded->mesh, rep->layout.uvs, rep->cut.cut_mesh.face_cut_vertices);
   if (!st) return fail(st.error().message);
   if (auto path = a.get("--report")) {
-    nlohmann::json j = pipeline::report_json(*rep);
-    j["input"] = {{"mesh", a.positional[0]},       {"cones", a.get("--cones").value_or("")},
-                  {"vertices", topo.num_vertices}, {"faces", topo.num_faces},
-                  {"edges", topo.num_edges},       {"components", topo.num_components},
-                  {"genus", topo.genus()},         {"boundary_loops", topo.boundary_loops.size()}};
-    j["output"] = target;
-    // The targets actually used (after any renormalization), non-2π ones only, as
-    // [vertex, angle] pairs: what verify_uv.py --cones needs.
-    nlohmann::json targets = nlohmann::json::array();
-    const double two_pi = 2 * std::acos(-1.0);
-    for (size_t v = 0; v < theta->size(); ++v) {
-      const double t = (*theta)[v];
-      if (!std::isnan(t) && std::abs(t - two_pi) > 1e-12) targets.push_back({v, t});
-    }
-    j["targets"] = std::move(targets);
+    const nlohmann::json j = pipeline::report_json(
+        *rep, topo, *theta, {a.positional[0], a.get("--cones").value_or(""), target});
     if (auto w = write_json(*path, j); !w) return fail(w.error().message);
   }
   if (!flat) {
