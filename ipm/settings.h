@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string_view>
 
@@ -54,6 +55,9 @@ struct Settings {
                                                    // over 10 synthetic / SCP problems
   int32_t max_iter = 100;                          // IPM iteration cap
   double time_limit_s = std::numeric_limits<double>::infinity();  // wall-clock cap (s)
+  // Asked once per iteration where time_limit_s is checked; true ends the solve as kMaxTime
+  // with the message "stopped by should_stop" (a library caller's cancel, e.g. Ctrl-C).
+  std::function<bool()> should_stop;
   double max_step_fraction = 0.99;  // step = fraction * step to the cone boundary
   double min_step = 1e-8;           // alpha below this for 3 iterations -> insufficient progress
   // Centrality correctors after the Mehrotra step [Gondzio 1996, for SOCs through the Jordan

@@ -247,6 +247,7 @@ const Settings& Solver::settings() const noexcept { return impl_->settings; }
   t.reduced_tol_ktratio = s.reduced_tol_ktratio;
   t.max_iter = s.max_iter;
   t.time_limit_s = s.time_limit_s;
+  t.should_stop = s.should_stop;
   t.min_step = s.min_step;
   t.verbosity = s.verbosity;
   return ::bdflat::ok();

@@ -95,6 +95,9 @@ bool Solver::Impl::check_termination(const Metrics& mt, double elapsed, LoopStat
   if (elapsed > set.time_limit_s) {
     return stop(st, Status::kMaxTime, "reached time_limit_s = " + std::to_string(set.time_limit_s));
   }
+  if (set.should_stop && set.should_stop()) {
+    return stop(st, Status::kMaxTime, "stopped by should_stop");
+  }
   if (st.small_steps >= 3) {
     return stop(st, Status::kInsufficientProgress,
                 "insufficient progress: step length below min_step for 3 iterations");

@@ -27,6 +27,7 @@ std::string fmt(double x) {
 // --time-limit also stops inside an SOCP.
 ipm::Settings Loop::subproblem_settings(bool exact) const {
   ipm::Settings is = s.ipm;
+  if (s.should_stop) is.should_stop = s.should_stop;
   const double tight = std::max({is.tol_gap_rel, is.tol_gap_abs, is.tol_feas});
   double tol = exact ? tight
                      : std::clamp(s.subproblem_tol_factor * err, tight,
@@ -282,6 +283,11 @@ Expected<bool> Loop::step() {
   rec.energy = builder.energy(e);
   rec.seconds = t.seconds();
   emit(std::move(rec));
+  if (res->status == ipm::Status::kMaxTime && !accepted && s.should_stop && s.should_stop()) {
+    sum.reason = StopReason::kStopped;
+    sum.message = "stopped by should_stop inside SCP iteration " + std::to_string(sum.iterations);
+    return false;
+  }
   if (res->status == ipm::Status::kMaxTime && !accepted) {
     sum.reason = StopReason::kTimeLimit;
     sum.message = "time limit " + fmt(s.time_limit_s) + " s reached inside SCP iteration " +

@@ -131,6 +131,12 @@ Expected<Summary> minimize(variants::BuilderInput input,
       sum.message = "time limit " + fmt(settings.time_limit_s) + " s reached";
       break;
     }
+    if (settings.should_stop && settings.should_stop()) {
+      sum.reason = StopReason::kStopped;
+      sum.message = "stopped by should_stop before SCP iteration " +
+                    std::to_string(sum.iterations + 1);
+      break;
+    }
     auto ok_step = loop.step();
     if (!ok_step) return ok_step.error();
     running = *ok_step;

@@ -47,6 +47,7 @@ enum class StopReason {
   kSolverFailure,  // the IPM returned no usable point (infeasible / numerical error)
   kStalled,        // the endgame stall rule (Settings::endgame_stall_steps) with a CETM fallback
                    // at hand, or the [CLW16] steps after a stalled endgame stalled as well
+  kStopped,        // Settings::should_stop returned true (a library caller's cancel)
 };
 const char* to_string(StopReason r) noexcept;
 
@@ -65,6 +66,10 @@ const char* to_string(Finisher f) noexcept;  // "none", "start", "scp", "endgame
 struct Settings {
   int32_t max_iterations = 500;                                   // SCP iterations cap [§7.2]
   double time_limit_s = std::numeric_limits<double>::infinity();  // wall clock cap (s)
+  // Asked where time_limit_s is checked (before each SCP iteration, and once per IPM iteration
+  // through ipm::Settings::should_stop); true ends the run like the time limit, not flat with
+  // the bounded metric reached (StopReason::kStopped). Empty: never.
+  std::function<bool()> should_stop;
   double flat_tol_abs = 1e-10;  // flat when ‖K(e) − K0‖∞ ≤ this (radians)
   int32_t max_halvings = 30;    // backtracking halvings of s in e_l + s(e* − e_l)
   bool use_cetm = true;         // CETM finisher once the error < cetm_threshold [§8.2]

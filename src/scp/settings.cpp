@@ -33,6 +33,8 @@ const char* to_string(StopReason r) noexcept {
       return "solver_failure";
     case StopReason::kStalled:
       return "stalled";
+    case StopReason::kStopped:
+      return "stopped";
   }
   return "?";
 }

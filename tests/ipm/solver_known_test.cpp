@@ -223,5 +223,33 @@ TEST_CASE("ipm.known.invalid_input") {
   CHECK(r2.error().message.find("max_step_fraction") != std::string::npos);
 }
 
+TEST_CASE("ipm.should_stop_ends_the_solve") {
+  // The LP of ipm.known.lp; the hook is asked once per iteration and answers true on its
+  // third call: the solve ends there as kMaxTime with the hook named, not solved.
+  MatrixXd G(4, 2);
+  G << 1, 2, 3, 1, -1, 0, 0, -1;
+  VectorXd h(4), q(2);
+  h << 4, 6, 0, 0;
+  q << -1, -1;
+  const Problem p = make_problem(MatrixXd(), q, G, h, ConeDims{4, {}});
+  int calls = 0;
+  Settings s;
+  s.should_stop = [&calls] { return ++calls >= 3; };
+  const Result r = solve_ok(p, s);
+  CHECK(r.status == Status::kMaxTime);
+  CHECK(r.message == "stopped by should_stop");
+  CHECK(calls == 3);
+  CHECK(r.iterations <= 3);
+  SUBCASE("set_stopping_rules carries the hook") {
+    Solver solver;
+    calls = 0;
+    REQUIRE(solver.set_stopping_rules(s));
+    auto again = solver.solve(p);
+    REQUIRE(again);
+    CHECK(again->status == Status::kMaxTime);
+    CHECK(calls == 3);
+  }
+}
+
 }  // namespace
 }  // namespace bdflat::ipm

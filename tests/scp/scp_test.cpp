@@ -418,6 +418,41 @@ TEST_CASE("scp.time_limit_reaches_inside_the_socp") {
   if (!sum->history.empty()) CHECK(sum->history.front().ipm_status == "max_time");
 }
 
+TEST_CASE("scp.should_stop_ends_the_run_not_flat") {
+  // The hook is asked before each SCP iteration and in every IPM iteration. Answering true
+  // from the first record on stops the run after that iteration; answering true on the
+  // hook's second call stops the first SOCP itself. Either way: not flat, kStopped, and the
+  // returned metric is the last accepted iterate (here e0 or e_1).
+  const mesh::Mesh m = testing::bumpy_disk(12, 0.35);
+  const mesh::Topology topo = *mesh::build_topology(m);
+  const Eigen::VectorXd e0 = testing::squared_lengths(topo, m);
+  const auto input = testing::builder_input(topo, e0, Variant::kV1, {}, {1.0, 0.0, 0.0});
+  SUBCASE("after the first iteration") {
+    bool seen = false;
+    scp::Settings s;
+    s.should_stop = [&seen] { return seen; };
+    auto sum = scp::minimize(input, s, [&seen](const scp::IterationRecord&) { seen = true; });
+    REQUIRE(sum);
+    INFO(sum->message);
+    CHECK(sum->status == scp::Status::kNotFlat);
+    CHECK(sum->reason == scp::StopReason::kStopped);
+    CHECK(sum->iterations == 1);
+    CHECK(sum->e.size() == e0.size());
+  }
+  SUBCASE("inside the first SOCP") {
+    int calls = 0;
+    scp::Settings s;
+    s.should_stop = [&calls] { return ++calls >= 2; };
+    auto sum = scp::minimize(input, s);
+    REQUIRE(sum);
+    INFO(sum->message);
+    CHECK(sum->status == scp::Status::kNotFlat);
+    CHECK(sum->reason == scp::StopReason::kStopped);
+    CHECK(sum->message.find("inside SCP iteration 1") != std::string::npos);
+    CHECK(sum->e == e0);
+  }
+}
+
 TEST_CASE("scp.trust_radius_rule") {
   // [NW06 Alg. 4.1] in log scale: shrink on a poor model or a cut step, grow on a good full
   // step that used the box, clamp to [min, max].
