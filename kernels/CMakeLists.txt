@@ -1,7 +1,11 @@
 file(GLOB BDFLAT_KERNELS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bdflat_kernels STATIC ${BDFLAT_KERNELS_SOURCES})
 add_library(bdflat::kernels ALIAS bdflat_kernels)
-target_include_directories(bdflat_kernels PUBLIC ${PROJECT_SOURCE_DIR})
+# In the build tree the repository root; installed, the public headers (include/bdflat/ holds
+# ipm/ and kernels/ with the same sub-paths, so their own includes resolve unchanged).
+target_include_directories(bdflat_kernels PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/bdflat>)
+set_target_properties(bdflat_kernels PROPERTIES EXPORT_NAME kernels)
 target_link_libraries(bdflat_kernels PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD
   PRIVATE bdflat_warnings)
 # BLAS (dgemm) for our supernodal LDL' (supernodal_ldl_numeric.cpp); the same libblas.so.3

@@ -24,7 +24,7 @@ endfunction()
 bdflat_module_tests(kernels bdflat::kernels)
 bdflat_module_tests(ipm bdflat::ipm)
 if(BDFLAT_BUILD_CORE)
-  foreach(m mesh io metric curvature variants scp cetm layout pipeline)
+  foreach(m mesh io metric curvature variants scp cetm layout pipeline api)
     bdflat_module_tests(${m} bdflat::core_${m})
   endforeach()
   if(TARGET bdflat_tests_layout)  # the layout tests read shared meshes (eight.obj)
@@ -50,3 +50,20 @@ set_tests_properties(repo:layering PROPERTIES LABELS repo)
 # clang-format 14 (.clang-format) on every tracked source; skipped without clang-format.
 add_test(NAME repo:format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 set_tests_properties(repo:format PROPERTIES LABELS repo SKIP_RETURN_CODE 2)
+
+# The installed package seen from outside: cmake --install into a temporary prefix, a
+# consumer project built against it (find_package + pkg-config), the README's C++ example,
+# add_subdirectory(bdflat) (tests/consumer/run.sh).
+if(BDFLAT_BUILD_TOOLS)
+  add_test(NAME consumer:install
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(consumer:install PROPERTIES LABELS consumer TIMEOUT 600)
+endif()
+# The Python module (python/tests, pytest from Debian's interpreter) with the built package.
+if(TARGET bdflat_python)
+  add_test(NAME python:pytest
+    COMMAND ${BDFLAT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python:pytest PROPERTIES LABELS python TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${BDFLAT_PYTHON_DIR};BDFLAT_EXE=$<TARGET_FILE:bdflat>;BDFLAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -29,5 +29,18 @@ check src/cetm "io|variants|scp|layout|pipeline|ipm" "cetm -> curvature, kernels
 check src/layout "io|curvature|variants|scp|cetm|pipeline|ipm" "layout -> mesh, metric"
 check src/variants "io|scp|cetm|layout|pipeline" "variants -> curvature, ipm"
 check src/scp "io|pipeline" "scp -> variants, cetm, layout"
+# Public headers (installed): Eigen, std and other public headers only — the ipm/ and
+# kernels/ headers that tools/cmake/bdflat_install.cmake installs beside them.
+check include "$core_modules|api" "public headers include only public headers"
+public_ipm="ipm/(problem|settings|result|status|solver|cbf)\.h|kernels/(expected|spd_factorization)\.h"
+for f in include/bdflat/*.h ipm/problem.h ipm/settings.h ipm/result.h ipm/status.h ipm/solver.h \
+  ipm/cbf.h kernels/expected.h kernels/spd_factorization.h; do
+  hits=$(grep -nE '#include "' "$f" | grep -vE "#include \"($public_ipm)\"" || true)
+  if [[ -n "$hits" ]]; then
+    echo "layering violation (installed header $f includes a header that is not installed):"
+    echo "$hits"
+    bad=1
+  fi
+done
 if ((bad)); then exit 1; fi
 echo "layering ok"

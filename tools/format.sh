@@ -10,7 +10,7 @@ if [[ -z "$CF" ]]; then
   exit 2
 fi
 mapfile -t files < <(git ls-files -- 'kernels/*.[ch]*' 'ipm/*.[ch]*' 'src/*.[ch]*' \
-  'tools/*.[ch]*' 'tests/*.[ch]*' 'bench/*.[ch]*' | grep -E '\.(h|cpp)$')
+  'tools/*.[ch]*' 'tests/*.[ch]*' 'bench/*.[ch]*' 'include/*.[ch]*' 'python/*.[ch]*' | grep -E '\.(h|cpp)$')
 if [[ "${1:-}" == "--check" ]]; then
   bad=0
   for f in "${files[@]}"; do

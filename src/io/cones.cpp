@@ -352,6 +352,35 @@ Expected<ConeTargets> parse_cones(std::string_view text,
   return out;
 }
 
+Expected<ConeTargets> check_targets(std::vector<double> theta_hat,
+                                    const std::string& source,
+                                    const mesh::Topology& topo,
+                                    const ConeReadOptions& opt) {
+  if (auto s = opt.validate(); !s) return s.error();
+  const auto nv = static_cast<size_t>(topo.num_vertices);
+  if (theta_hat.size() != nv) {
+    return make_error(ErrorCode::kInvalidCones, source + ": " + std::to_string(theta_hat.size()) +
+                                                    " values for " + std::to_string(nv) +
+                                                    " vertices");
+  }
+  ConeTargets out;
+  out.format = ConeFormat::kThHat;
+  out.prescribed.assign(nv, 0);
+  for (size_t v = 0; v < nv; ++v) {
+    if (topo.vertex_referenced[v] == 0) theta_hat[v] = kNaN;
+    if (std::isnan(theta_hat[v])) continue;
+    if (!(theta_hat[v] > 0) || !std::isfinite(theta_hat[v])) {
+      return make_error(ErrorCode::kInvalidCones,
+                        source + ": vertex " + std::to_string(v) + ": target angle " +
+                            std::to_string(theta_hat[v]) + " must be positive");
+    }
+    out.prescribed[v] = 1;
+  }
+  out.theta_hat = std::move(theta_hat);
+  if (auto s = finish_gauss_bonnet(topo, opt, source, &out); !s) return s.error();
+  return out;
+}
+
 Expected<ConeTargets> read_cones(const std::string& path,
                                  const mesh::Topology& topology,
                                  const ConeReadOptions& options) {

@@ -63,6 +63,13 @@ Expected<ConeTargets> parse_cones(std::string_view text,
                                   const mesh::Topology& topology,
                                   const ConeReadOptions& options = ConeReadOptions{});
 
+// In-memory targets (the library's theta_hat, NaN = free, any vertex): the checks a cone
+// file gets after parsing (positive angles, Gauss-Bonnet with `options`' tolerance and
+// renormalization), with `source` naming the input in messages. Errors: kInvalidCones.
+Expected<ConeTargets> check_targets(std::vector<double> theta_hat,
+                                    const std::string& source,
+                                    const mesh::Topology& topology,
+                                    const ConeReadOptions& options = ConeReadOptions{});
 // Gauss-Bonnet residuals of per-vertex targets (NaN = free) on `topology`: per
 // component sum_int (2pi - theta) + sum_bdry (pi - theta) - 2pi chi, NaN if a boundary
 // vertex of the component is free. Unreferenced vertices are ignored.

@@ -133,8 +133,8 @@ Expected<Summary> minimize(variants::BuilderInput input,
     }
     if (settings.should_stop && settings.should_stop()) {
       sum.reason = StopReason::kStopped;
-      sum.message = "stopped by should_stop before SCP iteration " +
-                    std::to_string(sum.iterations + 1);
+      sum.message =
+          "stopped by should_stop before SCP iteration " + std::to_string(sum.iterations + 1);
       break;
     }
     auto ok_step = loop.step();

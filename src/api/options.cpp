@@ -1,0 +1,177 @@
+// bdflat::Options → pipeline::Settings (the mapping `bdflat param` does from its flags, so
+// the library and the CLI run the same settings), Options::validate(), the public enum names.
+#include <cmath>
+#include <string>
+
+#include "api/convert.h"
+#include "bdflat/bdflat.h"
+
+namespace bdflat {
+
+const char* to_string(Variant v) noexcept {
+  switch (v) {
+    case Variant::kV1:
+      return "v1";
+    case Variant::kV2:
+      return "v2";
+    case Variant::kV3:
+      return "v3";
+    case Variant::kV4:
+      return "v4";
+    case Variant::kV5:
+      return "v5";
+  }
+  return "?";
+}
+
+const char* to_string(Outcome s) noexcept {
+  switch (s) {
+    case Outcome::kFlat:
+      return "flat";
+    case Outcome::kNotFlat:
+      return "not_flat";
+    case Outcome::kError:
+      return "error";
+  }
+  return "?";
+}
+
+const char* version() noexcept { return BDFLAT_VERSION; }
+
+namespace {
+
+Error bad(const std::string& what) { return make_error(ErrorCode::kInvalidArgument, what); }
+
+// The CLI's rule for --max-sigma / --min-sigma (> 0) and --max-k (> 1).
+bdflat::Status check_bound(const std::optional<double>& x, const char* name, bool k) {
+  if (!x) return ok();
+  if (!(*x > (k ? 1.0 : 0.0)) || std::isnan(*x)) {
+    return bad(std::string(name) + (k ? " must be > 1" : " must be > 0"));
+  }
+  return ok();
+}
+
+variants::Variant internal_variant(Variant v) {
+  switch (v) {
+    case Variant::kV1:
+      return variants::Variant::kV1;
+    case Variant::kV2:
+      return variants::Variant::kV2;
+    case Variant::kV3:
+      return variants::Variant::kV3;
+    case Variant::kV4:
+      return variants::Variant::kV4;
+    case Variant::kV5:
+      return variants::Variant::kV5;
+  }
+  return variants::Variant::kV1;
+}
+
+template <class T>
+void take(const std::optional<T>& from, T* to) {
+  if (from) *to = *from;
+}
+
+void apply_scp(const ScpOptions& o, scp::Settings* s) {
+  take(o.subproblem_tol_max, &s->subproblem_tol_max);
+  take(o.subproblem_tol_factor, &s->subproblem_tol_factor);
+  take(o.subproblem_max_iter, &s->subproblem_max_iter);
+  take(o.use_cetm, &s->use_cetm);
+  take(o.cetm_threshold, &s->cetm_threshold);
+  take(o.cetm_fallback, &s->cetm_fallback);
+  take(o.cetm_max_energy_growth, &s->cetm_max_energy_growth);
+  take(o.endgame_threshold, &s->endgame_threshold);
+  take(o.endgame_stall_steps, &s->endgame_stall_steps);
+  take(o.endgame_stall_fraction, &s->endgame_stall_fraction);
+  take(o.trust_region, &s->trust_region);
+  take(o.hard_curvature, &s->builder.hard_curvature);
+  s->dump_cbf_prefix = o.dump_cbf_prefix;
+  s->initial_metric = o.initial_metric;
+}
+
+bdflat::Status per_face_bounds(const FaceBoundArrays& pf,
+                               int32_t num_faces,
+                               std::vector<variants::FaceBounds>* out) {
+  const Eigen::VectorXd* arrays[3] = {&pf.max_sigma, &pf.min_sigma, &pf.max_k};
+  const char* names[3] = {"per_face.max_sigma", "per_face.min_sigma", "per_face.max_k"};
+  bool any = false;
+  for (int i = 0; i < 3; ++i) {
+    if (arrays[i]->size() == 0) continue;
+    any = true;
+    if (arrays[i]->size() != num_faces) {
+      return bad(std::string(names[i]) + ": " + std::to_string(arrays[i]->size()) + " values for " +
+                 std::to_string(num_faces) + " faces");
+    }
+  }
+  if (!any) return ok();
+  out->assign(static_cast<size_t>(num_faces), variants::FaceBounds{});
+  for (int32_t f = 0; f < num_faces; ++f) {
+    variants::FaceBounds& b = (*out)[static_cast<size_t>(f)];
+    auto value = [&](int i, double* target, bool k, bool is_max) -> bdflat::Status {
+      if (arrays[i]->size() == 0) return ok();
+      const double x = (*arrays[i])[f];
+      if (is_max && x == HUGE_VAL) return ok();
+      if (!is_max && x == 0.0) return ok();
+      if (!(x > (k ? 1.0 : 0.0)) || !std::isfinite(x)) {
+        return bad(std::string(names[i]) + "[" + std::to_string(f) + "] = " + std::to_string(x) +
+                   (k ? " must be > 1" : " must be > 0"));
+      }
+      *target = x * x;
+      return ok();
+    };
+    if (auto st = value(0, &b.max_sigma_a_sq, false, true); !st) return st;
+    if (auto st = value(1, &b.min_sigma_b_sq, false, false); !st) return st;
+    if (auto st = value(2, &b.max_k_sq, true, true); !st) return st;
+  }
+  return ok();
+}
+
+}  // namespace
+
+bdflat::Status Options::validate() const {
+  if (auto st = check_bound(max_sigma, "max_sigma", false); !st) return st;
+  if (auto st = check_bound(min_sigma, "min_sigma", false); !st) return st;
+  if (auto st = check_bound(max_k, "max_k", true); !st) return st;
+  if (threads < 0) return bad("threads must be >= 0");
+  if (std::isnan(time_limit_s)) return bad("time_limit_s must be a number");
+  if (reference_uv.size() != 0 && reference_uv.cols() != 2) {
+    return bad("reference_uv must have 2 columns (got " + std::to_string(reference_uv.cols()) +
+               ")");
+  }
+  if (reference_fuv.size() != 0 && reference_fuv.cols() != 3) {
+    return bad("reference_fuv must have 3 columns (got " + std::to_string(reference_fuv.cols()) +
+               ")");
+  }
+  pipeline::Settings s;
+  return detail::to_settings(*this, -1, &s);
+}
+
+namespace detail {
+
+bdflat::Status to_settings(const Options& o, int32_t num_faces, pipeline::Settings* s) {
+  s->scp.builder.variant = internal_variant(o.variant);
+  if (o.max_sigma) s->bounds.global.max_sigma_a_sq = *o.max_sigma * *o.max_sigma;
+  if (o.min_sigma) s->bounds.global.min_sigma_b_sq = *o.min_sigma * *o.min_sigma;
+  if (o.max_k) s->bounds.global.max_k_sq = *o.max_k * *o.max_k;
+  s->num_threads = o.threads;
+  if (o.max_iterations >= 0) s->scp.max_iterations = o.max_iterations;
+  if (o.time_limit_s > 0) s->scp.time_limit_s = o.time_limit_s;
+  s->scp.ipm = o.ipm;
+  apply_scp(o.scp, &s->scp);
+  if (num_faces >= 0) {
+    if (auto st = per_face_bounds(o.per_face, num_faces, &s->bounds.per_face); !st) return st;
+  }
+  if (o.reference_fuv.size() != 0) {
+    for (Eigen::Index i = 0; i < o.reference_uv.rows(); ++i) {
+      s->reference_uvs.push_back({o.reference_uv(i, 0), o.reference_uv(i, 1)});
+    }
+    for (Eigen::Index f = 0; f < o.reference_fuv.rows(); ++f) {
+      s->reference_face_uvs.push_back(
+          {o.reference_fuv(f, 0), o.reference_fuv(f, 1), o.reference_fuv(f, 2)});
+    }
+  }
+  return s->validate();
+}
+
+}  // namespace detail
+}  // namespace bdflat

@@ -1,0 +1,173 @@
+// The public C++ API (include/bdflat/bdflat.h): a real mesh end to end, the empty-theta
+// default, bad inputs giving the CLI's messages, the progress / should_stop hooks.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "bdflat/bdflat.h"
+#include "io/read_mesh.h"
+
+namespace {
+
+const std::string kData = BDFLAT_TEST_DATA_DIR;
+
+bdflat::MeshData load(const std::string& name) {
+  auto m = bdflat::read_mesh(kData + "/" + name);
+  REQUIRE_MESSAGE(m, (m ? "" : m.error().message));
+  return *m;
+}
+
+// The message `bdflat param` prints for a bad mesh file, without its "path:line: " prefix.
+std::string cli_message(const std::string& path) {
+  auto m = bdflat::io::load_mesh(path);
+  REQUIRE_FALSE(m);
+  const std::string& msg = m.error().message;
+  const auto at = msg.find(": ", path.size() + 1);
+  return msg.substr(at + 2);
+}
+
+// V, F of a file the readers accept syntactically (no topology checks).
+void raw(const std::string& path, Eigen::MatrixXd* V, Eigen::MatrixXi* F) {
+  auto m = bdflat::io::read_mesh(path);
+  REQUIRE(m);
+  V->resize(m->num_vertices(), 3);
+  F->resize(m->num_faces(), 3);
+  for (int i = 0; i < m->num_vertices(); ++i) {
+    for (int c = 0; c < 3; ++c) (*V)(i, c) = m->positions[size_t(i)][size_t(c)];
+  }
+  for (int f = 0; f < m->num_faces(); ++f) {
+    for (int c = 0; c < 3; ++c) (*F)(f, c) = m->faces[size_t(f)][size_t(c)];
+  }
+}
+
+}  // namespace
+
+TEST_CASE("api.parametrize_cube_with_cones") {
+  const auto m = load("cube.obj");
+  auto theta = bdflat::read_cones(kData + "/cube_Th_hat", m.V, m.F);
+  REQUIRE(theta);
+  int calls = 0;
+  bdflat::Options o;
+  o.progress = [&calls](const bdflat::Iteration& it) {
+    CHECK(it.iteration >= 1);
+    ++calls;
+    return true;
+  };
+  const bdflat::Result r = bdflat::parametrize(m.V, m.F, *theta, o);
+  INFO(r.message);
+  REQUIRE(r.status == bdflat::Outcome::kFlat);
+  CHECK_FALSE(r.bad_input);
+  CHECK(r.fuv.rows() == m.F.rows());
+  CHECK(r.fuv.cols() == 3);
+  CHECK(r.uv.cols() == 2);
+  CHECK(r.fuv.maxCoeff() == r.uv.rows() - 1);
+  CHECK(r.flips == 0);
+  CHECK(r.num_cones == 8);
+  CHECK(r.edges.rows() == r.edge_length_sq.size());
+  CHECK(r.edges.rows() == 3 * m.F.rows() / 2);  // closed surface
+  REQUIRE(r.sqrt_tau.size() == m.F.rows());
+  CHECK(r.sqrt_tau.maxCoeff() == doctest::Approx(r.distortion.sqrt_tau.max).epsilon(1e-12));
+  CHECK(r.sigma_a.minCoeff() >= r.sigma_b.maxCoeff() * 0.0);
+  CHECK((r.sigma_a.array() >= r.sigma_b.array()).all());
+  CHECK(static_cast<size_t>(calls) == r.history.size());
+  CHECK(r.report_json.find("\"status\": \"flat\"") != std::string::npos);
+  // Every UV edge reproduces its flat length (the layout of the returned metric).
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.F(f, (k + 1) % 3), b = m.F(f, (k + 2) % 3);
+      const double uv_sq =
+          (r.uv.row(r.fuv(f, (k + 1) % 3)) - r.uv.row(r.fuv(f, (k + 2) % 3))).squaredNorm();
+      Eigen::Index e = 0;
+      while (!(r.edges(e, 0) == std::min(a, b) && r.edges(e, 1) == std::max(a, b))) ++e;
+      CHECK(uv_sq == doctest::Approx(r.edge_length_sq[e]).epsilon(1e-6));
+    }
+  }
+  SUBCASE("write_uv_obj writes the CLI's file") {
+    const std::string out = "api_cube_uv.obj";
+    REQUIRE(bdflat::write_uv_obj(out, m.V, m.F, r.uv, r.fuv));
+    std::ifstream in(out);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    CHECK(ss.str().find("vt ") != std::string::npos);
+    std::remove(out.c_str());
+  }
+}
+
+TEST_CASE("api.empty_theta_is_flat_interior_free_boundary") {
+  const auto disk = load("grid_disk.obj");
+  const bdflat::Result r = bdflat::parametrize(disk.V, disk.F);
+  INFO(r.message);
+  CHECK(r.status == bdflat::Outcome::kFlat);
+  CHECK(r.num_cones == 0);
+  // A closed sphere-like mesh has no flat metric without cones: the CLI's error.
+  const auto cube = load("cube.obj");
+  const bdflat::Result c = bdflat::parametrize(cube.V, cube.F);
+  CHECK(c.status == bdflat::Outcome::kError);
+  CHECK(c.bad_input);
+  CHECK(c.message.find("needs cones") != std::string::npos);
+}
+
+TEST_CASE("api.bad_input_gives_the_cli_message") {
+  const auto cube = load("cube.obj");
+  for (const char* name : {"nonmanifold_edge.obj", "moebius.obj", "nan_coordinate.obj",
+                           "inconsistent_orientation.obj", "zero_area.obj"}) {
+    CAPTURE(name);
+    const std::string path = kData + "/bad/" + name;
+    Eigen::MatrixXd V;
+    Eigen::MatrixXi F;
+    raw(path, &V, &F);
+    const bdflat::Result r = bdflat::parametrize(V, F);
+    CHECK(r.status == bdflat::Outcome::kError);
+    CHECK(r.bad_input);
+    CHECK(r.message == cli_message(path));
+  }
+  Eigen::MatrixXi F = cube.F;
+  F(3, 1) = 1000;
+  bdflat::Result r = bdflat::parametrize(cube.V, F);
+  CHECK(r.message.find("vertex index 1000 out of range") != std::string::npos);
+  r = bdflat::parametrize(cube.V.leftCols(2), cube.F);
+  CHECK(r.message == "V must have 3 columns (got 2)");
+  Eigen::VectorXd theta = Eigen::VectorXd::Constant(cube.V.rows(), 2 * M_PI);
+  r = bdflat::parametrize(cube.V, cube.F, theta);
+  CHECK(r.bad_input);
+  CHECK(r.message.find("theta_hat: Gauss-Bonnet violated on component 0") == 0);
+  r = bdflat::parametrize(cube.V, cube.F, Eigen::VectorXd::Zero(3));
+  CHECK(r.message == "theta_hat: 3 values for 26 vertices");
+  bdflat::Options o;
+  o.max_k = 1.0;
+  CHECK(o.validate().error().message == "max_k must be > 1");
+  r = bdflat::parametrize(cube.V, cube.F, Eigen::VectorXd(), o);
+  CHECK(r.message == "max_k must be > 1");
+  auto missing = bdflat::read_mesh(kData + "/no_such_file.obj");
+  REQUIRE_FALSE(missing);
+  CHECK(missing.error().code == bdflat::ErrorCode::kIo);
+}
+
+TEST_CASE("api.progress_false_and_should_stop_end_not_flat") {
+  const auto m = load("cube.obj");
+  auto theta = bdflat::read_cones(kData + "/cube_Th_hat", m.V, m.F);
+  REQUIRE(theta);
+  SUBCASE("progress returns false") {
+    bdflat::Options o;
+    o.scp.use_cetm = false;  // so the first record is an SCP step, not a flat CETM finish
+    o.progress = [](const bdflat::Iteration&) { return false; };
+    const bdflat::Result r = bdflat::parametrize(m.V, m.F, *theta, o);
+    INFO(r.message);
+    CHECK(r.status == bdflat::Outcome::kNotFlat);
+    CHECK(r.stop_reason == "stopped");
+    CHECK(r.history.size() == 1);
+    CHECK(r.uv.rows() > 0);  // the bounded metric reached is laid out
+  }
+  SUBCASE("should_stop at once") {
+    bdflat::Options o;
+    o.should_stop = [] { return true; };
+    const bdflat::Result r = bdflat::parametrize(m.V, m.F, *theta, o);
+    CHECK(r.status == bdflat::Outcome::kNotFlat);
+    CHECK(r.stop_reason == "stopped");
+    CHECK(r.scp_iterations == 0);
+  }
+}
