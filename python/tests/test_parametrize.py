@@ -47,8 +47,8 @@ def test_bad_mesh_raises_value_error_with_the_cli_message(tmp_path, cli, name):
     with pytest.raises(ValueError) as e:
         bdflat.read_mesh(path)
     assert str(e.value) in cli_error(cli, tmp_path, path)
-    if name == "index_out_of_range.obj":
-        return  # the OBJ reader's own check; in memory: the next test
+    if name in ("index_out_of_range.obj", "nan_coordinate.obj"):
+        return  # the OBJ reader's own checks (1-based, with the token); in memory: the next test
     V, F = read_obj_soup(path)
     with pytest.raises(ValueError) as e:
         bdflat.parametrize(V, F)

@@ -113,8 +113,10 @@ TEST_CASE("api.empty_theta_is_flat_interior_free_boundary") {
 
 TEST_CASE("api.bad_input_gives_the_cli_message") {
   const auto cube = load("cube.obj");
-  for (const char* name : {"nonmanifold_edge.obj", "moebius.obj", "nan_coordinate.obj",
-                           "inconsistent_orientation.obj", "zero_area.obj"}) {
+  // (NaN coordinates and bad indices are the OBJ reader's own messages; in memory they are
+  // build_topology's, checked below.)
+  for (const char* name :
+       {"nonmanifold_edge.obj", "moebius.obj", "inconsistent_orientation.obj", "zero_area.obj"}) {
     CAPTURE(name);
     const std::string path = kData + "/bad/" + name;
     Eigen::MatrixXd V;
@@ -129,6 +131,10 @@ TEST_CASE("api.bad_input_gives_the_cli_message") {
   F(3, 1) = 1000;
   bdflat::Result r = bdflat::parametrize(cube.V, F);
   CHECK(r.message.find("vertex index 1000 out of range") != std::string::npos);
+  Eigen::MatrixXd V = cube.V;
+  V(5, 2) = std::nan("");
+  r = bdflat::parametrize(V, cube.F);
+  CHECK(r.message == "vertex 5 has a non-finite coordinate (NaN or Inf)");
   r = bdflat::parametrize(cube.V.leftCols(2), cube.F);
   CHECK(r.message == "V must have 3 columns (got 2)");
   Eigen::VectorXd theta = Eigen::VectorXd::Constant(cube.V.rows(), 2 * M_PI);

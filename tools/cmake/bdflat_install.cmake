@@ -48,6 +48,7 @@ install(FILES ${PROJECT_BINARY_DIR}/bdflatConfig.cmake
 
 # pkg-config: the same link lines as the CMake targets (static libraries first, then the
 # system libraries they need, as found here).
+find_package(BLAS REQUIRED)  # BLAS_LIBRARIES (kernels/ found it in its own scope)
 set(_sys "")
 if(CHOLMOD_LIBRARY)
   list(APPEND _sys ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
