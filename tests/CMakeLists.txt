@@ -50,3 +50,10 @@ set_tests_properties(repo:layering PROPERTIES LABELS repo)
 # clang-format 14 (.clang-format) on every tracked source; skipped without clang-format.
 add_test(NAME repo:format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 set_tests_properties(repo:format PROPERTIES LABELS repo SKIP_RETURN_CODE 2)
+# The README's shell examples, run as written (tests/readme_examples_test.sh).
+if(BDFLAT_BUILD_TOOLS)
+  add_test(NAME repo:readme_examples
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh $<TARGET_FILE:bdflat>
+            ${PROJECT_SOURCE_DIR}/README.md)
+  set_tests_properties(repo:readme_examples PROPERTIES LABELS repo)
+endif()

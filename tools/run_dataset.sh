@@ -69,10 +69,10 @@ for e in "${sorted[@]}"; do
     if [[ -n "$cones" ]]; then
       python3 - "$OUT/$tag.json" "$OUT/$tag.cones" <<'PY'
 import json, sys
-# The exact targets bdflat used (the report's [vertex, angle] list) as verify_uv.py cones.
+# The exact targets bdflat used (the report's {"vertex", "angle"} list) as verify_uv.py cones.
 with open(sys.argv[2], "w") as out:
-    for v, t in json.load(open(sys.argv[1]))["targets"]:
-        out.write(f"{v} {t!r}\n")
+    for t in json.load(open(sys.argv[1]))["targets"]:
+        out.write(f"{t['vertex']} {t['angle']!r}\n")
 PY
       vargs=(--cones "$OUT/$tag.cones")
     fi

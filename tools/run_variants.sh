@@ -42,7 +42,7 @@ run() {  # run TAG MESH CONES VARIANT [extra args...] -> prints one table row
     if [[ -n "$cones" ]]; then
       python3 -c 'import json,sys
 with open(sys.argv[2], "w") as o:
-    for v, t in json.load(open(sys.argv[1]))["targets"]: o.write(f"{v} {t!r}\n")' \
+    for t in json.load(open(sys.argv[1]))["targets"]: o.write("%d %r\n" % (t["vertex"], t["angle"]))' \
         "$OUT/$tag.json" "$OUT/$tag.cones"
       vargs=(--cones "$OUT/$tag.cones")
     fi

@@ -31,6 +31,49 @@ Error cone_error(const std::string& source, size_t line, const std::string& what
   return detail::error_at(ErrorCode::kInvalidCones, source, line, what);
 }
 
+// Convention hints of a sparse file, from its raw indices and values before any check, so
+// that an error they explain (an index out of range, a negative angle, Gauss-Bonnet) can
+// carry them. Each hint names the CLI option that would change the reading.
+std::vector<std::string> convention_hints(const std::vector<Record>& recs,
+                                          ConeFormat fmt,
+                                          Index nv,
+                                          const ConeReadOptions& opt) {
+  std::vector<std::string> hints;
+  if (fmt != ConeFormat::kSparse) return hints;
+  int64_t lo = std::numeric_limits<int64_t>::max(), hi = std::numeric_limits<int64_t>::min();
+  size_t values = 0, outside = 0;
+  for (const Record& r : recs) {
+    if (r.tokens.size() != 2) continue;
+    int64_t raw = 0;
+    if (detail::parse_int(r.tokens[0], &raw)) lo = std::min(lo, raw), hi = std::max(hi, raw);
+    double x = 0;
+    if (detail::parse_double(r.tokens[1], &x) && std::isfinite(x)) {
+      ++values;
+      outside += (x < 0 || x > 2.0 * M_PI) ? 1 : 0;
+    }
+  }
+  if (!opt.values_are_curvature && values > 0 && outside == values) {
+    hints.push_back("all " + std::to_string(values) +
+                    " values are negative or above 2pi, which no cone angle is: if they are "
+                    "curvatures (2pi - angle), add --cones-curvature");
+  }
+  if (!opt.one_based && lo >= 1 && hi == nv) {
+    hints.push_back("the vertex indices are never 0 and reach " + std::to_string(nv) +
+                    ", the vertex count: if they count from 1 (OBJ numbering), add "
+                    "--cones-one-based");
+  }
+  if (opt.one_based && lo == 0) {
+    hints.push_back("the file has vertex index 0, so it counts from 0: drop --cones-one-based");
+  }
+  return hints;
+}
+
+// An error of the file with the convention hints appended.
+Error with_hints(Error e, const std::vector<std::string>& hints) {
+  for (const std::string& h : hints) e.message += "; " + h;
+  return e;
+}
+
 Expected<ConeFormat> detect_format(const std::vector<Record>& recs,
                                    const std::string& source,
                                    Index nv,
@@ -163,6 +206,8 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
+std::string fmt_angle(double th) { return fmt("%.9g", th); }
+
 // Renormalization: theta_v += r_c / n_c on the n_c cones of component c, which removes
 // the residual r_c exactly (each K_hat drops by r_c / n_c).
 Status renormalize(const mesh::Topology& topo,
@@ -177,8 +222,10 @@ Status renormalize(const mesh::Topology& topo,
     if (std::fabs(r) > opt.renormalize_limit) {
       return make_error(ErrorCode::kInvalidCones,
                         source + ": Gauss-Bonnet residual " + fmt("%.3e", r) + " on component " +
-                            std::to_string(c) + " is too large to renormalize (limit " +
-                            fmt("%.1e", opt.renormalize_limit) + ")");
+                            std::to_string(c) + " is too large for --cones-renormalize (limit " +
+                            fmt("%.1e", opt.renormalize_limit) +
+                            " rad): the cone curvatures do not sum to 2pi*chi, this is not "
+                            "print rounding");
     }
     std::vector<size_t> cones;
     for (size_t v = 0; v < comp.size(); ++v) {
@@ -215,16 +262,18 @@ Status finish_gauss_bonnet(const mesh::Topology& topo,
     }
     if (std::fabs(res[c]) > opt.gauss_bonnet_tolerance) {
       const double chi = topo.component_euler[c];
+      const bool can_renormalize = !opt.renormalize && std::fabs(res[c]) <= opt.renormalize_limit;
       return make_error(
           ErrorCode::kInvalidCones,
           source + ": Gauss-Bonnet violated on component " + std::to_string(c) +
-              ": sum of target curvatures = " + fmt("%.17g", res[c] + 2 * M_PI * chi) +
-              ", 2*pi*chi = " + fmt("%.17g", 2 * M_PI * chi) +
-              " (chi = " + std::to_string(int(chi)) + "), residual " + fmt("%.3e", res[c]) +
-              " exceeds the tolerance " + fmt("%.1e", opt.gauss_bonnet_tolerance) +
-              (opt.renormalize ? ""
-                               : " (a print-rounding residual can be renormalized: "
-                                 "ConeReadOptions::renormalize, --cones-renormalize)"));
+              " (chi = " + std::to_string(int(chi)) +
+              "): the target curvatures (2pi - angle, pi - angle on the boundary) sum to " +
+              fmt("%.17g", res[c] + 2 * M_PI * chi) + " but must sum to 2pi*chi = " +
+              fmt("%.17g", 2 * M_PI * chi) + "; the residual " + fmt("%.3e", res[c]) +
+              " exceeds --cones-tolerance " + fmt("%.1e", opt.gauss_bonnet_tolerance) +
+              (can_renormalize ? " (a print-rounding residual like this one can be spread over "
+                                 "the cones with --cones-renormalize)"
+                               : ""));
     }
     out->gauss_bonnet_residual = std::max(out->gauss_bonnet_residual, std::fabs(res[c]));
   }
@@ -286,15 +335,57 @@ Expected<std::vector<double>> flat_targets(const mesh::Topology& topo) {
   for (size_t v = 0; v < theta.size(); ++v) {
     if (topo.vertex_on_boundary[v] != 0 || topo.vertex_referenced[v] == 0) theta[v] = kNaN;
   }
-  for (double r : gauss_bonnet_residuals(topo, theta)) {
-    if (std::isfinite(r) && std::abs(r) > 1e-6) {
-      return make_error(ErrorCode::kInvalidCones,
-                        "no --cones given and a closed component is not a torus: a flat metric "
-                        "needs cones (Gauss-Bonnet residual " +
-                            std::to_string(r) + ")");
-    }
+  const std::vector<double> res = gauss_bonnet_residuals(topo, theta);
+  for (size_t c = 0; c < res.size(); ++c) {
+    if (!std::isfinite(res[c]) || std::abs(res[c]) <= 1e-6) continue;
+    // Closed, not a torus: the cone curvatures must make up -res = 2pi chi [CLW16 Eq. 4].
+    const int chi = static_cast<int>(topo.component_euler[c]);
+    const std::string surface =
+        chi == 2 ? "a sphere" : "genus " + std::to_string(topo.component_genus[c]);
+    const std::string example =
+        chi == 2
+            ? "e.g. 8 cones of angle 3pi/2, each of curvature pi/2, like a cube's corners"
+            : "e.g. " + std::to_string(-4 * chi) + " cones of angle 5pi/2, each of curvature -pi/2";
+    return make_error(ErrorCode::kInvalidCones,
+                      "no --cones given, but component " + std::to_string(c) +
+                          " is a closed surface (" + surface + ", chi = " + std::to_string(chi) +
+                          ") with no flat metric without cones: by Gauss-Bonnet the cone "
+                          "curvatures (2pi - angle) must sum to 2pi*chi = " +
+                          std::to_string(2 * chi) + "pi (" + fmt("%.6g", 2 * M_PI * chi) + "), " +
+                          example +
+                          ". Give the cone angles with --cones FILE ('bdflat info MESH --cones "
+                          "FILE' checks a file)");
   }
   return theta;
+}
+
+std::string describe_convention(const ConeTargets& c) {
+  std::string text;
+  if (c.format == ConeFormat::kThHat) {
+    text = "Th_hat (one value per vertex, file order)";
+  } else {
+    text = std::string("sparse '<vertex> <value>' lines, ") +
+           (c.one_based ? "1-based indices (--cones-one-based)" : "0-based indices");
+  }
+  text += c.values_are_curvature ? ", values are curvatures 2pi - angle (--cones-curvature)"
+                                 : ", values are angles (radians)";
+  if (c.renormalized_by > 0) {
+    text += ", renormalized by " + fmt("%.3e", c.renormalized_by) + " rad (--cones-renormalize)";
+  }
+  return text;
+}
+
+std::vector<Index> first_cones(const ConeTargets& c, const mesh::Topology& topo, size_t n) {
+  std::vector<Index> out;
+  for (size_t v = 0; v < c.theta_hat.size() && out.size() < n; ++v) {
+    if (c.prescribed[v] != 0 && std::fabs(c.theta_hat[v] - flat_angle(topo, v)) > kFlatTolerance)
+      out.push_back(static_cast<Index>(v));
+  }
+  return out;
+}
+
+std::string angle_text(double radians) {
+  return fmt("%.6g deg", radians * 180.0 / M_PI) + fmt(" = %.6g pi", radians / M_PI);
 }
 
 Expected<ConeTargets> parse_cones(std::string_view text,
@@ -314,13 +405,16 @@ Expected<ConeTargets> parse_cones(std::string_view text,
   const Index nv = topo.num_vertices;
   auto fmt = detect_format(recs, source, nv, opt.format);
   if (!fmt) return fmt.error();
+  const std::vector<std::string> hints = convention_hints(recs, *fmt, nv, opt);
   std::vector<double> given;
   std::vector<size_t> given_line;
   if (auto s = collect(recs, *fmt, source, nv, opt.one_based, &given, &given_line); !s)
-    return s.error();
+    return with_hints(s.error(), hints);
 
   ConeTargets out;
   out.format = *fmt;
+  out.one_based = opt.one_based && *fmt == ConeFormat::kSparse;
+  out.values_are_curvature = opt.values_are_curvature;
   out.theta_hat.assign(static_cast<size_t>(nv), kNaN);
   out.prescribed.assign(static_cast<size_t>(nv), 0);
   size_t unreferenced_given = 0;
@@ -337,9 +431,14 @@ Expected<ConeTargets> parse_cones(std::string_view text,
       th = flat_angle(topo, v) - th;  // theta = 2pi - K (interior), pi - K (boundary)
     }
     if (!(th > 0)) {
-      return cone_error(source, given_line[v],
-                        "vertex " + std::to_string(opt.one_based ? v + 1 : v) + ": target angle " +
-                            std::to_string(th) + " must be positive");
+      return with_hints(
+          cone_error(source, given_line[v],
+                     "vertex " + std::to_string(opt.one_based ? v + 1 : v) + ": target angle " +
+                         fmt_angle(th) + " must be positive" +
+                         (opt.values_are_curvature ? " (the curvature given is above the flat "
+                                                     "angle)"
+                                                   : "")),
+          hints);
     }
     out.theta_hat[v] = th;
     out.prescribed[v] = 1;
@@ -348,7 +447,10 @@ Expected<ConeTargets> parse_cones(std::string_view text,
     out.warnings.push_back(source + ": " + std::to_string(unreferenced_given) +
                            " listed vertices are not referenced by any face (ignored)");
   }
-  if (auto s = finish_gauss_bonnet(topo, opt, source, &out); !s) return s.error();
+  if (auto s = finish_gauss_bonnet(topo, opt, source, &out); !s)
+    return with_hints(s.error(), hints);
+  out.source_line = std::move(given_line);
+  for (const std::string& h : hints) out.warnings.push_back(source + ": " + h);
   return out;
 }
 

@@ -39,6 +39,9 @@ struct ConeTargets {
   std::vector<double> theta_hat;
   std::vector<uint8_t> prescribed;        // 1 where theta_hat is a constraint (== !isnan)
   ConeFormat format = ConeFormat::kAuto;  // the layout actually read
+  bool one_based = false;                 // sparse indices were read as 1-based
+  bool values_are_curvature = false;      // the file's values were read as curvatures
+  std::vector<size_t> source_line;        // per vertex: its line in the file (0 = not listed)
   mesh::Index num_prescribed = 0;
   // Cones: prescribed vertices whose target differs from the flat value (2pi interior,
   // pi boundary) by more than 1e-9.
@@ -51,8 +54,25 @@ struct ConeTargets {
   bool gauss_bonnet_checked = false;  // true iff every component could be checked
   double gauss_bonnet_residual = 0;   // max |component_residual| over checked components
   double renormalized_by = 0;         // max |residual| removed by renormalization (0 if none)
+  // Warnings, including the convention hints: a sparse file whose values are all negative or
+  // above 2pi (curvatures read as angles?), or whose indices are never 0 and reach the vertex
+  // count (1-based read as 0-based?). The same hints are appended to an error they explain.
   std::vector<std::string> warnings;
 };
+
+// The convention a cone file was read with, in the words of the CLI options, e.g.
+// "sparse '<vertex> <value>' lines, 0-based indices, values are angles (radians)" or
+// "Th_hat (one angle per vertex, file order), renormalized by 3.2e-07".
+[[nodiscard]] std::string describe_convention(const ConeTargets& cones);
+
+// The first `max_count` cones (prescribed vertices whose target is not flat: 2pi interior,
+// pi boundary) in vertex order.
+[[nodiscard]] std::vector<mesh::Index> first_cones(const ConeTargets& cones,
+                                                   const mesh::Topology& topology,
+                                                   size_t max_count);
+
+// An angle as degrees and multiple of pi: "270 deg = 1.5 pi".
+[[nodiscard]] std::string angle_text(double radians);
 
 // Errors: kIo (unreadable), kInvalidCones ("path:line: what", naming the vertex).
 Expected<ConeTargets> read_cones(const std::string& path,
@@ -71,7 +91,8 @@ std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topology,
 
 // Targets without a cone file: every referenced interior vertex flat (2pi), boundary and
 // unreferenced vertices free (NaN). Error kInvalidCones when a closed component is not a
-// torus (Gauss-Bonnet: a flat metric there needs cones).
+// torus (Gauss-Bonnet: a flat metric there needs cones); the message says what the cone
+// curvatures must sum to, with an example, and to give a cone file (--cones FILE).
 Expected<std::vector<double>> flat_targets(const mesh::Topology& topology);
 
 }  // namespace bdflat::io

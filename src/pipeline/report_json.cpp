@@ -16,6 +16,32 @@ nlohmann::json bound_json(const variants::FaceBounds& b) {
 
 nlohmann::json stat_json(const Stat& s) { return {{"max", num(s.max)}, {"mean", num(s.mean)}}; }
 
+// The answer of a run in one block; the same values appear at their detailed key paths.
+nlohmann::json summary_json(const Report& r) {
+  return {{"status", to_string(r.status)},
+          {"stop_reason", scp::to_string(r.scp.reason)},
+          {"finisher", scp::to_string(r.scp.finisher)},
+          {"curvature_error_deg", num(r.scp.final_curvature_error * 180.0 / std::acos(-1.0))},
+          {"max_sqrt_tau", num(r.distortion.sqrt_tau.max)},
+          {"mean_sqrt_tau", num(r.distortion.sqrt_tau.mean)},
+          {"max_k", num(r.distortion.k.max)},
+          {"mean_k", num(r.distortion.k.mean)},
+          {"flips", r.flips},
+          {"scp_iterations", r.scp.iterations},
+          {"ipm_iterations", r.scp.ipm_iterations},
+          {"seconds", r.timings.total_s},
+          {"message", r.message}};
+}
+
+nlohmann::json input_json(const RunInputs& in) {
+  nlohmann::json j = {{"mesh", in.mesh_path}, {"cones", in.cones_path}};
+  if (!in.cones_path.empty()) {
+    j["cones_convention"] = in.cones_convention;
+    j["cone_warnings"] = in.cone_warnings;
+  }
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json settings_json(const Settings& s) {
@@ -95,7 +121,8 @@ nlohmann::json report_json(const Report& r) {
                   {"seconds", h.seconds}});
   }
   const layout::LayoutReport& lr = r.layout.report;
-  return {
+  nlohmann::json j = {
+      {"summary", summary_json(r)},
       {"status", to_string(r.status)},
       {"message", r.message},
       {"settings", settings_json(r.settings)},
@@ -113,14 +140,6 @@ nlohmann::json report_json(const Report& r) {
         {"cetm_attempts", r.scp.cetm_attempts},
         {"finisher", scp::to_string(r.scp.finisher)},
         {"endgame_stalls", r.scp.endgame_stalls},
-        {"cetm_fallback",
-         {{"kept", r.scp.fallback_iteration >= 0},
-          {"used", r.scp.finisher == scp::Finisher::kCetmFallback},
-          {"iteration", r.scp.fallback_iteration},
-          {"energy", num(r.scp.fallback_energy)},
-          {"iterate_energy", num(r.scp.iterate_energy)},
-          {"iterate_curvature_error", num(r.scp.iterate_curvature_error)},
-          {"energy_ratio", num(r.scp.fallback_energy / r.scp.iterate_energy)}}},
         {"ipm_analyses", r.scp.ipm_analyses},
         {"ipm_iterations", r.scp.ipm_iterations}}},
       {"distortion",
@@ -149,6 +168,17 @@ nlohmann::json report_json(const Report& r) {
         {"stats_s", r.timings.stats_s},
         {"total_s", r.timings.total_s}}},
   };
+  if (r.scp.fallback_iteration >= 0) {  // a flat CETM metric was kept as the fallback
+    j["scp"]["cetm_fallback"] = {
+        {"kept", true},
+        {"used", r.scp.finisher == scp::Finisher::kCetmFallback},
+        {"iteration", r.scp.fallback_iteration},
+        {"energy", num(r.scp.fallback_energy)},
+        {"iterate_energy", num(r.scp.iterate_energy)},
+        {"iterate_curvature_error", num(r.scp.iterate_curvature_error)},
+        {"energy_ratio", num(r.scp.fallback_energy / r.scp.iterate_energy)}};
+  }
+  return j;
 }
 
 nlohmann::json report_json(const Report& r,
@@ -156,19 +186,34 @@ nlohmann::json report_json(const Report& r,
                            const std::vector<double>& theta_hat,
                            const RunInputs& inputs) {
   nlohmann::json j = report_json(r);
-  j["input"] = {{"mesh", inputs.mesh_path},      {"cones", inputs.cones_path},
-                {"vertices", topo.num_vertices}, {"faces", topo.num_faces},
-                {"edges", topo.num_edges},       {"components", topo.num_components},
-                {"genus", topo.genus()},         {"boundary_loops", topo.boundary_loops.size()}};
+  j["input"] = input_json(inputs);
+  j["input"].update({{"vertices", topo.num_vertices},
+                     {"faces", topo.num_faces},
+                     {"edges", topo.num_edges},
+                     {"components", topo.num_components},
+                     {"genus", topo.genus()},
+                     {"boundary_loops", topo.boundary_loops.size()}});
   j["output"] = inputs.output;
   nlohmann::json targets = nlohmann::json::array();
   const double two_pi = 2 * std::acos(-1.0);
   for (size_t v = 0; v < theta_hat.size(); ++v) {
     const double t = theta_hat[v];
-    if (!std::isnan(t) && std::abs(t - two_pi) > 1e-12) targets.push_back({v, t});
+    if (!std::isnan(t) && std::abs(t - two_pi) > 1e-12)
+      targets.push_back({{"vertex", v}, {"angle", t}});
   }
   j["targets"] = std::move(targets);
   return j;
+}
+
+nlohmann::json error_report_json(const std::string& message,
+                                 const Settings& settings,
+                                 const RunInputs& inputs) {
+  return {{"summary", {{"status", "error"}, {"message", message}}},
+          {"status", "error"},
+          {"message", message},
+          {"settings", settings_json(settings)},
+          {"input", input_json(inputs)},
+          {"output", inputs.output}};
 }
 
 }  // namespace bdflat::pipeline

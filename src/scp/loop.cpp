@@ -314,7 +314,10 @@ Expected<bool> Loop::step() {
     sum.reason = StopReason::kNoProgress;
     sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": " +
                   std::to_string(s.max_halvings) + " halvings did not lower the curvature error " +
-                  fmt(err) + " (IPM " + ipm::to_string(res->status) + ")";
+                  fmt(err) + " rad (IPM " + ipm::to_string(res->status) +
+                  "): the distortion bounds are likely too tight for these cones (no metric "
+                  "inside them is closer to the cone angles; try looser --max-sigma, "
+                  "--min-sigma, --max-k or another --variant)";
     return false;
   }
   return stalled ? on_stall() : true;

@@ -14,42 +14,17 @@
 #include <string>
 #include <system_error>
 
+#include "cli/cli_support.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kExe = BDFLAT_EXE;
-const std::string kData = BDFLAT_TEST_DATA_DIR;
-const std::string kShared = BDFLAT_SHARED_DATA_DIR;
-const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
+using namespace bdflat::cli_test;  // kExe, kData, kShared, kVerify, scratch, slurp
 
 int run(const std::string& cmd) {
   const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path scratch_dir() {
-  return fs::temp_directory_path() / ("bdflat_param_test_" + std::to_string(::getpid()));
-}
-
-// Removes the scratch directory when the test binary exits.
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    std::error_code ec;
-    fs::remove_all(scratch_dir(), ec);
-  }
-} const kCleanup;
-
-fs::path scratch(const std::string& name) {
-  fs::create_directories(scratch_dir());
-  return scratch_dir() / name;
 }
 
 // verify_uv.py wants `index angle` lines: convert a Th_hat (one angle per vertex).
@@ -108,7 +83,8 @@ TEST_CASE("cli.param.knot1_regression") {
   }
   param_and_verify(mesh, kShared + "/penner-closed-myles/knot1_Th_hat", "knot1");
   auto j = nlohmann::json::parse(slurp(scratch("knot1.json").string()));
-  // Reference V1 result: max √τ 1.253 (notes/reference-results.md), within ~1%.
+  // Reference V1 result: max √τ 1.253 (a straightforward V1 with a general-purpose SOCP
+  // solver, as in [CLW16 §7, §8.1]), within ~1%.
   CHECK(j["distortion"]["sqrt_tau"]["max"].get<double>() == doctest::Approx(1.253).epsilon(0.02));
 }
 
@@ -311,7 +287,7 @@ TEST_CASE("cli.param.cetm_fallback_finisher_in_report") {
   CHECK(j["iterations"].back()["fallback"] == true);
   CHECK(j["settings"]["cetm_fallback"] == true);
   CHECK(j["message"].get<std::string>().find("finisher cetm_fallback") != std::string::npos);
-  CHECK(slurp(log).find("fallback   13") != std::string::npos);  // the progress line
+  CHECK(slurp(log).find("fallback     13") != std::string::npos);  // the progress line
   if (have_verifier()) {
     CHECK(run("python3 " + kVerify + " " + kData + "/cube.obj " + out + " --cones " +
               th_hat_to_cones(kData + "/cube_Th_hat") + " --angle-tol 1e-8") == 0);
@@ -326,7 +302,7 @@ TEST_CASE("cli.param.cetm_fallback_finisher_in_report") {
   auto k = nlohmann::json::parse(slurp(rep_off));
   CHECK(k["status"] == "not_flat");
   CHECK(k["scp"]["finisher"] == "none");
-  CHECK(k["scp"]["cetm_fallback"]["kept"] == false);
+  CHECK_FALSE(k["scp"].contains("cetm_fallback"));  // none was kept: no object
   CHECK(k["settings"]["cetm_fallback"] == false);
   CHECK(run(kExe + " param " + kData + "/cube.obj -o " + off + " --endgame-stall-fraction 1") == 2);
   CHECK(run(kExe + " param " + kData + "/cube.obj -o " + off + " --endgame-stall-steps -1") == 2);

@@ -145,14 +145,14 @@ TEST_CASE("io.cones.renormalize") {
   const std::string text = "0 " + pi6 + "\n1 " + pi6 + "\n2 " + pi6 + "\n3 " + pi6 + "\n";
   ConeReadOptions o;
   o.values_are_curvature = true;
-  CHECK(contains(parse_err(text, t, o), "can be renormalized"));
+  CHECK(contains(parse_err(text, t, o), "can be spread over the cones with --cones-renormalize"));
   o.renormalize = true;
   const ConeTargets c = parse_ok(text, t, o);
   CHECK(c.gauss_bonnet_residual < 1e-14);
   CHECK(c.renormalized_by == doctest::Approx(4 * (M_PI - 3.14159)).epsilon(1e-6));
   for (double th : c.theta_hat) CHECK(th == doctest::Approx(M_PI).epsilon(1e-14));
   o.renormalize_limit = 1e-7;
-  CHECK(contains(parse_err(text, t, o), "too large to renormalize"));
+  CHECK(contains(parse_err(text, t, o), "too large for --cones-renormalize"));
 }
 
 TEST_CASE("io.cones.errors") {
@@ -160,8 +160,8 @@ TEST_CASE("io.cones.errors") {
   CHECK(
       contains(parse_err("0 1\n0 1\n", t), "mem.cones:2: vertex 0 given twice (first on line 1)"));
   CHECK(contains(parse_err("x 1\n", t), "mem.cones:1: missing or non-numeric vertex index 'x'"));
-  CHECK(contains(parse_err("0 -1\n", t),
-                 "mem.cones:1: vertex 0: target angle -1.000000 must be positive"));
+  CHECK(
+      contains(parse_err("0 -1\n", t), "mem.cones:1: vertex 0: target angle -1 must be positive"));
   CHECK(contains(parse_err("0 0\n", t), "must be positive"));
   CHECK(contains(parse_err("0 nan\n", t), "value is NaN/Inf"));
   CHECK(
@@ -219,6 +219,74 @@ TEST_CASE("io.cones.movingcones_kitten") {
   CHECK(c->gauss_bonnet_residual < 1e-12);
   CHECK(c->renormalized_by > 1e-7);
   CHECK(c->renormalized_by < 1e-4);
+}
+
+// The traps of a newcomer (issue 16): a convention mistake is named in the message with the
+// option that fixes it, and the convention applied is described in CLI words.
+TEST_CASE("io.cones.convention_hints_name_the_option") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  // 1-based indices read as 0-based: index 4 is out of range, and the hint says why.
+  const std::string one_based =
+      "1 3.14159265358979\n2 3.14159265358979\n3 3.14159265358979\n"
+      "4 3.14159265358979\n";
+  const std::string e1 = parse_err(one_based, t);
+  CHECK(contains(e1, "vertex index 4 out of range"));
+  CHECK(contains(e1, "never 0 and reach 4, the vertex count"));
+  CHECK(contains(e1, "add --cones-one-based"));
+  ConeReadOptions ob;
+  ob.one_based = true;
+  const ConeTargets c1 = parse_ok(one_based, t, ob);
+  CHECK(c1.warnings.empty());
+  CHECK(describe_convention(c1) ==
+        "sparse '<vertex> <value>' lines, 1-based indices (--cones-one-based), values are "
+        "angles (radians)");
+  CHECK(c1.source_line[3] == 4);
+  // The other way round: index 0 with --cones-one-based.
+  CHECK(contains(parse_err("0 3\n", t, ob), "drop --cones-one-based"));
+  // Curvatures read as angles: all negative, so no angle; the hint names --cones-curvature.
+  const std::string e2 = parse_err("0 -1.5\n1 -1.5\n", t);
+  CHECK(contains(e2, "must be positive"));
+  CHECK(contains(e2, "all 2 values are negative or above 2pi"));
+  CHECK(contains(e2, "add --cones-curvature"));
+  // Angles in degrees (all > 2pi): Gauss-Bonnet fails and the same hint is given.
+  CHECK(contains(parse_err("0 180\n1 180\n2 180\n3 180\n", t), "add --cones-curvature"));
+  // Mixed signs are ordinary curvatures: no hint.
+  ConeReadOptions curv;
+  curv.values_are_curvature = true;
+  const ConeTargets c2 = parse_ok(
+      "0 4.71238898038469\n1 -1.5707963267948966\n"
+      "2 4.71238898038469\n3 4.71238898038469\n",
+      t, curv);
+  CHECK(c2.warnings.empty());
+  CHECK(contains(describe_convention(c2), "0-based indices, values are curvatures"));
+  const ConeTargets th = parse_ok(
+      "3.14159265358979\n3.14159265358979\n3.14159265358979\n"
+      "3.14159265358979\n",
+      t);
+  CHECK(describe_convention(th) ==
+        "Th_hat (one value per vertex, file order), values are angles (radians)");
+  CHECK(first_cones(th, t, 2) == std::vector<mesh::Index>{0, 1});
+  CHECK(angle_text(1.5 * M_PI) == "270 deg = 1.5 pi");
+}
+
+TEST_CASE("io.cones.messages_name_cli_options_not_cpp_fields") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  const std::string e = parse_err("0 3.14159\n1 3.14159\n2 3.14159\n3 3.14159\n", t);
+  CHECK(contains(e, "--cones-renormalize"));
+  CHECK(contains(e, "must sum to 2pi*chi = 12.566370614359172"));
+  CHECK_FALSE(contains(e, "ConeReadOptions"));
+  CHECK_FALSE(contains(e, "::"));
+}
+
+TEST_CASE("io.cones.flat_targets_explains_gauss_bonnet") {
+  auto sphere = flat_targets(topo_of("cube.obj"));
+  REQUIRE_FALSE(sphere.has_value());
+  const std::string& m = sphere.error().message;
+  CHECK(contains(m, "a sphere, chi = 2"));
+  CHECK(contains(m, "must sum to 2pi*chi = 4pi (12.5664)"));
+  CHECK(contains(m, "8 cones of angle 3pi/2"));
+  CHECK(contains(m, "--cones FILE"));
+  CHECK(flat_targets(topo_of("torus.obj")).has_value());  // a torus needs no cones
 }
 
 }  // namespace

@@ -54,6 +54,7 @@ bool parse_args(const std::vector<std::string>& argv,
       key = a.substr(0, eq);
       inline_value = a.substr(eq + 1);
     }
+    if (auto alias = spec.aliases.find(key); alias != spec.aliases.end()) key = alias->second;
     if (spec.flags.count(key) != 0) {
       if (inline_value) {
         *error = "option " + key + " takes no value";
@@ -70,7 +71,7 @@ bool parse_args(const std::vector<std::string>& argv,
         return false;
       }
     } else {
-      *error = "unknown option " + key + " (see --help)";
+      *error = "unknown option " + key;
       return false;
     }
   }

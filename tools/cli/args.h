@@ -1,6 +1,7 @@
 // Minimal argument parser shared by the subcommands: positionals, `--key value`,
 // `--key=value`, boolean `--flag`, `-o value`. Unknown options are an error
-// that names the option (parse_args reports, the subcommand exits 2).
+// that names the option (parse_args reports, the subcommand exits 2 through usage_error).
+// Renamed options stay accepted under their old names (ArgSpec::aliases).
 #pragma once
 
 #include <map>
@@ -14,6 +15,9 @@ namespace bdflat::cli {
 struct ArgSpec {
   std::set<std::string> flags;    // options without a value, e.g. "--json"
   std::set<std::string> options;  // options with a value, e.g. "--cones", "-o"
+  // Old name -> current name of a renamed flag or option: scripts that use the old name
+  // keep working, Args only ever holds the current name.
+  std::map<std::string, std::string> aliases;
 };
 
 struct Args {

@@ -12,9 +12,11 @@
 
 #include "args.h"
 #include "command.h"
+#include "cone_options.h"
 #include "io/cones.h"
 #include "io/read_mesh.h"
 #include "kernels/blas_info.h"
+#include "usage.h"
 
 #ifndef BDFLAT_VERSION
 #define BDFLAT_VERSION "unknown"
@@ -24,36 +26,24 @@ namespace bdflat::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: bdflat info MESH [--cones FILE] [--cones-one-based] [--cones-curvature]\n"
-    "                        [--cones-format auto|th_hat|sparse] [--cones-renormalize]\n"
-    "                        [--cones-tolerance X] [--triangulate] [--json] [--version] [--help]\n"
+    "usage: bdflat info MESH [--cones FILE [cone options]] [--triangulate] [--json]\n"
+    "       bdflat info --version\n"
     "  Validates MESH (.obj, .off, .ply: manifold, oriented, no degenerate triangles) and\n"
     "  prints vertices, edges, faces, components, boundary loops, genus, Euler\n"
-    "  characteristic and the minimum corner angle.\n"
-    "  --cones FILE          cone prescription: Th_hat (one angle per vertex) or sparse\n"
-    "                        '<vertex> <angle>' lines (radians); prints count, angle range and\n"
-    "                        the Gauss-Bonnet residual\n"
-    "  --cones-one-based     sparse vertex indices start at 1\n"
-    "  --cones-curvature     values are curvatures K (2pi - angle interior, pi - angle boundary)\n"
-    "  --cones-format F      auto (default), th_hat or sparse\n"
-    "  --cones-renormalize   spread a small (print-rounding) Gauss-Bonnet residual over the cones\n"
-    "  --cones-tolerance X   Gauss-Bonnet tolerance in radians (default 1e-6)\n"
+    "  characteristic and the minimum corner angle; with --cones the convention the file was\n"
+    "  read with, its cones and the Gauss-Bonnet residual.\n";
+
+constexpr const char* kUsageTail =
     "  --triangulate         fan-triangulate polygon faces (default: a polygon is an error)\n"
     "  --json                print one JSON object instead of text\n"
     "  --version             print the bdflat version and the loaded BLAS\n"
     "  Exit code: 0 valid input, 1 invalid or unreadable input, 2 usage error.\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat info: %s\n%s", msg.c_str(), kUsage);
-  return 2;
-}
+constexpr const char* kCommand = "info";
 
-int input_error(const std::string& msg) {
-  std::string one_line = msg;
-  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
-  std::fprintf(stderr, "bdflat info: %s\n", one_line.c_str());
-  return 1;
-}
+int usage_error(const std::string& msg) { return cli::usage_error(kCommand, msg); }
+
+int input_error(const std::string& msg) { return failure(kCommand, msg); }
 
 int print_version() {
   const kernels::BlasInfo blas = kernels::loaded_blas();
@@ -83,30 +73,6 @@ double min_corner_angle_deg(const mesh::Mesh& m) {
   return best;
 }
 
-bool cone_options(const Args& args, io::ConeReadOptions* o, std::string* error) {
-  o->one_based = args.has("--cones-one-based");
-  o->values_are_curvature = args.has("--cones-curvature");
-  o->renormalize = args.has("--cones-renormalize");
-  if (auto f = args.get("--cones-format")) {
-    if (*f == "auto") {
-      o->format = io::ConeFormat::kAuto;
-    } else if (*f == "th_hat") {
-      o->format = io::ConeFormat::kThHat;
-    } else if (*f == "sparse") {
-      o->format = io::ConeFormat::kSparse;
-    } else {
-      return *error = "option --cones-format: '" + *f + "' is not auto, th_hat or sparse", false;
-    }
-  }
-  if (auto tol = args.get_double("--cones-tolerance", error)) {
-    o->gauss_bonnet_tolerance = *tol;
-  } else if (!error->empty()) {
-    return false;
-  }
-  if (auto v = o->validate(); !v) return *error = v.error().message, false;
-  return true;
-}
-
 nlohmann::json mesh_json(const io::LoadedMesh& lm) {
   const mesh::Topology& t = lm.topology;
   mesh::Index unref = 0;
@@ -132,10 +98,16 @@ nlohmann::json mesh_json(const io::LoadedMesh& lm) {
           {"warnings", lm.mesh.warnings}};
 }
 
-nlohmann::json cones_json(const std::string& file, const io::ConeTargets& c) {
+nlohmann::json cones_json(const std::string& file,
+                          const io::ConeTargets& c,
+                          const mesh::Topology& topo) {
   auto num_or_null = [](double x) {
     return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x);
   };
+  nlohmann::json first = nlohmann::json::array();
+  for (mesh::Index v : io::first_cones(c, topo, 5)) {
+    first.push_back({{"vertex", v}, {"angle", c.theta_hat[static_cast<size_t>(v)]}});
+  }
   return {{"file", file},
           {"format", io::to_string(c.format)},
           {"prescribed", c.num_prescribed},
@@ -145,6 +117,8 @@ nlohmann::json cones_json(const std::string& file, const io::ConeTargets& c) {
           {"gauss_bonnet_checked", c.gauss_bonnet_checked},
           {"gauss_bonnet_residual", c.gauss_bonnet_residual},
           {"renormalized_by", c.renormalized_by},
+          {"convention", io::describe_convention(c)},
+          {"first_cones", first},
           {"warnings", c.warnings}};
 }
 
@@ -169,14 +143,18 @@ void print_text(const nlohmann::json& j) {
   }
   if (j.contains("cones")) {
     const auto& c = j["cones"];
-    std::printf("cones file            %s (%s)\n", c["file"].get<std::string>().c_str(),
-                c["format"].get<std::string>().c_str());
+    std::printf("cones file            %s\nread as               %s\n",
+                c["file"].get<std::string>().c_str(), c["convention"].get<std::string>().c_str());
     std::printf("prescribed vertices   %d\ncones                 %d\n", c["prescribed"].get<int>(),
                 c["count"].get<int>());
     if (!c["min_angle"].is_null()) {
       std::printf("min cone angle        %.17g (%.6g pi)\nmax cone angle        %.17g (%.6g pi)\n",
                   c["min_angle"].get<double>(), c["min_angle"].get<double>() / M_PI,
                   c["max_angle"].get<double>(), c["max_angle"].get<double>() / M_PI);
+    }
+    for (const auto& f : c["first_cones"]) {
+      std::printf("  vertex %-8d angle %s\n", f["vertex"].get<int>(),
+                  io::angle_text(f["angle"].get<double>()).c_str());
     }
     if (c["gauss_bonnet_checked"].get<bool>()) {
       std::printf("gauss-bonnet residual %.3e\n", c["gauss_bonnet_residual"].get<double>());
@@ -193,28 +171,18 @@ void print_text(const nlohmann::json& j) {
 
 int run_info(const std::vector<std::string>& argv) {
   ArgSpec spec;
-  spec.flags = {"--json",
-                "--version",
-                "--help",
-                "-h",
-                "--cones-one-based",
-                "--cones-curvature",
-                "--cones-renormalize",
-                "--triangulate"};
-  spec.options = {"--cones", "--cones-format", "--cones-tolerance"};
+  spec.flags = {"--json", "--version", "--help", "-h", "--triangulate"};
+  add_cone_options(&spec);
   Args args;
   std::string error;
   if (!parse_args(argv, spec, &args, &error)) return usage_error(error);
-  if (args.has("--help") || args.has("-h")) return std::printf("%s", kUsage), 0;
+  if (args.has("--help") || args.has("-h")) {
+    return std::printf("%s%s%s", kUsage, kConeOptionsHelp, kUsageTail), 0;
+  }
   if (args.has("--version")) return print_version();
   if (args.positional.size() != 1) return usage_error("expected exactly one MESH argument");
   io::ConeReadOptions copt;
-  if (!cone_options(args, &copt, &error)) return usage_error(error);
-  const std::string cone_opts[] = {"--cones-one-based", "--cones-curvature", "--cones-renormalize",
-                                   "--cones-format", "--cones-tolerance"};
-  for (const auto& o : cone_opts) {
-    if (args.has(o) && !args.has("--cones")) return usage_error(o + " needs --cones FILE");
-  }
+  if (std::string e = read_cone_options(args, &copt); !e.empty()) return usage_error(e);
 
   io::ReadOptions ropt;
   ropt.triangulate_polygons = args.has("--triangulate");
@@ -224,7 +192,7 @@ int run_info(const std::vector<std::string>& argv) {
   if (auto file = args.get("--cones")) {
     auto cones = io::read_cones(*file, lm->topology, copt);
     if (!cones) return input_error(cones.error().message);
-    j["cones"] = cones_json(*file, *cones);
+    j["cones"] = cones_json(*file, *cones, lm->topology);
   }
   if (args.has("--json")) {
     std::printf("%s\n", j.dump(2).c_str());

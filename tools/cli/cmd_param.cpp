@@ -13,70 +13,79 @@
 
 #include "args.h"
 #include "command.h"
+#include "cone_options.h"
 #include "io/cones.h"
 #include "io/metric_file.h"
 #include "io/read_mesh.h"
 #include "io/uv_obj.h"
+#include "layout/uv_normalize.h"
 #include "pipeline/face_bounds_file.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/report_json.h"
+#include "usage.h"
 
 namespace bdflat::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: bdflat param MESH -o OUT.obj [options]\n"
-    "  Bounded-distortion parametrization with prescribed cones [CLW16].\n"
-    "  --cones FILE          Th_hat (one target angle per vertex) or sparse '<vertex> <angle>'\n"
-    "                        (radians). Without: every interior vertex flat, boundary free\n"
-    "  --cones-one-based     sparse vertex indices start at 1\n"
-    "  --cones-curvature     values are curvatures K instead of angles\n"
-    "  --cones-renormalize   spread a small (print-rounding) Gauss-Bonnet residual over the cones\n"
-    "  --variant v1|v2|v3|v4|v5  energy [§8.1] (default v1: min max tau)\n"
-    "  --reference UV.obj    v5: reference map (its vt); default: the input's own vt\n"
-    "  --max-sigma X         sigma_a <= X on every face   (tighter than the variant's wins)\n"
+    "usage: bdflat param MESH -o OUT.obj [options]        (every option: --help-all)\n"
+    "  Bounded-distortion parametrization with prescribed cones [CLW16]. MESH: .obj .off .ply\n"
+    "Inputs\n"
+    "  --cones FILE          target angles: Th_hat (one per vertex) or '<vertex> <angle>' lines\n"
+    "                        (radians, 0-based). Without: interior flat, boundary free\n"
+    "  --cones-one-based  --cones-curvature  --cones-renormalize  --cones-format auto|th_hat|\n"
+    "                        sparse  --cones-tolerance X: how the file is read (--help-all)\n"
+    "Outputs\n"
+    "  -o OUT.obj            UVs (mesh units), written only when flat, else OUT.not_flat.obj\n"
+    "  --uv-normalize        fit the UVs into [0,1]^2 instead, aspect ratio kept\n"
+    "  --report R.json       JSON report: summary, settings, per-iteration log, distortion\n"
+    "  --save-metric FILE    final squared edge lengths, also when not flat (--initial-metric)\n"
+    "  --quiet               only warnings and the final summary line on stderr\n"
+    "Variant and bounds\n"
+    "  --variant V           energy and built-in bounds [CLW16 §8.1], default v1:\n"
+    "                        v1 min max tau (no built-in bounds)\n"
+    "                        v2 area-weighted sigma_a^2 + 1/sigma_b^2 (sigma <= 20, K <= 20)\n"
+    "                        v3 Green-Lagrange (as v2)   v4 min max |eta| (sigma_b >= 1)\n"
+    "                        v5 closest to --reference UV.obj or MESH's vt (sigma <= 3.5)\n"
+    "  --max-sigma X         sigma_a <= X on every face (the tighter of this and the variant's)\n"
     "  --min-sigma X         sigma_b >= X on every face\n"
-    "  --max-k X             K = sigma_a/sigma_b <= X on every face (X > 1)\n"
+    "  --max-k X             conformal distortion sigma_a/sigma_b <= X (X > 1)\n"
     "  --bounds-per-face F   lines '<face> <max_sigma|-> <min_sigma|-> <max_k|->' (0-based)\n"
-    "  --hard-curvature      linearized curvature as equality (Eq. 12) instead of the soft term\n"
-    "  -o OUT.obj            output (written only when flat; else OUT.not_flat.obj)\n"
-    "  --report R.json       JSON report (settings, per-iteration log, distortion, timings)\n"
-    "  --save-metric FILE    write the final squared edge lengths ('v0 v1 l2' per edge), also\n"
-    "                        when not flat (to resume with --initial-metric)\n"
-    "  --initial-metric FILE start SCP from this metric (a --save-metric file of the same mesh,\n"
-    "                        inside the variant's bounds) instead of the input's lengths\n"
-    "  --threads N           OpenMP threads (results are identical for any N)\n"
+    "Limits\n"
+    "  --time-limit S        wall-clock limit in seconds (default: none)\n"
     "  --max-iterations N    SCP iterations (default 500)\n"
-    "  --time-limit S        wall-clock limit in seconds\n"
-    "  --no-cetm             no CETM finisher [§8.2]\n"
-    "  --trust-region        trust region on e/e_l once SCP steps get small (scp::Settings)\n"
-    "  --quiet               no per-iteration progress on stderr\n"
-    "  --dump-socp PREFIX    write SCP subproblem l as PREFIX<l>.cbf (for solver replay)\n"
-    "  --subproblem-tol X    loosest IPM gap/feasibility tolerance of an SCP step (default 1e-4;\n"
-    "                        step l uses clamp(F * |K-K0|, 1e-8, X); 1e-8 = exact solves)\n"
-    "  --subproblem-tol-factor F  (default 1e-4)\n"
+    "  --threads N           OpenMP threads (default: all; the output is identical for any N)\n"
+    "Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
+
+// The SCP internals; defaults are echoed in the report's "settings".
+constexpr const char* kExpertUsage =
+    "Expert options (SCP internals; the report's \"settings\" echoes every value used)\n"
+    "  --initial-metric FILE start from a --save-metric file of the same mesh (inside the\n"
+    "                        bounds) instead of the input's lengths\n"
+    "  --reference UV.obj    v5: the reference map (its vt); default: MESH's own vt\n"
+    "  --curvature-equality  linearized curvature as an equality (Eq. 12), not the soft term\n"
+    "                        (old name --hard-curvature)\n"
+    "  --no-cetm             no CETM (conformal) finisher [§8.2]\n"
+    "  --cetm-below DEG      try CETM once the curvature error < DEG degrees (default 1)\n"
+    "  --cetm-max-energy-growth X  keep a flat CETM metric only if its energy <= X times the\n"
+    "                        SCP iterate's (default 4)\n"
+    "  --no-cetm-fallback    never return a flat CETM metric rejected only for its energy\n"
+    "  --min-change-below DEG  minimal-change SCP steps once the error < DEG degrees and CETM\n"
+    "                        was rejected (default 1; 0: off)  (old --endgame-threshold)\n"
+    "  --min-change-curvature-weight X  weight of their curvature residual (default 1e3)\n"
+    "  --stall-steps K       stop after K steps in a row that each lower the error by less\n"
+    "                        than --stall-fraction F (defaults 3, 0.01; K = 0: off)\n"
+    "  --trust-region        a trust region on e/e_l once SCP steps get small\n"
+    "  --subproblem-tol X    loosest IPM tolerance of an SCP step (default 1e-4; 1e-8: exact)\n"
+    "  --subproblem-tol-factor F  step l uses clamp(F * error, 1e-8, X) (default 1e-4)\n"
     "  --subproblem-max-iter N    IPM iteration cap per SCP step (default: none)\n"
-    "  --cetm-threshold DEG  CETM once |K-K0| < DEG degrees (default 1) [§8.2]\n"
-    "  --endgame-threshold DEG  minimal-change SCP steps once |K-K0| < DEG degrees and CETM\n"
-    "                        was rejected (default 1; 0: off)\n"
-    "  --endgame-lambda X    weight of the curvature residual in endgame steps (default 1e3)\n"
-    "  --endgame-stall-steps K  stop the endgame after K steps in a row that each lower the\n"
-    "                        error by less than --endgame-stall-fraction (default 3; 0: off)\n"
-    "  --endgame-stall-fraction F  (default 0.01)\n"
-    "  --cetm-max-energy-growth X  accept a flat CETM metric only if E <= X * E(e_l) (default 4)\n"
-    "  --no-cetm-fallback    do not return a flat CETM metric rejected only for its energy\n"
-    "                        when the run ends not flat (report: scp.finisher cetm_fallback)\n"
-    "  Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
+    "  --dump-socp PREFIX    write SCP subproblem l as PREFIX<l>.cbf (replay: bdflat socp)\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat param: %s\n%s", msg.c_str(), kUsage);
-  return 2;
-}
+constexpr const char* kCommand = "param";
 
-int fail(const std::string& msg) {
-  std::fprintf(stderr, "bdflat param: %s\n", msg.c_str());
-  return 1;
-}
+int usage_error(const std::string& msg) { return cli::usage_error(kCommand, msg); }
+
+int fail(const std::string& msg) { return failure(kCommand, msg); }
 
 std::string not_flat_name(const std::string& out) {
   const std::string ext = ".obj";
@@ -84,6 +93,32 @@ std::string not_flat_name(const std::string& out) {
     return out.substr(0, out.size() - ext.size()) + ".not_flat.obj";
   }
   return out + ".not_flat.obj";
+}
+
+// Settings messages name the C++ fields (scp.endgame_stall_fraction); the user typed options.
+std::string option_words(std::string msg) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"scp.max_iterations", "--max-iterations"},
+      {"scp.time_limit_s", "--time-limit"},
+      {"scp.cetm_threshold must", "--cetm-below must"},
+      {"scp.subproblem_tol_max", "--subproblem-tol"},
+      {"scp.subproblem_tol_factor", "--subproblem-tol-factor"},
+      {"scp.subproblem_max_iter", "--subproblem-max-iter"},
+      {"scp.cetm_max_energy_growth", "--cetm-max-energy-growth"},
+      {"scp.endgame_threshold", "--min-change-below"},
+      {"scp.endgame_stall_steps", "--stall-steps"},
+      {"scp.endgame_stall_fraction", "--stall-fraction"},
+      {"num_threads", "--threads"},
+      {"bounds: max sigma_a^2", "--max-sigma"},
+      {"bounds: min sigma_b^2", "--min-sigma"},
+      {"bounds: empty bound set: min sigma_b^2", "empty bounds: --min-sigma squared"},
+  };
+  for (const auto& [field, option] : kNames) {
+    if (auto at = msg.find(field); at != std::string::npos) {
+      msg.replace(at, std::string(field).size(), option);
+    }
+  }
+  return msg;
 }
 
 // Fills the numeric and bound settings from the flags; returns "" or the usage error.
@@ -118,41 +153,29 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   if (auto x = a.get_double("--subproblem-tol-factor", &err)) s->scp.subproblem_tol_factor = *x;
   if (auto n = a.get_int("--subproblem-max-iter", &err))
     s->scp.subproblem_max_iter = static_cast<int32_t>(*n);
-  if (auto x = a.get_double("--cetm-threshold", &err)) {
+  if (auto x = a.get_double("--cetm-below", &err)) {
     s->scp.cetm_threshold = *x * std::acos(-1.0) / 180.0;
   }
-  if (auto x = a.get_double("--endgame-threshold", &err)) {
+  if (auto x = a.get_double("--min-change-below", &err)) {
     s->scp.endgame_threshold = *x * std::acos(-1.0) / 180.0;
   }
-  if (auto x = a.get_double("--endgame-lambda", &err)) s->scp.builder.min_change_lambda = *x;
+  if (auto x = a.get_double("--min-change-curvature-weight", &err)) {
+    if (!(*x > 0)) return "--min-change-curvature-weight must be > 0";
+    s->scp.builder.min_change_lambda = *x;
+  }
   if (auto x = a.get_double("--cetm-max-energy-growth", &err)) s->scp.cetm_max_energy_growth = *x;
-  if (auto n = a.get_int("--endgame-stall-steps", &err)) {
+  if (auto n = a.get_int("--stall-steps", &err)) {
     s->scp.endgame_stall_steps = static_cast<int32_t>(*n);
   }
-  if (auto x = a.get_double("--endgame-stall-fraction", &err)) s->scp.endgame_stall_fraction = *x;
+  if (auto x = a.get_double("--stall-fraction", &err)) s->scp.endgame_stall_fraction = *x;
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
   s->scp.cetm_fallback = !a.has("--no-cetm-fallback");
   s->scp.trust_region = a.has("--trust-region");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
-  s->scp.builder.hard_curvature = a.has("--hard-curvature");
-  if (auto st = s->validate(); !st) return st.error().message;
+  s->scp.builder.hard_curvature = a.has("--curvature-equality");
+  if (auto st = s->validate(); !st) return option_words(st.error().message);
   return "";
-}
-
-// Per-vertex target angles: the cone file, or flat interior / free boundary.
-Expected<std::vector<double>> read_targets(const Args& a, const io::LoadedMesh& m) {
-  const mesh::Topology& topo = m.topology;
-  if (auto path = a.get("--cones")) {
-    io::ConeReadOptions opt;
-    opt.one_based = a.has("--cones-one-based");
-    opt.values_are_curvature = a.has("--cones-curvature");
-    opt.renormalize = a.has("--cones-renormalize");
-    auto c = io::read_cones(*path, topo, opt);
-    if (!c) return c.error();
-    return c->theta_hat;
-  }
-  return io::flat_targets(topo);
 }
 
 Status write_json(const std::string& path, const nlohmann::json& j) {
@@ -169,13 +192,18 @@ Status write_json(const std::string& path, const nlohmann::json& j) {
   return ok();
 }
 
-int run_param(const std::vector<std::string>& argv) {
+ArgSpec param_spec() {
   ArgSpec spec;
-  spec.flags = {
-      "--help",    "-h",      "--cones-one-based", "--cones-curvature", "--cones-renormalize",
-      "--no-cetm", "--quiet", "--hard-curvature",  "--trust-region",    "--no-cetm-fallback"};
-  spec.options = {"--cones",
-                  "--variant",
+  spec.flags = {"--help",
+                "-h",
+                "--help-all",
+                "--no-cetm",
+                "--quiet",
+                "--trust-region",
+                "--no-cetm-fallback",
+                "--uv-normalize",
+                "--curvature-equality"};
+  spec.options = {"--variant",
                   "--reference",
                   "--max-sigma",
                   "--min-sigma",
@@ -192,84 +220,215 @@ int run_param(const std::vector<std::string>& argv) {
                   "--subproblem-tol",
                   "--subproblem-tol-factor",
                   "--subproblem-max-iter",
-                  "--cetm-threshold",
-                  "--endgame-threshold",
-                  "--endgame-lambda",
+                  "--cetm-below",
+                  "--min-change-below",
+                  "--min-change-curvature-weight",
                   "--cetm-max-energy-growth",
-                  "--endgame-stall-steps",
-                  "--endgame-stall-fraction"};
+                  "--stall-steps",
+                  "--stall-fraction"};
+  spec.aliases = {{"--hard-curvature", "--curvature-equality"},
+                  {"--cetm-threshold", "--cetm-below"},
+                  {"--endgame-threshold", "--min-change-below"},
+                  {"--endgame-lambda", "--min-change-curvature-weight"},
+                  {"--endgame-stall-steps", "--stall-steps"},
+                  {"--endgame-stall-fraction", "--stall-fraction"}};
+  add_cone_options(&spec);
+  return spec;
+}
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+// The CETM row's outcome in words: what the Newton finisher reached and what became of it
+// (cetm_attempt.cpp appends "(<reason>: rejected...)" to the Newton status).
+std::string cetm_words(const scp::IterationRecord& r, double flat_tol) {
+  if (r.step > 0) return "flat, accepted";
+  if (r.ipm_status.rfind("error: ", 0) == 0) return "failed: " + r.ipm_status.substr(7);
+  const size_t open = r.ipm_status.find(" (");
+  if (open == std::string::npos) return "no valid flat metric (Newton: " + r.ipm_status + ")";
+  std::string reason = r.ipm_status.substr(open + 2);
+  if (!reason.empty() && reason.back() == ')') reason.pop_back();
+  if (auto at = reason.find(": rejected"); at != std::string::npos) reason.erase(at, 10);
+  return std::string(r.curvature_error <= flat_tol ? "flat" : "not flat") +
+         " but rejected: " + reason;
+}
+
+void print_legend() {
+  std::fputs(
+      "progress, one line per iteration: kind (scp: a [CLW16] step; min-change: a minimal-\n"
+      "  change step; cetm: the conformal finisher), SCP iteration, error = max |K - K0| over\n"
+      "  the vertices in degrees, energy of the variant, weight of the curvature term, step =\n"
+      "  the fraction of the step taken (0: none), ipm = interior-point iterations, status\n"
+      "  (tol: its tolerance), seconds\n",
+      stderr);
+}
+
+void print_row(const scp::IterationRecord& r, double flat_tol) {
+  if (r.fallback) {
+    std::fprintf(stderr, "fallback   %4d  error %.3e deg  energy %.6g  %s  %.2fs\n", r.iteration,
+                 r.curvature_error * kDeg, r.energy, r.ipm_status.c_str(), r.seconds);
+  } else if (r.cetm) {
+    std::fprintf(stderr, "cetm       %4d  error %.3e deg  energy %.6g  newton %d: %s  %.2fs\n",
+                 r.iteration, r.curvature_error * kDeg, r.energy, r.ipm_iterations,
+                 cetm_words(r, flat_tol).c_str(), r.seconds);
+  } else {
+    std::fprintf(stderr,
+                 "%s %4d  error %.3e deg  energy %.6g  weight %.3g  step %.4g  ipm %d %s (tol "
+                 "%.0e)  %.2fs\n",
+                 r.endgame ? "min-change" : "scp       ", r.iteration, r.curvature_error * kDeg,
+                 r.energy, r.lambda, r.step, r.ipm_iterations, r.ipm_status.c_str(), r.ipm_tol,
+                 r.seconds);
+  }
+}
+
+// "cones: FILE: <convention>" and the first few cones, in the file's numbering too.
+void print_cones(const std::string& path, const io::ConeTargets& c, const mesh::Topology& topo) {
+  std::fprintf(stderr, "cones: %s: %s; %d prescribed vertices, %d cones\n", path.c_str(),
+               io::describe_convention(c).c_str(), c.num_prescribed, c.num_cones);
+  const std::vector<mesh::Index> first = io::first_cones(c, topo, 5);
+  for (mesh::Index v : first) {
+    const auto sv = static_cast<size_t>(v);
+    const size_t line = sv < c.source_line.size() ? c.source_line[sv] : 0;
+    std::string where = line > 0 ? " (line " + std::to_string(line) + ")" : "";
+    std::fprintf(stderr, "  vertex %d%s: angle %s\n", v, where.c_str(),
+                 io::angle_text(c.theta_hat[sv]).c_str());
+  }
+  if (c.num_cones > static_cast<mesh::Index>(first.size())) {
+    std::fprintf(stderr, "  ... (%d more; the report's \"targets\" lists all)\n",
+                 c.num_cones - static_cast<mesh::Index>(first.size()));
+  }
+}
+
+// One run of `bdflat param` after the command line was read.
+class ParamRun {
+ public:
+  ParamRun(const Args& a, pipeline::Settings s) : a_(a), s_(std::move(s)) {
+    inputs_.mesh_path = a.positional[0];
+    inputs_.cones_path = a.get("--cones").value_or("");
+    quiet_ = a.has("--quiet");
+  }
+
+  int run(const io::ConeReadOptions& cone_options) {
+    auto loaded = io::load_mesh(inputs_.mesh_path);
+    if (!loaded) return input_error(loaded.error().message);
+    const mesh::Topology& topo = loaded->topology;
+    std::vector<double> theta;
+    if (!inputs_.cones_path.empty()) {
+      auto c = io::read_cones(inputs_.cones_path, topo, cone_options);
+      if (!c) return input_error(c.error().message);
+      inputs_.cones_convention = io::describe_convention(*c);
+      inputs_.cone_warnings = c->warnings;
+      if (!quiet_) print_cones(inputs_.cones_path, *c, topo);
+      for (const auto& w : c->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+      theta = std::move(c->theta_hat);
+    } else {
+      auto t = io::flat_targets(topo);
+      if (!t) return input_error(t.error().message);
+      theta = std::move(*t);
+    }
+    if (auto path = a_.get("--bounds-per-face")) {
+      auto fb = pipeline::read_face_bounds(*path, topo.num_faces);
+      if (!fb) return input_error(fb.error().message);
+      s_.bounds.per_face = std::move(*fb);
+    }
+    if (auto path = a_.get("--initial-metric")) {
+      auto m = io::read_metric(*path, topo);
+      if (!m) return input_error(m.error().message);
+      s_.scp.initial_metric = std::move(*m);
+    }
+    if (auto ref = a_.get("--reference")) {
+      auto rm = io::read_mesh(*ref);
+      if (!rm) return input_error(rm.error().message);
+      if (rm->faces != loaded->mesh.faces || rm->face_uvs.size() != rm->faces.size()) {
+        return input_error(*ref + ": reference must have the input's faces, each with vt indices");
+      }
+      s_.reference_uvs = rm->uvs;
+      s_.reference_face_uvs = rm->face_uvs;
+    }
+    if (!quiet_) {
+      std::fprintf(stderr, "%s: %d vertices, %d faces, genus %d, %zu boundary loops; variant %s\n",
+                   inputs_.mesh_path.c_str(), topo.num_vertices, topo.num_faces, topo.genus(),
+                   topo.boundary_loops.size(), variants::to_string(s_.scp.builder.variant));
+      print_legend();
+    }
+    const double flat_tol = s_.scp.flat_tol_abs;
+    auto progress = [this, flat_tol](const scp::IterationRecord& r) {
+      if (!quiet_) print_row(r, flat_tol);
+    };
+    auto rep = pipeline::parametrize(loaded->mesh, topo, theta, s_, progress);
+    if (!rep) return input_error(option_words(rep.error().message));
+    return finish(*loaded, theta, *rep);
+  }
+
+ private:
+  // A failure before any result: the one-line message, and the report says "error".
+  int input_error(const std::string& msg) {
+    if (auto path = a_.get("--report")) {
+      (void)write_json(*path, pipeline::error_report_json(msg, s_, inputs_));
+    }
+    return fail(msg);
+  }
+
+  int finish(const io::LoadedMesh& m, const std::vector<double>& theta, pipeline::Report& rep) {
+    const mesh::Topology& topo = m.topology;
+    if (auto path = a_.get("--save-metric")) {
+      if (auto w = io::write_metric(*path, topo, rep.scp.e); !w) return fail(w.error().message);
+    }
+    const bool flat = rep.status == pipeline::Status::kFlat;
+    const std::string out = *a_.get("-o");
+    inputs_.output = flat ? out : not_flat_name(out);
+    const bool normalize = a_.has("--uv-normalize");
+    double uv_scale = 1.0;
+    if (normalize) uv_scale = layout::normalize_uvs(&rep.layout.uvs);
+    auto st = io::write_uv_obj(inputs_.output, m.mesh, rep.layout.uvs,
+                               rep.cut.cut_mesh.face_cut_vertices);
+    if (!st) return fail(st.error().message);
+    if (auto path = a_.get("--report")) {
+      nlohmann::json j = pipeline::report_json(rep, topo, theta, inputs_);
+      j["uv"] = {{"units", normalize ? "unit_square" : "mesh"}, {"scale", uv_scale}};
+      if (auto w = write_json(*path, j); !w) return fail(w.error().message);
+    }
+    if (!flat) {
+      return fail(std::string(scp::to_string(rep.status)) + ": " + rep.message + " -> " +
+                  inputs_.output);
+    }
+    std::fprintf(stderr,
+                 "bdflat param: flat after %d SCP iterations (finisher %s), %.2f s: max sqrt(tau) "
+                 "%.6g, max k %.4g, %d flips -> %s\n",
+                 rep.scp.iterations, scp::to_string(rep.scp.finisher), rep.timings.total_s,
+                 rep.distortion.sqrt_tau.max, rep.distortion.k.max, rep.flips,
+                 inputs_.output.c_str());
+    return 0;
+  }
+
+  const Args& a_;
+  pipeline::Settings s_;
+  pipeline::RunInputs inputs_;
+  bool quiet_ = false;
+};
+
+int run_param(const std::vector<std::string>& argv) {
   Args a;
   std::string err;
-  if (!parse_args(argv, spec, &a, &err)) return usage_error(err);
+  if (!parse_args(argv, param_spec(), &a, &err)) return usage_error(err);
+  if (a.has("--help-all")) {
+    std::printf("%sHow the cone file is read\n%s%s", kUsage, kConeOptionsHelp, kExpertUsage);
+    return 0;
+  }
   if (a.has("--help") || a.has("-h")) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  if (a.positional.size() != 1) return usage_error("expected exactly one MESH");
+  if (a.positional.size() != 1) {
+    return usage_error(a.positional.empty() ? "missing MESH"
+                                            : "expected one MESH, got " +
+                                                  std::to_string(a.positional.size()) + " files");
+  }
   if (!a.get("-o")) return usage_error("-o OUT.obj is required");
+  io::ConeReadOptions cone_options;
+  if (std::string e = read_cone_options(a, &cone_options); !e.empty()) return usage_error(e);
   pipeline::Settings s;
   if (std::string e = read_settings(a, &s); !e.empty()) return usage_error(e);
-  const std::string out = *a.get("-o");
-
-  auto loaded = io::load_mesh(a.positional[0]);
-  if (!loaded) return fail(loaded.error().message);
-  const mesh::Topology& topo = loaded->topology;
-  auto theta = read_targets(a, *loaded);
-  if (!theta) return fail(theta.error().message);
-  if (auto path = a.get("--bounds-per-face")) {
-    auto fb = pipeline::read_face_bounds(*path, topo.num_faces);
-    if (!fb) return fail(fb.error().message);
-    s.bounds.per_face = std::move(*fb);
-  }
-  if (auto path = a.get("--initial-metric")) {
-    auto m = io::read_metric(*path, topo);
-    if (!m) return fail(m.error().message);
-    s.scp.initial_metric = std::move(*m);
-  }
-  if (auto ref = a.get("--reference")) {
-    auto rm = io::read_mesh(*ref);
-    if (!rm) return fail(rm.error().message);
-    if (rm->faces != loaded->mesh.faces || rm->face_uvs.size() != rm->faces.size()) {
-      return fail(*ref + ": reference must have the input's faces, each with vt indices");
-    }
-    s.reference_uvs = rm->uvs;
-    s.reference_face_uvs = rm->face_uvs;
-  }
-  const bool quiet = a.has("--quiet");
-  auto progress = [quiet](const scp::IterationRecord& r) {
-    if (quiet) return;
-    std::fprintf(stderr,
-                 "%s %4d  |K-K0| %.3e  E %.6g  lambda %.3g  step %.4g  ipm %d %s (tol %.0e)  "
-                 "%.2fs\n",
-                 r.fallback ? "fallback"
-                 : r.cetm   ? "cetm"
-                            : (r.endgame ? "end " : "scp "),
-                 r.iteration, r.curvature_error, r.energy, r.lambda, r.step, r.ipm_iterations,
-                 r.ipm_status.c_str(), r.ipm_tol, r.seconds);
-  };
-  auto rep = pipeline::parametrize(loaded->mesh, topo, *theta, s, progress);
-  if (!rep) return fail(rep.error().message);
-  if (auto path = a.get("--save-metric")) {
-    if (auto w = io::write_metric(*path, topo, rep->scp.e); !w) return fail(w.error().message);
-  }
-  const bool flat = rep->status == pipeline::Status::kFlat;
-  const std::string target = flat ? out : not_flat_name(out);
-  auto st =
-      io::write_uv_obj(target, loaded->mesh, rep->layout.uvs, rep->cut.cut_mesh.face_cut_vertices);
-  if (!st) return fail(st.error().message);
-  if (auto path = a.get("--report")) {
-    const nlohmann::json j = pipeline::report_json(
-        *rep, topo, *theta, {a.positional[0], a.get("--cones").value_or(""), target});
-    if (auto w = write_json(*path, j); !w) return fail(w.error().message);
-  }
-  if (!flat) {
-    return fail(std::string(scp::to_string(rep->status)) + ": " + rep->message + " -> " + target);
-  }
-  if (!quiet) {
-    std::fprintf(stderr, "bdflat param: flat: %s -> %s (max sqrt(tau) %.6g)\n",
-                 rep->message.c_str(), target.c_str(), rep->distortion.sqrt_tau.max);
-  }
-  return 0;
+  return ParamRun(a, std::move(s)).run(cone_options);
 }
 
 const RegisterCommand kRegister("param",

@@ -12,6 +12,7 @@
 #include "command.h"
 #include "ipm/cbf.h"
 #include "ipm/solver.h"
+#include "usage.h"
 
 namespace bdflat::cli {
 namespace {
@@ -32,10 +33,7 @@ constexpr const char* kUsage =
     "  --verbose     one line per IPM iteration (text mode only)\n"
     "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error.\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat socp: %s\n%s", msg.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& msg) { return cli::usage_error("socp", msg); }
 
 // Settings from the options; returns false (and *error) on a bad value.
 bool make_settings(const Args& args, ipm::Settings* s, std::string* error) {
@@ -151,7 +149,8 @@ void print_text(const std::string& path,
 
 int run_socp(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--json", "--verbose", "--help", "-h"},
-                     {"--tol", "--max-iter", "--threads", "--kkt", "--equilibrate"}};
+                     {"--tol", "--max-iter", "--threads", "--kkt", "--equilibrate"},
+                     {}};
   Args args;
   std::string error;
   if (!parse_args(argv, spec, &args, &error)) return usage_error(error);

@@ -19,12 +19,23 @@ std::map<std::string, Command>& command_registry() {
 }  // namespace bdflat::cli
 
 namespace {
-void print_usage() {
-  std::fprintf(stderr, "usage: bdflat <command> [options]   (bdflat <command> --help)\n\n");
+
+#ifndef BDFLAT_VERSION
+#define BDFLAT_VERSION "unknown"
+#endif
+
+// The command list; stdout for --help (so `bdflat --help | less` works), stderr on errors.
+void print_usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: bdflat <command> [options]      bdflat <command> --help: its options\n"
+               "Bounded-distortion parametrization of triangle meshes with prescribed cones\n"
+               "[CLW16]. Commands:\n");
   for (const auto& [name, cmd] : bdflat::cli::command_registry()) {
-    std::fprintf(stderr, "  %-8s %s\n", name.c_str(), cmd.summary.c_str());
+    std::fprintf(to, "  %-8s %s\n", name.c_str(), cmd.summary.c_str());
   }
+  std::fprintf(to, "  --version  the bdflat version (bdflat info --version: also the BLAS)\n");
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,19 +50,22 @@ int main(int argc, char** argv) {
     execv("/proc/self/exe", argv);
   }
   if (argc < 2) {
-    print_usage();
+    print_usage(stderr);
     return 2;
   }
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
-    print_usage();
+    print_usage(stdout);
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    std::printf("bdflat %s\n", BDFLAT_VERSION);
     return 0;
   }
   auto& registry = bdflat::cli::command_registry();
   auto it = registry.find(name);
   if (it == registry.end()) {
-    std::fprintf(stderr, "bdflat: unknown command '%s'\n\n", name.c_str());
-    print_usage();
+    std::fprintf(stderr, "bdflat: unknown command '%s' (see 'bdflat --help')\n", name.c_str());
     return 2;
   }
   std::vector<std::string> args(argv + 2, argv + argc);

@@ -1,0 +1,46 @@
+// Helpers of the CLI tests (one executable, bdflat_tests_cli): the paths they use, a
+// per-process scratch directory removed when the binary exits, and reading a file whole.
+#pragma once
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <system_error>
+
+namespace bdflat::cli_test {
+
+inline const std::string kExe = BDFLAT_EXE;                 // the bdflat under test
+inline const std::string kData = BDFLAT_TEST_DATA_DIR;      // tests/data
+inline const std::string kShared = BDFLAT_SHARED_DATA_DIR;  // ../shared/data (may be absent)
+inline const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
+
+inline std::filesystem::path scratch_dir() {
+  return std::filesystem::temp_directory_path() / ("bdflat_cli_test_" + std::to_string(::getpid()));
+}
+
+// Removes the scratch directory at exit (one object for the whole binary).
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    std::error_code ec;
+    std::filesystem::remove_all(scratch_dir(), ec);
+  }
+};
+inline const ScratchCleanup kScratchCleanup;
+
+// A path NAME inside the scratch directory (created on first use).
+inline std::filesystem::path scratch(const std::string& name) {
+  std::filesystem::create_directories(scratch_dir());
+  return scratch_dir() / name;
+}
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace bdflat::cli_test

@@ -1,0 +1,21 @@
+#include "usage.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace bdflat::cli {
+
+int usage_error(const std::string& command, const std::string& message) {
+  std::fprintf(stderr, "bdflat %s: %s (see 'bdflat %s --help')\n", command.c_str(), message.c_str(),
+               command.c_str());
+  return kExitUsage;
+}
+
+int failure(const std::string& command, const std::string& message) {
+  std::string one_line = message;
+  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+  std::fprintf(stderr, "bdflat %s: %s\n", command.c_str(), one_line.c_str());
+  return kExitFailure;
+}
+
+}  // namespace bdflat::cli
