@@ -1,5 +1,5 @@
 // Benchmarks of the SOCP solver on the synthetic V1-shaped problem (bench/synthetic_socp.h,
-// notes/socp-solvers.md §5): BM_Ipm_SolveSynthetic/<triangles> (full solves, counters
+// docs/design.md §3): BM_Ipm_SolveSynthetic/<triangles> (full solves, counters
 // ipm_iters, s_per_iter, factorizations, refine_steps), BM_Ipm_SolveSyntheticLarge/270000
 // (separately filterable), BM_Ipm_KktFactor/<triangles>/<path> (one numeric
 // factorization of the normal-equation KKT per CHOLMOD ordering / dense-column choice).

@@ -1,5 +1,5 @@
-// Synthetic SOCP of the V1 shape [CLW16 §8.1, DESIGN "Worked example"] for benchmarks
-// and tests (notes/socp-solvers.md §5): a jittered grid mesh with a random diagonal per
+// Synthetic SOCP of the V1 shape [CLW16 §8.1, docs/design.md §3] for benchmarks
+// and tests (docs/design.md §3): a jittered grid mesh with a random diagonal per
 // quad; unknowns (e, t, u), e = squared edge lengths; per triangle two Q³ cones
 //   (t - A_i(e), η1_i(e), η2_i(e)) ∈ Q³   (σ1² = A + |η| <= t, t shared: dense column)
 //   (A_i(e) - 1, η1_i(e), η2_i(e)) ∈ Q³   (σ2² = A - |η| >= 1)

@@ -1,5 +1,5 @@
 // Conic Benchmark Format (CBF, version 3) reader and writer for ipm::Problem
-// [Friberg 2014, "The Conic Benchmark Format"; notes/socp-solvers.md §4].
+// [Fri14: Friberg 2014, "The Conic Benchmark Format"; docs/design.md §5.3].
 // CBF states constraints as  A_cbf x + b_cbf ∈ K  (ECOS form: G = -A_cbf, h = b_cbf).
 // Invariant: write_cbf -> read_cbf reproduces q, G, h, A, b, cones, objective_offset
 // bit for bit when P = 0 (numbers are written with %.17g).

@@ -13,7 +13,7 @@
 // nearly equal terms. S is quasidefinite (H0 > 0, -(Ω^{-1} + δ) < 0): an LDL' in any symmetric
 // order exists with one negative pivot per group [Vanderbei 1995]; MUMPS factors it in our
 // METIS order (kernels/quasidefinite_ldl.h). A 12-entry curvature row costs a 12x12 dense
-// block in H but 13 entries here (notes/socp-solvers.md §6: ~7x fewer flops).
+// block in H but 13 entries here (docs/design.md §5.2).
 // Invariant: S_'s first H_.nonZeros() values are H_'s.
 #include <algorithm>
 #include <cmath>

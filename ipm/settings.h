@@ -1,5 +1,5 @@
 // ipm::Settings: every knob of the interior-point solver, with defaults (Clarabel/ECOS
-// values, see notes/socp-solvers.md §1). validate() names the first bad field.
+// values, see docs/design.md §5.1). validate() names the first bad field.
 #pragma once
 
 #include <cstdint>

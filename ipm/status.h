@@ -1,4 +1,4 @@
-// ipm::Status: the outcome of a solve (not an error; STYLE §3.4 kind 3).
+// ipm::Status: the outcome of a solve (not an error; docs/design.md §4, kind 3).
 // Note: inside namespace bdflat::ipm, `Status` is this enum; the Expected-based
 // bdflat::Status is always written fully qualified there.
 #pragma once

@@ -1,4 +1,4 @@
-// Expected<T>: a value or an Error, for bad input and setup failures (STYLE §3.4,
+// Expected<T>: a value or an Error, for bad input and setup failures (docs/design.md §4,
 // kind 2). Solver outcomes are not errors: they are status enums in results.
 // Migrate to std::expected under C++23.
 #pragma once

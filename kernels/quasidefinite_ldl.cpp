@@ -20,7 +20,7 @@ constexpr int kMaxMemoryRetries = 3;          // doublings of ICNTL(14) after IN
 // ICNTL(7) = 1: the pivot order is ours. The Debian build of MUMPS has no METIS, SCOTCH (3) is
 // randomized (results differ run to run) and PORD (4) aborts the process on tiny graphs ("no
 // valid number of stages in multisector"); CHOLMOD's METIS order gives 2-3x less fill than
-// MUMPS's AMF on the V1 KKT matrix (notes/socp-solvers.md §6).
+// MUMPS's AMF on the V1 KKT matrix (docs/design.md §5.2).
 constexpr MUMPS_INT kOrderingGiven = 1;
 
 FactorStatus map_error(MUMPS_INT info1) {

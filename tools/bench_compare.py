@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Compare Google Benchmark JSON output with a stored baseline (STYLE §3.7).
+"""Compare Google Benchmark JSON output with a stored baseline (docs/design.md §6).
 
     tools/bench_compare.py BASELINE.json CURRENT.json [--time] [--time-tolerance 0.10]
                            [--counters ipm_iters,factorizations,refine_steps]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Layers point down only: tools -> src -> ipm -> kernels (DESIGN.md §2).
+# Layers point down only: tools -> src -> ipm -> kernels (docs/design.md §2).
 # Fails (exit 1) listing every #include that points up or sideways into a
 # module that is not a declared dependency.
 set -uo pipefail

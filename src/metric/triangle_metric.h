@@ -141,7 +141,7 @@ struct Quadratic3 {
 // E_GLD = (A − A0)² + 4|η − η0|² [CLW16 Eq. 10] against reference coordinates (A0, η0) of
 // the same chart: P = 2(A Aᵀ + 4 re reᵀ + 4 im imᵀ), q = −2(A0 A + 4 Re η0 re + 4 Im η0 im),
 // c = A0² + 4|η0|². With ref = {1, 0, 0} this is Eq. 10's E_GL = ½‖M − I‖²_F
-// (Distortion::e_gl is ‖M − I‖²_F, the DESIGN.md V3 form, i.e. twice this).
+// (Distortion::e_gl is ‖M − I‖²_F, the v3 form of docs/design.md §1, i.e. twice this).
 [[nodiscard]] Quadratic3 e_gld_quadratic(const LinearMetricMap& map, const MetricCoords& ref);
 
 // ---- Gradients w.r.t. l1 (closed form; A, η linear so only |η| is nonlinear):

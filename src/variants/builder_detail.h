@@ -1,5 +1,5 @@
 // Internal helpers of ProblemBuilder: triplet assembly of the curvature rows and value-slot
-// lookup in a compressed column-major matrix (for the fixed-pattern refill [DESIGN §2]).
+// lookup in a compressed column-major matrix (for the fixed-pattern refill, docs/design.md §2).
 #pragma once
 
 #include <Eigen/SparseCore>

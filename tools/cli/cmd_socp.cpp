@@ -1,5 +1,5 @@
 // `bdflat socp FILE.cbf`: solve a Conic Benchmark Format file with ipm::Solver (the
-// solver used by every SCP step, DESIGN §2) and report status, objective, iterations and
+// solver used by every SCP step, docs/design.md §5) and report status, objective, iterations and
 // time, as text or JSON. Exit codes: 0 solved / almost solved, 1 any other solver status
 // or a solver setup failure, 2 usage errors and unreadable or malformed files (the
 // message names file and line).
