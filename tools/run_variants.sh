@@ -6,7 +6,7 @@
 # the mesh's own vt for penner-closed-myles (a peer's seamless UV), else the V1 output of the same
 # model (run first, into OUT_DIR/<tag>_v1.obj).
 # Usage: tools/run_variants.sh [OUT_DIR]   (env: BDFLAT, VARIANTS, MODELS, TIME_LIMIT, THREADS,
-#   EXTRA_ARGS: more `bdflat param` arguments for every run, e.g. "--endgame-threshold 0";
+#   EXTRA_ARGS: more `bdflat param` arguments for every run, e.g. "--min-change-below 0";
 #   SAVE_METRIC=1: also --save-metric OUT_DIR/<tag>.metric, to resume with --initial-metric)
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

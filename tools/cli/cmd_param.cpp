@@ -1,8 +1,10 @@
 // `bdflat param MESH -o OUT.obj [...]`: bounded-distortion global parametrization with
 // prescribed cones [CLW16 §6-§8] through pipeline::parametrize. Writes OUT.obj (original v,
 // vt per cut-mesh vertex, f v/vt) only for a flat, verified result; a non-flat metric is laid
-// out into OUT.not_flat.obj instead. Exit codes: 0 flat and verified, 1 not flat / failed
-// stage / unreadable input, 2 usage error.
+// out into OUT.not_flat.obj instead. stderr: how the cones were read, a legend and one line per
+// iteration (unless --quiet), then one summary line; a failure is one line, and --report is
+// written for it too (status "error"). Exit codes: 0 flat and verified, 1 not flat / failed
+// stage / unreadable input, 2 usage error (one line, see usage.h).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -280,7 +282,8 @@ void print_row(const scp::IterationRecord& r, double flat_tol) {
   }
 }
 
-// "cones: FILE: <convention>" and the first few cones, in the file's numbering too.
+// "cones: FILE: <convention>" and the first few cones with the file line each came from, so a
+// wrong index base or value kind shows before the run (issue 16: kitten cones one vertex off).
 void print_cones(const std::string& path, const io::ConeTargets& c, const mesh::Topology& topo) {
   std::fprintf(stderr, "cones: %s: %s; %d prescribed vertices, %d cones\n", path.c_str(),
                io::describe_convention(c).c_str(), c.num_prescribed, c.num_cones);
