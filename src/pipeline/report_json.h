@@ -25,8 +25,8 @@ struct RunInputs {
   std::string output;      // the UV OBJ written ("" when none)
   // How the cone file was read (io::describe_convention) and its warnings; "" / empty
   // without a cone file.
-  std::string cones_convention;
-  std::vector<std::string> cone_warnings;
+  std::string cones_convention = {};
+  std::vector<std::string> cone_warnings = {};
 };
 
 // report_json(r) plus "input" (paths, cone convention and warnings, topology counts),

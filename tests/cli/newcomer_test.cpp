@@ -33,7 +33,7 @@ struct Run {
   std::string out, err;
 };
 
-Run bdflat(const std::string& args) {
+Run run_bdflat(const std::string& args) {
   static int n = 0;
   const std::string base = tmp("run" + std::to_string(n++));
   const int st =
@@ -52,15 +52,15 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 }  // namespace
 
 TEST_CASE("cli.newcomer.top_level_help_and_version_go_to_stdout") {
-  const Run h = bdflat("--help");
+  const Run h = run_bdflat("--help");
   CHECK(h.code == 0);
   CHECK(has(h.out, "param"));
   CHECK(has(h.out, "info"));
   CHECK(h.err.empty());
-  const Run v = bdflat("--version");
+  const Run v = run_bdflat("--version");
   CHECK(v.code == 0);
   CHECK(v.out.rfind("bdflat ", 0) == 0);
-  const Run u = bdflat("nope");
+  const Run u = run_bdflat("nope");
   CHECK(u.code == 2);
   CHECK(lines(u.err) == 1);
   CHECK(has(u.err, "unknown command 'nope' (see 'bdflat --help')"));
@@ -68,14 +68,14 @@ TEST_CASE("cli.newcomer.top_level_help_and_version_go_to_stdout") {
 
 TEST_CASE("cli.newcomer.help_of_every_command_fits_a_screen") {
   for (const char* cmd : {"param", "info", "socp"}) {
-    const Run h = bdflat(std::string(cmd) + " --help");
+    const Run h = run_bdflat(std::string(cmd) + " --help");
     INFO(cmd << ":\n" << h.out);
     CHECK(h.code == 0);
     CHECK(lines(h.out) <= 30);
     std::istringstream in(h.out);
     for (std::string line; std::getline(in, line);) CHECK(line.size() <= 92);
   }
-  const Run p = bdflat("param --help");
+  const Run p = run_bdflat("param --help");
   for (const char* group : {"Inputs\n", "Outputs\n", "Variant and bounds\n", "Limits\n"}) {
     CHECK(has(p.out, group));
   }
@@ -83,7 +83,7 @@ TEST_CASE("cli.newcomer.help_of_every_command_fits_a_screen") {
   CHECK(has(p.out, "v5 closest to --reference"));
   CHECK(has(p.out, "(default: none)"));      // --time-limit says its default
   CHECK_FALSE(has(p.out, "--stall-steps"));  // expert options only under --help-all
-  const Run all = bdflat("param --help-all");
+  const Run all = run_bdflat("param --help-all");
   CHECK(all.code == 0);
   CHECK(has(all.out, "--stall-steps"));
   CHECK(has(all.out, "--min-change-below"));
@@ -108,7 +108,7 @@ TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
       {"socp", "bdflat socp: expected exactly one FILE.cbf (see 'bdflat socp --help')"},
   };
   for (const Case& c : cases) {
-    const Run r = bdflat(c.args);
+    const Run r = run_bdflat(c.args);
     INFO(c.args << " -> " << r.err);
     CHECK(r.code == 2);
     CHECK(lines(r.err) == 1);
@@ -121,7 +121,7 @@ TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
 TEST_CASE("cli.newcomer.closed_mesh_without_cones_explains_gauss_bonnet_and_reports") {
   const std::string out = tmp("sphere.obj"), rep = tmp("sphere.json");
   write(out, "# a good result of an earlier run\n");
-  const Run r = bdflat("param " + kData + "/cube.obj -o " + out + " --report " + rep);
+  const Run r = run_bdflat("param " + kData + "/cube.obj -o " + out + " --report " + rep);
   CHECK(r.code == 1);
   CHECK(lines(r.err) == 1);
   CHECK(has(r.err, "closed surface (a sphere, chi = 2)"));
@@ -143,16 +143,16 @@ TEST_CASE("cli.newcomer.cone_convention_is_visible_and_mistakes_are_caught") {
         "4 3.141592653589793\n");
   // Forgetting --cones-one-based: index 4 is out of range and the message says why.
   const std::string rep = tmp("tet1.json");
-  const Run bad =
-      bdflat("param " + tet + " --cones " + one_based + " -o " + tmp("t.obj") + " --report " + rep);
+  const Run bad = run_bdflat("param " + tet + " --cones " + one_based + " -o " + tmp("t.obj") +
+                             " --report " + rep);
   CHECK(bad.code == 1);
   CHECK(lines(bad.err) == 1);
   CHECK(has(bad.err, "vertex index 4 out of range"));
   CHECK(has(bad.err, "add --cones-one-based"));
   CHECK(nlohmann::json::parse(slurp(rep))["status"] == "error");
   // With it: stderr and the report name the convention and list the cones.
-  const Run ok = bdflat("param " + tet + " --cones " + one_based + " --cones-one-based -o " +
-                        tmp("t.obj") + " --report " + rep);
+  const Run ok = run_bdflat("param " + tet + " --cones " + one_based + " --cones-one-based -o " +
+                            tmp("t.obj") + " --report " + rep);
   CHECK(ok.code == 0);
   CHECK(has(ok.err, "1-based indices (--cones-one-based), values are angles (radians)"));
   CHECK(has(ok.err, "vertex 0 (line 1): angle 180 deg = 1 pi"));
@@ -162,12 +162,12 @@ TEST_CASE("cli.newcomer.cone_convention_is_visible_and_mistakes_are_caught") {
   // Curvatures given as angles (all negative): the hint names --cones-curvature.
   const std::string curv = tmp("neg.cones");
   write(curv, "0 -1.5\n1 -1.5\n");
-  const Run c = bdflat("param " + tet + " --cones " + curv + " -o " + tmp("t.obj"));
+  const Run c = run_bdflat("param " + tet + " --cones " + curv + " -o " + tmp("t.obj"));
   CHECK(c.code == 1);
   CHECK(has(c.err, "add --cones-curvature"));
   // A Th_hat file: stderr says so, with the first cones in degrees and multiples of pi.
-  const Run th =
-      bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " + tmp("c.obj"));
+  const Run th = run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
+                            tmp("c.obj"));
   CHECK(th.code == 0);
   CHECK(has(th.err, "Th_hat (one value per vertex, file order), values are angles (radians)"));
   CHECK(has(th.err, "vertex 0 (line 1): angle 270 deg = 1.5 pi"));
@@ -184,11 +184,11 @@ TEST_CASE("cli.newcomer.kitten_one_based_curvature_file_shows_its_reading") {
   // shows vertex 484 at line 1; read 1-based, vertex 483.
   const std::string base = "info " + dir + "/kitten.obj --cones " + dir +
                            "/kitten-cones.txt --cones-curvature --cones-renormalize";
-  const Run zero = bdflat(base);
+  const Run zero = run_bdflat(base);
   CHECK(zero.code == 0);
   CHECK(has(zero.out, "0-based indices, values are curvatures"));
   CHECK(has(zero.out, "vertex 484 "));
-  const Run one = bdflat(base + " --cones-one-based");
+  const Run one = run_bdflat(base + " --cones-one-based");
   CHECK(one.code == 0);
   CHECK(has(one.out, "1-based indices (--cones-one-based)"));
   CHECK(has(one.out, "vertex 483 "));
@@ -197,13 +197,13 @@ TEST_CASE("cli.newcomer.kitten_one_based_curvature_file_shows_its_reading") {
 TEST_CASE("cli.newcomer.cone_options_are_shared_by_param_and_info") {
   const std::string args = kData + "/cube.obj --cones " + kData +
                            "/cube_Th_hat --cones-format th_hat --cones-tolerance 1e-6";
-  CHECK(bdflat("info " + args).code == 0);
-  CHECK(bdflat("param " + args + " --quiet -o " + tmp("shared.obj")).code == 0);
+  CHECK(run_bdflat("info " + args).code == 0);
+  CHECK(run_bdflat("param " + args + " --quiet -o " + tmp("shared.obj")).code == 0);
 }
 
 TEST_CASE("cli.newcomer.progress_has_a_legend_degrees_and_true_words") {
-  const Run r =
-      bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " + tmp("p.obj"));
+  const Run r = run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
+                           tmp("p.obj"));
   REQUIRE(r.code == 0);
   CHECK(has(r.err, "progress, one line per iteration"));
   CHECK(has(r.err, "error = max |K - K0| over\n  the vertices in degrees"));
@@ -213,27 +213,28 @@ TEST_CASE("cli.newcomer.progress_has_a_legend_degrees_and_true_words") {
   CHECK_FALSE(has(r.err, "lambda"));
   CHECK(has(r.err, "bdflat param: flat after "));
   // --quiet keeps the one summary line.
-  const Run q = bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
-                       tmp("q.obj") + " --quiet");
+  const Run q = run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
+                           tmp("q.obj") + " --quiet");
   CHECK(q.code == 0);
   CHECK(lines(q.err) == 1);
   CHECK(q.err.rfind("bdflat param: flat after ", 0) == 0);
 }
 
 TEST_CASE("cli.newcomer.old_option_names_still_work") {
-  CHECK(bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat --quiet -o " +
-               tmp("old.obj") +
-               " --endgame-threshold 0.5 --cetm-threshold 1 --endgame-lambda 1e3 "
-               "--endgame-stall-steps 3 --endgame-stall-fraction 0.01")
+  CHECK(run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat --quiet -o " +
+                   tmp("old.obj") +
+                   " --endgame-threshold 0.5 --cetm-threshold 1 --endgame-lambda 1e3 "
+                   "--endgame-stall-steps 3 --endgame-stall-fraction 0.01")
             .code == 0);
 }
 
 TEST_CASE("cli.newcomer.uv_normalize_fits_the_unit_square") {
   const std::string mesh = kData + "/torus.obj";
   const std::string a = tmp("units.obj"), b = tmp("unit.obj"), rep = tmp("unit.json");
-  REQUIRE(bdflat("param " + mesh + " --quiet -o " + a).code == 0);
-  REQUIRE(bdflat("param " + mesh + " --quiet --uv-normalize -o " + b + " --report " + rep).code ==
-          0);
+  REQUIRE(run_bdflat("param " + mesh + " --quiet -o " + a).code == 0);
+  REQUIRE(
+      run_bdflat("param " + mesh + " --quiet --uv-normalize -o " + b + " --report " + rep).code ==
+      0);
   auto range = [](const std::string& obj) {
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     std::istringstream in(slurp(obj));
@@ -267,8 +268,8 @@ TEST_CASE("cli.newcomer.unmeetable_bounds_say_so") {
   // sigma in [0.99, 1.01]: flattening it needs more distortion than that; the run ends saying
   // the bounds are likely too tight (libigl-tutorial-data/camel_b ends the same way).
   const Run r =
-      bdflat("param " + kData + "/cube.obj --cones " + kData +
-             "/cube_Th_hat --max-sigma 1.01 --min-sigma 0.99 --quiet -o " + tmp("tight.obj"));
+      run_bdflat("param " + kData + "/cube.obj --cones " + kData +
+                 "/cube_Th_hat --max-sigma 1.01 --min-sigma 0.99 --quiet -o " + tmp("tight.obj"));
   CHECK(r.code == 1);
   CHECK(has(r.err, "halvings did not lower the curvature error"));
   CHECK(has(r.err, "the distortion bounds are likely too tight for these cones"));

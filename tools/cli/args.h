@@ -17,7 +17,7 @@ struct ArgSpec {
   std::set<std::string> options;  // options with a value, e.g. "--cones", "-o"
   // Old name -> current name of a renamed flag or option: scripts that use the old name
   // keep working, Args only ever holds the current name.
-  std::map<std::string, std::string> aliases;
+  std::map<std::string, std::string> aliases = {};
 };
 
 struct Args {
