@@ -67,3 +67,10 @@ if(TARGET bdflat_python)
   set_tests_properties(python:pytest PROPERTIES LABELS python TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${BDFLAT_PYTHON_DIR};BDFLAT_EXE=$<TARGET_FILE:bdflat>;BDFLAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+# The README's shell examples, run as written (tests/readme_examples_test.sh).
+if(BDFLAT_BUILD_TOOLS)
+  add_test(NAME repo:readme_examples
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh $<TARGET_FILE:bdflat>
+            ${PROJECT_SOURCE_DIR}/README.md)
+  set_tests_properties(repo:readme_examples PROPERTIES LABELS repo)
+endif()

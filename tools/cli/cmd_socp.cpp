@@ -1,5 +1,5 @@
 // `bdflat socp FILE.cbf`: solve a Conic Benchmark Format file with ipm::Solver (the
-// solver used by every SCP step, DESIGN §2) and report status, objective, iterations and
+// solver used by every SCP step, docs/design.md §5) and report status, objective, iterations and
 // time, as text or JSON. Exit codes: 0 solved / almost solved, 1 any other solver status
 // or a solver setup failure, 2 usage errors and unreadable or malformed files (the
 // message names file and line).
@@ -12,6 +12,7 @@
 #include "command.h"
 #include "ipm/cbf.h"
 #include "ipm/solver.h"
+#include "usage.h"
 
 namespace bdflat::cli {
 namespace {
@@ -32,10 +33,7 @@ constexpr const char* kUsage =
     "  --verbose     one line per IPM iteration (text mode only)\n"
     "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error.\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat socp: %s\n%s", msg.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& msg) { return cli::usage_error("socp", msg); }
 
 // Settings from the options; returns false (and *error) on a bad value.
 bool make_settings(const Args& args, ipm::Settings* s, std::string* error) {
@@ -151,7 +149,8 @@ void print_text(const std::string& path,
 
 int run_socp(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--json", "--verbose", "--help", "-h"},
-                     {"--tol", "--max-iter", "--threads", "--kkt", "--equilibrate"}};
+                     {"--tol", "--max-iter", "--threads", "--kkt", "--equilibrate"},
+                     {}};
   Args args;
   std::string error;
   if (!parse_args(argv, spec, &args, &error)) return usage_error(error);
