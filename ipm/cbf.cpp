@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <vector>
 
@@ -584,6 +585,10 @@ Expected<Problem> parse_cbf(std::string_view text, const std::string& source_nam
 }
 
 Expected<Problem> read_cbf(const std::string& path, CbfInfo* info) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return make_error(ErrorCode::kIo, path + ": is a directory, not a file");
+  }
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return make_error(ErrorCode::kIo, path + ": cannot open for reading");
   std::string text;

@@ -44,6 +44,10 @@ if(BDFLAT_BUILD_TOOLS)
   endif()
 endif()
 
+if(BDFLAT_FUZZ AND BDFLAT_BUILD_CORE)
+  add_subdirectory(fuzz)
+endif()
+
 # Repository checks that are tests too.
 add_test(NAME repo:layering COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layering.sh)
 set_tests_properties(repo:layering PROPERTIES LABELS repo)

@@ -142,6 +142,7 @@ Expected<PlyHeader> parse_ply_header(std::string_view bytes, const std::string& 
       } else {
         return err("unknown PLY format " + quote(tok[1]));
       }
+      if (tok[2] != "1.0") return err("unsupported PLY version " + quote(tok[2]) + " (only 1.0)");
       have_format = true;
     } else if (tok[0] == "element") {
       int64_t n = 0;

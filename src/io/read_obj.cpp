@@ -174,6 +174,7 @@ Expected<mesh::Mesh> parse_obj(std::string_view text,
                                const ReadOptions& options,
                                SourceMap* map) {
   if (map != nullptr) *map = SourceMap{};
+  if (auto s = detail::check_text(text, source, "OBJ"); !s) return s.error();
   ObjParser p(source);
   p.triangulate = options.triangulate_polygons;
   p.mesh.source = source;

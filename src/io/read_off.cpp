@@ -35,8 +35,10 @@ class OffParser {
   Expected<mesh::Mesh> run() {
     mesh_.source = source_;
     if (auto s = header(); !s) return s.error();
-    mesh_.positions.reserve(nv_);
-    mesh_.faces.reserve(nf_);
+    // A vertex line takes >= 5 bytes ("0 0 0") and a face line >= 7 ("3 0 1 2"): a count
+    // beyond what the file can hold reserves no more than that and ends as "truncated".
+    mesh_.positions.reserve(std::min(nv_, text_.size() / 5));
+    mesh_.faces.reserve(std::min(nf_, text_.size() / 7));
     for (size_t i = 0; i < nv_; ++i) {
       if (auto s = vertex(i); !s) return detail::note_truncation(s.error(), text_, cursor_);
     }
@@ -163,6 +165,7 @@ Expected<mesh::Mesh> parse_off(std::string_view text,
                                const std::string& source,
                                const ReadOptions& options,
                                SourceMap* map) {
+  if (auto s = detail::check_text(text, source, "OFF"); !s) return s.error();
   return OffParser(text, source, options.triangulate_polygons, map).run();
 }
 

@@ -51,6 +51,7 @@ class AsciiSource {
     skip_space();
     return pos_ >= body_.size();
   }
+  [[nodiscard]] size_t remaining() const { return body_.size() - pos_; }
   [[nodiscard]] size_t line() const { return line_; }
   [[nodiscard]] std::string where(const std::string& source) const {
     return source + ":" + std::to_string(line_);
@@ -113,6 +114,7 @@ class BinarySource {
     return "";
   }
   [[nodiscard]] bool at_end() const { return pos_ >= bytes_.size(); }
+  [[nodiscard]] size_t remaining() const { return pos_ < bytes_.size() ? bytes_.size() - pos_ : 0; }
   [[nodiscard]] size_t line() const { return 0; }  // no lines in a binary body
   [[nodiscard]] std::string where(const std::string& source) const {
     return source + ": byte offset " + std::to_string(pos_);
@@ -184,8 +186,11 @@ class BodyReader {
       return make_error(ErrorCode::kParse,
                         source_ + ": PLY vertex element lacks scalar x, y, z properties");
     }
-    m_->positions.resize(el.count);
+    // Every record takes at least one byte, so a count beyond the bytes left (a corrupt or
+    // hostile header) reserves no more than the file can hold and ends as "truncated".
+    m_->positions.reserve(std::min(el.count, src_.remaining()));
     for (size_t i = 0; i < el.count; ++i) {
+      m_->positions.emplace_back();
       for (size_t k = 0; k < el.properties.size(); ++k) {
         const auto& p = el.properties[k];
         const int a = static_cast<int>(k) == axis_of[0]   ? 0
@@ -200,7 +205,7 @@ class BodyReader {
         if (auto s = get(p.type, &v, el, i); !s) return s;
         if (!std::isfinite(v.d))
           return fail("vertex " + std::to_string(i) + " has a NaN/Inf coordinate");
-        m_->positions[i][static_cast<size_t>(a)] = v.d;
+        m_->positions.back()[static_cast<size_t>(a)] = v.d;
       }
       vertex_line.push_back(src_.line());
     }
@@ -221,7 +226,7 @@ class BodyReader {
       return make_error(ErrorCode::kParse,
                         source_ + ": PLY vertex_indices must have an integer item type");
     }
-    m_->faces.reserve(el.count);
+    m_->faces.reserve(std::min(el.count, src_.remaining()));
     for (size_t i = 0; i < el.count; ++i) {
       for (size_t k = 0; k < el.properties.size(); ++k) {
         const auto& p = el.properties[k];

@@ -1,13 +1,19 @@
 // Implementation of the reader helpers in io/text_scan.h.
 #include "io/text_scan.h"
 
+#include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace bdflat::io::detail {
 
 Expected<std::string> read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return make_error(ErrorCode::kIo, path + ": is a directory, not a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(ErrorCode::kIo, path + ": cannot open file for reading");
   std::ostringstream buf;
@@ -61,6 +67,14 @@ bool parse_int(std::string_view token, int64_t* out) {
   const char* end = token.data() + token.size();
   auto [ptr, ec] = std::from_chars(token.data(), end, *out);
   return ec == std::errc() && ptr == end;
+}
+
+Status check_text(std::string_view text, const std::string& source, const char* format) {
+  const size_t nul = text.find('\0');
+  if (nul == std::string_view::npos) return ok();
+  const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + nul, '\n'));
+  return error_at(ErrorCode::kParse, source, line,
+                  std::string("binary data (NUL byte) in a text ") + format + " file");
 }
 
 Error note_truncation(Error error, std::string_view text, const LineCursor& cursor) {

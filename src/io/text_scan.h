@@ -42,6 +42,11 @@ void split_tokens(std::string_view line, std::vector<std::string_view>* out);
 bool parse_double(std::string_view token, double* out);
 bool parse_int(std::string_view token, int64_t* out);
 
+// A text format never holds a NUL byte: "<source>:<line>: binary data (NUL byte) in a text
+// <format> file" for the first one, so a binary or corrupt file is named as such instead of
+// being skipped line by line into "empty mesh".
+Status check_text(std::string_view text, const std::string& source, const char* format);
+
 // Appends a hint when the error is on a last line that lacks its line break.
 Error note_truncation(Error error, std::string_view text, const LineCursor& cursor);
 

@@ -227,6 +227,12 @@ struct Developer {
   }
 };
 
+}  // namespace
+
+namespace detail {
+
+namespace {
+
 // Translates component c so its box starts at (x_c, 0), x_c = Σ_{c' < c} (width_c' + gap).
 void arrange_in_row(const mesh::Topology& topo,
                     const CutMesh& cm,
@@ -262,6 +268,19 @@ void arrange_in_row(const mesh::Topology& topo,
 
 }  // namespace
 
+Expected<Layout> finish_layout(const mesh::Topology& topo,
+                               const CutMesh& cm,
+                               const std::vector<double>& ell_sq,
+                               const Settings& settings,
+                               std::vector<Vec2> uvs) {
+  arrange_in_row(topo, cm, settings.component_gap_rel, uvs);
+  Expected<LayoutReport> report = check_layout(topo, cm, ell_sq, uvs, settings);
+  if (!report) return report.error();
+  return Layout{std::move(uvs), std::move(report).value()};
+}
+
+}  // namespace detail
+
 Expected<Layout> layout_from_lengths(const mesh::Topology& topo,
                                      const CutMesh& cut_mesh,
                                      const std::vector<double>& ell_sq,
@@ -287,11 +306,7 @@ Expected<Layout> layout_from_lengths(const mesh::Topology& topo,
   for (size_t i = 0; i < dev.pts.size(); ++i) {
     out.uvs[i] = {static_cast<double>(dev.pts[i].u), static_cast<double>(dev.pts[i].v)};
   }
-  arrange_in_row(topo, cut_mesh, settings.component_gap_rel, out.uvs);
-  Expected<LayoutReport> report = check_layout(topo, cut_mesh, ell_sq, out.uvs, settings);
-  if (!report) return report.error();
-  out.report = std::move(report).value();
-  return out;
+  return detail::finish_layout(topo, cut_mesh, ell_sq, settings, std::move(out.uvs));
 }
 
 }  // namespace bdflat::layout

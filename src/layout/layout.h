@@ -80,6 +80,14 @@ namespace detail {
 [[nodiscard]] Status check_layout_inputs(const mesh::Topology& topo,
                                          const CutMesh& cut_mesh,
                                          const std::vector<double>& ell_sq);
+// The last steps of every layout method: components arranged in a row (component c's box
+// starts at (x_c, 0), x_c = Σ_{c' < c} (width_c' + gap · largest box extent)), then
+// check_layout().
+Expected<Layout> finish_layout(const mesh::Topology& topo,
+                               const CutMesh& cm,
+                               const std::vector<double>& ell_sq,
+                               const Settings& settings,
+                               std::vector<mesh::Vec2> uvs);
 }  // namespace detail
 
 }  // namespace bdflat::layout

@@ -4,8 +4,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
+
+#include "io/text_scan.h"
 
 namespace bdflat::pipeline {
 namespace {
@@ -67,11 +68,9 @@ Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view t
 
 Expected<std::vector<variants::FaceBounds>> read_face_bounds(const std::string& path,
                                                              int num_faces) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return make_error(ErrorCode::kIo, path + ": cannot open bounds file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_face_bounds(ss.str(), path, num_faces);
+  auto text = io::detail::read_file(path);
+  if (!text) return text.error();
+  return parse_face_bounds(*text, path, num_faces);
 }
 
 }  // namespace bdflat::pipeline

@@ -14,6 +14,16 @@
 
 namespace bdflat::pipeline {
 
+const char* to_string(LayoutMethod m) noexcept {
+  switch (m) {
+    case LayoutMethod::kDevelop:
+      return "develop";
+    case LayoutMethod::kLscm:
+      return "lscm";
+  }
+  return "unknown";
+}
+
 bdflat::Status Settings::validate() const {
   if (num_threads < 0) return make_error(ErrorCode::kInvalidArgument, "num_threads must be >= 0");
   if (auto st = scp.validate(); !st) return st;
@@ -140,10 +150,17 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
     if (!cut) return cut.error();
     r.cut = std::move(*cut);
   }
-  {  // Stage 3: layout from the final squared lengths, with its checks.
+  {  // Stage 3: layout from the final squared lengths, with its checks. A flat metric is
+     // developed exactly; one that is not flat keeps a usable map [CLW16 §9.2] by a
+     // least-squares conformal layout of its faces (the development would pile its curvature
+     // into flips and huge length errors).
     kernels::ScopedTimer t(&r.timings.layout_s);
     const std::vector<double> ell(r.scp.e.data(), r.scp.e.data() + r.scp.e.size());
-    auto lay = layout::layout_from_lengths(topo, r.cut.cut_mesh, ell, settings.layout);
+    r.layout_method =
+        r.scp.status == scp::Status::kNotFlat ? LayoutMethod::kLscm : LayoutMethod::kDevelop;
+    auto lay = r.layout_method == LayoutMethod::kLscm
+                   ? layout::lscm_layout_from_lengths(topo, r.cut.cut_mesh, ell, settings.layout)
+                   : layout::layout_from_lengths(topo, r.cut.cut_mesh, ell, settings.layout);
     if (!lay) return lay.error();
     r.layout = std::move(*lay);
     r.flips = r.layout.report.num_flipped + r.layout.report.num_degenerate;

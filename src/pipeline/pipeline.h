@@ -14,6 +14,7 @@
 #include "kernels/expected.h"
 #include "layout/cut_graph.h"
 #include "layout/layout.h"
+#include "layout/lscm_layout.h"
 #include "mesh/mesh.h"
 #include "scp/scp.h"
 #include "variants/variant.h"
@@ -64,12 +65,18 @@ struct StageTimings {
   double total_s = 0;
 };
 
+// How the final metric was turned into UVs: developed across the dual tree (exact for a flat
+// metric) or, for a metric that is not flat, the least-squares conformal layout of its faces.
+enum class LayoutMethod { kDevelop, kLscm };
+const char* to_string(LayoutMethod m) noexcept;  // "develop" | "lscm"
+
 struct Report {
   Status status = Status::kError;
-  std::string message;           // what happened, with the numbers
-  scp::Summary scp;              // per-iteration history, final metric (scp.e)
-  layout::CutGraph cut;          // cut edges and the cut mesh (vt per cut vertex)
-  layout::Layout layout;         // UVs per cut vertex and the layout checks
+  std::string message;    // what happened, with the numbers
+  scp::Summary scp;       // per-iteration history, final metric (scp.e)
+  layout::CutGraph cut;   // cut edges and the cut mesh (vt per cut vertex)
+  layout::Layout layout;  // UVs per cut vertex and the layout checks
+  LayoutMethod layout_method = LayoutMethod::kDevelop;
   DistortionStats distortion;    // of the final metric vs. the input metric
   int32_t flips = 0;             // flipped + degenerate UV triangles
   double worst_angle_error = 0;  // max over constrained vertices |K(e) − K0| (rad)

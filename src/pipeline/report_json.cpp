@@ -134,6 +134,7 @@ nlohmann::json report_json(const Report& r) {
       {"cones", r.num_cones},
       {"layout",
        {{"status", layout::to_string(lr.status)},
+        {"method", to_string(r.layout_method)},
         {"message", lr.message},
         {"max_length_error_rel", num(lr.max_length_error_rel)},
         {"max_seam_mismatch_rel", num(lr.max_seam_mismatch_rel)},

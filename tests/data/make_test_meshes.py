@@ -7,6 +7,7 @@ properties and an extra element to exercise skipping) and cube_grid_Th_hat (eigh
 3pi/2 corner cones), and the malformed inputs in bad/. Written by the bdflat team.
 """
 import math
+import random
 import struct
 
 TWO_PI = "%.17g" % (2 * math.pi)
@@ -192,5 +193,117 @@ def main():
         f.write("0 %.17g\n1 pi\n" % math.pi)
 
 
+def write_more_bad_inputs():
+    """The reader corpus beyond the first cases: every reader (OBJ, OFF, PLY, cones,
+    per-face bounds, reference UV, metric, CBF) gets malformed inputs of its own.
+    tests/cli/bad_inputs_test.cpp runs each through the CLI (see bad/README.md)."""
+    pi = math.pi
+    # a valid cone file for tetrahedron.obj: its own angle sums (the right corner 3 x 90 deg,
+    # the others 45 + 45 + 60 deg), so the side-file cases below start from a good run
+    with open("tetrahedron_cones.txt", "w") as f:
+        f.write("# tetrahedron.obj's own angle sums (a flat start)\n")
+        for v, deg in enumerate((270, 150, 150, 150)):
+            f.write("%d %.17g\n" % (v, deg * pi / 180))
+    # meshes
+    random.seed(20261218)
+    with open("bad/binary_garbage.obj", "wb") as f:
+        f.write(bytes(random.randrange(256) for _ in range(512)))
+    for name in ("bad/zero_bytes.off", "bad/zero_bytes.ply", "bad/zero_bytes.obj"):
+        open(name, "w").close()
+    write_obj("bad/huge_index.obj", TET_V, TET_F[:3], "", "f 1 2 2000000000\n")
+    write_obj("bad/negative_index_out_of_range.obj", TET_V, TET_F[:3], "", "f -9 1 2\n")
+    write_obj("bad/zero_index.obj", TET_V, TET_F[:3], "", "f 0 1 2\n")
+    write_obj("bad/two_vertex_face.obj", TET_V, TET_F[:3], "", "f 1 2\n")
+    write_obj("bad/isolated_vertex.obj", TET_V + [(5, 5, 5)], TET_F, "# vertex 5 is in no face\n")
+    with open("bad/inf_coordinate.obj", "w") as f:
+        f.write("v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n")
+    with open("bad/huge_count.off", "w") as f:
+        f.write("OFF\n2000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    with open("bad/negative_count.off", "w") as f:
+        f.write("OFF\n-3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    with open("bad/no_end_header.ply", "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    with open("bad/huge_count.ply", "wb") as f:
+        f.write(b"ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\n"
+                b"property float y\nproperty float z\nelement face 1\n"
+                b"property list uchar int vertex_indices\nend_header\n" + bytes(36))
+    with open("bad/negative_index.ply", "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n")
+    with open("bad/unknown_format.ply", "w") as f:
+        f.write("ply\nformat ascii 9.0\nelement vertex 0\nend_header\n")
+    # cone files for tetrahedron.obj (4 vertices) and grid_disk.obj (25 vertices, 16 interior... )
+    with open("bad/cones_negative_index.txt", "w") as f:
+        f.write("-1 %.17g\n" % pi)
+    with open("bad/cones_nan_angle.txt", "w") as f:
+        f.write("0 nan\n")
+    with open("bad/cones_duplicate_vertex.txt", "w") as f:
+        f.write("0 %.17g\n1 %.17g\n0 %.17g\n" % (pi, pi, pi))
+    with open("bad/cones_nonpositive_angle.txt", "w") as f:
+        f.write("0 0\n1 %.17g\n" % (2 * pi))
+    with open("bad/cones_th_hat_short", "w") as f:  # 3 values for the 4 vertices of the tetrahedron
+        f.write("%.17g\n%.17g\n%.17g\n" % (pi, pi, pi))
+    with open("bad/cones_binary_garbage.txt", "wb") as f:
+        f.write(bytes(random.randrange(256) for _ in range(256)))
+    with open("bad/cones_huge_index.txt", "w") as f:
+        f.write("2000000000 %.17g\n" % pi)
+    # per-face bounds for tetrahedron.obj (4 faces)
+    with open("bad/bounds_face_out_of_range.txt", "w") as f:
+        f.write("# face 4 does not exist\n0 2 - -\n4 2 - -\n")
+    with open("bad/bounds_nonpositive.txt", "w") as f:
+        f.write("0 -2 - -\n")
+    with open("bad/bounds_non_numeric.txt", "w") as f:
+        f.write("0 two - -\n")
+    with open("bad/bounds_missing_column.txt", "w") as f:
+        f.write("0 2 -\n")
+    # reference UV maps (V5) for grid_disk.obj
+    gv, gf = grid(4, 4)
+    uv = [(x, y) for (x, y, _z) in gv]
+    def write_ref(name, uvs, faces):
+        with open(name, "w") as f:
+            for p in gv:
+                f.write("v %.17g %.17g %.17g\n" % p)
+            for t in uvs:
+                f.write("vt %.17g %.17g\n" % t)
+            for a, b, c in faces:
+                f.write("f %d/%d %d/%d %d/%d\n" % (a + 1, a + 1, b + 1, b + 1, c + 1, c + 1))
+    write_ref("bad/reference_other_faces.obj", uv, gf[:-1])
+    collapsed = list(uv)
+    a, b, c = gf[0]
+    collapsed[c] = ((collapsed[a][0] + collapsed[b][0]) / 2, (collapsed[a][1] + collapsed[b][1]) / 2)
+    write_ref("bad/reference_zero_area_uv.obj", collapsed, gf)
+    write_obj("bad/reference_no_vt.obj", gv, gf)
+    # metric files for tetrahedron.obj (4 vertices, 4 faces, 6 edges)
+    edges = sorted({tuple(sorted((t[i], t[(i + 1) % 3]))) for t in TET_F for i in range(3)})
+    def write_metric(name, header, rows):
+        with open(name, "w") as f:
+            f.write(header)
+            for r in rows:
+                f.write("%d %d %s\n" % r)
+    hdr = "# bdflat metric vertices 4 faces 4 edges 6\n"
+    good = [(a, b, "1") for a, b in edges]
+    write_metric("bad/metric_wrong_counts.txt", "# bdflat metric vertices 5 faces 4 edges 6\n", good)
+    write_metric("bad/metric_not_an_edge.txt", hdr, good[:5] + [(0, 0, "1")])
+    write_metric("bad/metric_triangle_inequality.txt", hdr, [(a, b, "100" if i == 0 else "1")
+                                                            for i, (a, b) in enumerate(edges)])
+    write_metric("bad/metric_negative.txt", hdr, good[:5] + [(edges[5][0], edges[5][1], "-1")])
+    write_metric("bad/metric_missing_edge.txt", hdr, good[:5])
+    # CBF problems
+    with open("bad/cbf_unknown_section.cbf", "w") as f:
+        f.write("VER\n3\n\nOBJSENSE\nMIN\n\nVAR\n1 1\nF 1\n\nBOGUS\n1\n")
+    with open("bad/cbf_cone_sizes.cbf", "w") as f:
+        f.write("VER\n3\n\nOBJSENSE\nMIN\n\nVAR\n3 1\nF 3\n\nCON\n3 1\nQ 2\n")
+    with open("bad/cbf_index_out_of_range.cbf", "w") as f:
+        f.write("VER\n3\n\nOBJSENSE\nMIN\n\nVAR\n3 1\nF 3\n\nCON\n3 1\nQ 3\n\nACOORD\n1\n0 7 1.0\n")
+    with open("bad/cbf_truncated.cbf", "w") as f:
+        f.write("VER\n3\n\nOBJSENSE\nMIN\n\nVAR\n3 1\nF 3\n\nCON\n3 1\nQ 3\n\nACOORD\n3\n0 0 1.0\n")
+    with open("bad/cbf_binary_garbage.cbf", "wb") as f:
+        f.write(bytes(random.randrange(256) for _ in range(300)))
+
+
 if __name__ == "__main__":
     main()
+    write_more_bad_inputs()

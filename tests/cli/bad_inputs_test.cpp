@@ -1,0 +1,202 @@
+// Every malformed input of tests/data/bad/ through the real executable (BDFLAT_EXE): each
+// reader (OBJ, OFF, PLY, cone, per-face bound, reference UV, metric, CBF) must end with a
+// message naming the file (and the line, vertex, face or edge where there is one), exit
+// non-zero, create no output and leave an existing output untouched. The table below is the
+// corpus's documentation too (tests/data/bad/README.md points here).
+#include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kData = BDFLAT_TEST_DATA_DIR;
+const std::string kBad = kData + "/bad/";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Case {
+  std::string args;                 // after the executable; OUT is appended for param
+  std::vector<std::string> expect;  // substrings of stderr
+  int exit_code = 1;                // param: 1 (input error); socp: 2
+};
+
+// {T}: tetrahedron.obj, {C}: its valid cone file, {G}: the grid disk, {B}: tests/data/bad/.
+std::string expand(std::string s) {
+  const std::pair<const char*, std::string> subst[] = {{"{T}", kData + "/tetrahedron.obj"},
+                                                       {"{C}", kData + "/tetrahedron_cones.txt"},
+                                                       {"{G}", kData + "/grid_disk.obj"},
+                                                       {"{B}", kBad}};
+  for (const auto& [key, value] : subst) {
+    for (size_t p = s.find(key); p != std::string::npos; p = s.find(key, p + value.size())) {
+      s.replace(p, std::string(key).size(), value);
+    }
+  }
+  return s;
+}
+
+const std::vector<Case>& cases() {
+  static const std::vector<Case> c = {
+      // meshes: OBJ
+      {"param {B}binary_garbage.obj", {"binary_garbage.obj:", "binary data (NUL byte)"}},
+      {"param {B}zero_bytes.obj", {"zero_bytes.obj", "empty mesh"}},
+      {"param {B}huge_index.obj", {"huge_index.obj:5:", "2000000000 out of range"}},
+      {"param {B}negative_index_out_of_range.obj",
+       {"negative_index_out_of_range.obj:5:", "-4 out of range"}},
+      {"param {B}zero_index.obj", {"zero_index.obj:5:", "invalid vertex index '0'"}},
+      {"param {B}two_vertex_face.obj", {"two_vertex_face.obj:5:", "2 vertices (need 3)"}},
+      {"param {B}inf_coordinate.obj", {"inf_coordinate.obj:3:", "NaN/Inf"}},
+      {"param {B}polygon_face.obj", {"polygon_face.obj:6:", "polygon face with 4 vertices"}},
+      {"param {B}nonmanifold_edge.obj", {"nonmanifold_edge.obj", "non-manifold edge (0, 1)"}},
+      {"param {B}nonmanifold_vertex.obj", {"nonmanifold_vertex.obj", "non-manifold vertex 0"}},
+      {"param {B}inconsistent_orientation.obj", {"inconsistent_orientation.obj", "orient"}},
+      {"param {B}moebius.obj", {"moebius.obj", "Moebius"}},
+      {"param {B}zero_area.obj", {"zero_area.obj", "has zero area"}},
+      {"param {B}repeated_triangle.obj", {"repeated_triangle.obj", "duplicate triangle"}},
+      {"param {B}nan_coordinate.obj", {"nan_coordinate.obj:2:", "NaN/Inf coordinate"}},
+      {"param {B}index_out_of_range.obj", {"index_out_of_range.obj:8:", "out of range"}},
+      {"param {B}empty.obj", {"empty.obj", "empty mesh"}},
+      {"param {B}truncated.obj", {"truncated.obj:165:", "truncated"}},
+      {"param {B}directory.obj", {"directory.obj", "is a directory, not a file"}},
+      {"param {B}does_not_exist.obj", {"does_not_exist.obj", "cannot open"}},
+      // meshes: OFF
+      {"param {B}zero_bytes.off", {"zero_bytes.off", "truncated", "OFF header"}},
+      {"param {B}huge_count.off", {"huge_count.off:", "truncated"}},
+      {"param {B}negative_count.off", {"negative_count.off:2:", "invalid vertex count '-3'"}},
+      {"param {B}truncated.off", {"truncated.off:", "truncated"}},
+      {"param {B}non_numeric.off", {"non_numeric.off:4:", "non-numeric"}},
+      // meshes: PLY
+      {"param {B}zero_bytes.ply", {"zero_bytes.ply", "not a PLY file"}},
+      {"param {B}huge_count.ply", {"huge_count.ply: byte offset", "truncated"}},
+      {"param {B}no_end_header.ply", {"no_end_header.ply:9:", "unknown PLY header line"}},
+      {"param {B}negative_index.ply", {"negative_index.ply:13:", "invalid vertex index -1"}},
+      {"param {B}unknown_format.ply", {"unknown_format.ply:2:", "unsupported PLY version '9.0'"}},
+      {"param {B}truncated.ply", {"truncated.ply: byte offset", "truncated"}},
+      {"param {B}polygon_face.ply", {"polygon_face.ply", "polygon face"}},
+      // cone files (tetrahedron: 4 vertices, the defects must sum to 4 pi)
+      {"param {T} --cones {B}cones_gauss_bonnet.txt", {"cones_gauss_bonnet.txt", "Gauss"}},
+      {"param {T} --cones {B}cones_missing_vertex.txt", {"cones_missing_vertex.txt:", "7"}},
+      {"param {T} --cones {B}cones_non_numeric.txt", {"cones_non_numeric.txt:2:"}},
+      {"param {T} --cones {B}cones_negative_index.txt", {"cones_negative_index.txt:1:", "-1"}},
+      {"param {T} --cones {B}cones_huge_index.txt",
+       {"cones_huge_index.txt:1:", "2000000000", "4 vertices"}},
+      {"param {T} --cones {B}cones_nan_angle.txt", {"cones_nan_angle.txt:1:", "vertex 0", "NaN"}},
+      {"param {T} --cones {B}cones_duplicate_vertex.txt",
+       {"cones_duplicate_vertex.txt:3:", "vertex 0", "twice"}},
+      {"param {T} --cones {B}cones_nonpositive_angle.txt",
+       {"cones_nonpositive_angle.txt:1:", "vertex 0", "positive"}},
+      {"param {T} --cones {B}cones_th_hat_short", {"cones_th_hat_short", "3 values", "4 vertices"}},
+      {"param {T} --cones {B}cones_binary_garbage.txt", {"cones_binary_garbage.txt:"}},
+      // per-face bound files (tetrahedron: 4 faces)
+      {"param {T} --cones {C} --bounds-per-face {B}bounds_face_out_of_range.txt",
+       {"bounds_face_out_of_range.txt:3:", "'4'", "[0, 4)"}},
+      {"param {T} --cones {C} --bounds-per-face {B}bounds_nonpositive.txt",
+       {"bounds_nonpositive.txt:1:", "'-2'"}},
+      {"param {T} --cones {C} --bounds-per-face {B}bounds_non_numeric.txt",
+       {"bounds_non_numeric.txt:1:", "'two'"}},
+      {"param {T} --cones {C} --bounds-per-face {B}bounds_missing_column.txt",
+       {"bounds_missing_column.txt:1:", "max_sigma min_sigma max_k"}},
+      {"param {T} --cones {C} --bounds-per-face {B}directory.obj",
+       {"directory.obj", "is a directory"}},
+      // metric files (tetrahedron: 4 vertices, 4 faces, 6 edges)
+      {"param {T} --cones {C} --initial-metric {B}metric_wrong_counts.txt",
+       {"metric_wrong_counts.txt:1:", "another mesh", "5 vertices"}},
+      {"param {T} --cones {C} --initial-metric {B}metric_not_an_edge.txt",
+       {"metric_not_an_edge.txt:7:", "(0, 0) is not an edge"}},
+      {"param {T} --cones {C} --initial-metric {B}metric_triangle_inequality.txt",
+       {"metric_triangle_inequality.txt:", "triangle inequality"}},
+      {"param {T} --cones {C} --initial-metric {B}metric_negative.txt",
+       {"metric_negative.txt:7:", "edge (2, 3)", "-1"}},
+      {"param {T} --cones {C} --initial-metric {B}metric_missing_edge.txt",
+       {"metric_missing_edge.txt:", "edge (2, 3)", "missing"}},
+      // reference UV maps (V5, grid disk)
+      {"param {G} --variant v5 --reference {B}reference_other_faces.obj",
+       {"reference_other_faces.obj", "the input's faces"}},
+      {"param {G} --variant v5 --reference {B}reference_no_vt.obj",
+       {"reference_no_vt.obj", "vt indices"}},
+      {"param {G} --variant v5 --reference {B}reference_zero_area_uv.obj",
+       {"face 0", "degenerate"}},
+      // CBF problems (bdflat socp: exit 2 on an unreadable problem)
+      {"socp {B}cbf_unknown_section.cbf", {"cbf_unknown_section.cbf:11:", "'BOGUS'"}, 2},
+      {"socp {B}cbf_cone_sizes.cbf", {"cbf_cone_sizes.cbf:13:", "sum to 2", "3"}, 2},
+      {"socp {B}cbf_index_out_of_range.cbf", {"cbf_index_out_of_range.cbf:17:", "'7'"}, 2},
+      {"socp {B}cbf_truncated.cbf", {"cbf_truncated.cbf:17:", "end of file"}, 2},
+      {"socp {B}cbf_binary_garbage.cbf", {"cbf_binary_garbage.cbf:1:", "VER"}, 2},
+      {"socp {B}directory.obj", {"directory.obj", "is a directory"}, 2},
+  };
+  return c;
+}
+
+TEST_CASE("cli.bad_inputs.every_case_named_nonzero_no_output") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("bdflat_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string sentinel = "# a good output from an earlier run\n";
+  int n = 0;
+  for (const Case& c : cases()) {
+    const std::string out = (dir / ("out" + std::to_string(n) + ".obj")).string();
+    const std::string not_flat = (dir / ("out" + std::to_string(n) + ".not_flat.obj")).string();
+    const std::string err = (dir / ("err" + std::to_string(n))).string();
+    ++n;
+    {
+      std::ofstream f(out);
+      f << sentinel;
+    }
+    const bool param = c.args.rfind("param ", 0) == 0;
+    const std::string cmd = std::string("'") + BDFLAT_EXE + "' " + expand(c.args) +
+                            (param ? " --quiet -o '" + out + "'" : "") + " >/dev/null 2>'" + err +
+                            "'";
+    const int status = std::system(cmd.c_str());
+    const std::string msg = slurp(err);
+    INFO(c.args);
+    INFO(msg);
+    REQUIRE(WIFEXITED(status));  // an error, never a crash or a signal
+    CHECK(WEXITSTATUS(status) == c.exit_code);
+    for (const std::string& e : c.expect) CHECK(msg.find(e) != std::string::npos);
+    CHECK(slurp(out) == sentinel);      // an existing output is untouched
+    CHECK_FALSE(fs::exists(not_flat));  // and no partial result was written
+    CHECK_FALSE(fs::exists(out + ".tmp"));
+  }
+  CHECK(n >= 60);
+  fs::remove_all(dir);
+}
+
+// Unreferenced vertices are a warning, not an error: they are kept in index space (so
+// cone and metric files keep their numbering) and ignored by the method.
+TEST_CASE("cli.bad_inputs.isolated_vertex_is_a_named_warning") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("bdflat_iso_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "iso.obj").string();
+  const std::string err = (dir / "err").string();
+  const std::string cmd =
+      std::string("'") + BDFLAT_EXE + "' info " + kBad + "isolated_vertex.obj >'" + err + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  const std::string msg = slurp(err);
+  CHECK_MESSAGE(msg.find("1 unreferenced vertices") != std::string::npos, msg);
+  CHECK_MESSAGE(msg.find(": 4") != std::string::npos, msg);  // names vertex 4
+  const std::string run = std::string("'") + BDFLAT_EXE + "' param " + kBad +
+                          "isolated_vertex.obj --cones " + kData +
+                          "/tetrahedron_cones.txt --quiet -o '" + out + "' 2>'" + err + "'";
+  const int st2 = std::system(run.c_str());
+  REQUIRE(WIFEXITED(st2));
+  CHECK_MESSAGE(WEXITSTATUS(st2) == 0, slurp(err));
+  CHECK(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+}  // namespace

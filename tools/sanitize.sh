@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The second CI step (run by tools/test.sh after the Release suite): the whole test suite
+# built with clang under AddressSanitizer + UndefinedBehaviorSanitizer, plus the libFuzzer
+# targets of tests/fuzz, each fuzzing its seed corpus for BDFLAT_FUZZ_SECONDS (default 15).
+# Build in $BDFLAT_ASAN_BUILD_DIR (default build-asan/). Any sanitizer report fails the run.
+# Usage: tools/sanitize.sh [ctest args]   (e.g. -L fuzz, -R io:)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${BDFLAT_ASAN_BUILD_DIR:-$ROOT/build-asan}"
+JOBS="${BDFLAT_JOBS:-$(nproc)}"
+need=()
+for p in clang libclang-rt-14-dev libomp-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if ((${#need[@]})); then
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  echo "[sanitize] installing: ${need[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+fi
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+# Developer mode (forced on by CI=...) would also build the benchmarks: not needed here.
+env -u CI cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
+  -DBDFLAT_SANITIZE="address;undefined" -DBDFLAT_FUZZ=ON -DBDFLAT_BUILD_BENCH=OFF \
+  -DBDFLAT_FUZZ_SECONDS="${BDFLAT_FUZZ_SECONDS:-15}" >/dev/null
+cmake --build "$BUILD_DIR" -j "$JOBS"
+cd "$BUILD_DIR"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=0}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+ctest --output-on-failure -j "$JOBS" "$@"
