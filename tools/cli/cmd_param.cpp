@@ -4,7 +4,8 @@
 // out into OUT.not_flat.obj instead. stderr: how the cones were read, a legend and one line per
 // iteration (unless --quiet), then one summary line; a failure is one line, and --report is
 // written for it too (status "error"). Exit codes: 0 flat and verified, 1 not flat / failed
-// stage / unreadable input, 2 usage error (one line, see usage.h).
+// stage / unreadable input, 2 usage error (one line, see usage.h), 128 + signal after SIGINT /
+// SIGTERM (the run stops at its next safe point and writes what it reached, interrupt.h).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +16,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "interrupt.h"
 #include "cone_options.h"
 #include "io/cones.h"
 #include "io/metric_file.h"
@@ -57,7 +59,7 @@ constexpr const char* kUsage =
     "  --time-limit S        wall-clock limit in seconds (default: none)\n"
     "  --max-iterations N    SCP iterations (default 500)\n"
     "  --threads N           OpenMP threads (default: all; the output is identical for any N)\n"
-    "Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error.\n";
+    "Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error, 130/143 interrupted.\n";
 
 // The SCP internals; defaults are echoed in the report's "settings".
 constexpr const char* kExpertUsage =
@@ -357,6 +359,9 @@ class ParamRun {
     auto progress = [this, flat_tol](const scp::IterationRecord& r) {
       if (!quiet_) print_row(r, flat_tol);
     };
+    // Ctrl-C / SIGTERM: stop at the next IPM iteration or SCP step and keep what was reached.
+    const InterruptScope signals;
+    s_.scp.should_stop = [] { return interrupted(); };
     auto rep = pipeline::parametrize(loaded->mesh, topo, theta, s_, progress);
     if (!rep) return input_error(option_words(rep.error().message));
     return finish(*loaded, theta, *rep);
@@ -373,6 +378,7 @@ class ParamRun {
 
   int finish(const io::LoadedMesh& m, const std::vector<double>& theta, pipeline::Report& rep) {
     const mesh::Topology& topo = m.topology;
+    const OutputScope writing;  // a second signal now waits for the outputs to be complete
     if (auto path = a_.get("--save-metric")) {
       if (auto w = io::write_metric(*path, topo, rep.scp.e); !w) return fail(w.error().message);
     }
@@ -388,7 +394,17 @@ class ParamRun {
     if (auto path = a_.get("--report")) {
       nlohmann::json j = pipeline::report_json(rep, topo, theta, inputs_);
       j["uv"] = {{"units", normalize ? "unit_square" : "mesh"}, {"scale", uv_scale}};
+      if (interrupted()) {  // the hook's "stopped", named after what stopped it
+        j["scp"]["stop_reason"] = "interrupted";
+        j["summary"]["stop_reason"] = "interrupted";
+        j["interrupted_by"] = interrupt_name();
+      }
       if (auto w = write_json(*path, j); !w) return fail(w.error().message);
+    }
+    if (!flat && interrupted()) {
+      (void)fail(std::string("interrupted (") + interrupt_name() + "): " + rep.message + " -> " +
+                 inputs_.output);
+      return interrupt_exit_code();
     }
     if (!flat) {
       return fail(std::string(scp::to_string(rep.status)) + ": " + rep.message + " -> " +

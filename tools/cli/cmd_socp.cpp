@@ -10,6 +10,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "interrupt.h"
 #include "ipm/cbf.h"
 #include "ipm/solver.h"
 #include "usage.h"
@@ -31,7 +32,8 @@ constexpr const char* kUsage =
     "  --equilibrate N  Ruiz equilibration passes on the data (default 0 = off; try 10 for\n"
     "                badly scaled problems)\n"
     "  --verbose     one line per IPM iteration (text mode only)\n"
-    "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error.\n";
+    "  Exit code: 0 solved or almost solved, 1 other solver status, 2 usage or input error,\n"
+    "  130/143 stopped by SIGINT/SIGTERM (the best iterate so far is reported).\n";
 
 int usage_error(const std::string& msg) { return cli::usage_error("socp", msg); }
 
@@ -171,6 +173,8 @@ int run_socp(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "bdflat socp: %s\n", problem.error().message.c_str());
     return 2;
   }
+  const InterruptScope signals;  // Ctrl-C / SIGTERM: the best iterate so far, exit 128 + signal
+  settings.should_stop = [] { return interrupted(); };
   ipm::Solver solver(settings);
   auto result = solver.solve(*problem);
   if (!result) {
@@ -185,6 +189,7 @@ int run_socp(const std::vector<std::string>& argv) {
   }
   const bool solved =
       result->status == ipm::Status::kSolved || result->status == ipm::Status::kAlmostSolved;
+  if (!solved && interrupted()) return interrupt_exit_code();
   return solved ? 0 : 1;
 }
 
