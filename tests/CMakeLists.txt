@@ -50,3 +50,21 @@ set_tests_properties(repo:layering PROPERTIES LABELS repo)
 # clang-format 14 (.clang-format) on every tracked source; skipped without clang-format.
 add_test(NAME repo:format COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 set_tests_properties(repo:format PROPERTIES LABELS repo SKIP_RETURN_CODE 2)
+
+# Batch runs and pictures (tools/cli/batch_*, render_*): unit tests of the support library,
+# and the fan-out engines for real: a one-node Slurm cluster on localhost and GNU parallel.
+if(BDFLAT_BUILD_TOOLS)
+  file(GLOB _batch CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/batch/*_test.cpp)
+  add_executable(bdflat_tests_batch ${_batch})
+  target_include_directories(bdflat_tests_batch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(bdflat_tests_batch PRIVATE bdflat_test_main bdflat_cli_support
+    bdflat_warnings)
+  target_compile_definitions(bdflat_tests_batch PRIVATE BDFLAT_EXE="$<TARGET_FILE:bdflat>")
+  add_dependencies(bdflat_tests_batch bdflat)
+  doctest_discover_tests(bdflat_tests_batch TEST_PREFIX "batch:" PROPERTIES LABELS batch)
+  add_test(NAME batch:slurm_cluster
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch/slurm_cluster_test.sh $<TARGET_FILE:bdflat>)
+  add_test(NAME batch:gnu_parallel
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch/gnu_parallel_test.sh $<TARGET_FILE:bdflat>)
+  set_tests_properties(batch:slurm_cluster batch:gnu_parallel PROPERTIES LABELS batch TIMEOUT 300)
+endif()

@@ -8,7 +8,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BDFLAT_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(cmake g++ make libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
   doctest-dev libbenchmark-dev libomp-dev nlohmann-json3-dev python3
-  libmumps-seq-dev)
+  libmumps-seq-dev
+  libcairo2-dev pkg-config fonts-dejavu-core slurm-wlm parallel)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

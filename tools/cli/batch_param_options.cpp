@@ -1,0 +1,55 @@
+// Tables of param options for batch runs (see batch_param_options.h). A test compares them
+// with `bdflat param --help`, so a new param option cannot be forgotten here.
+#include "batch_param_options.h"
+
+namespace bdflat::cli {
+
+const std::vector<ParamOption>& forwarded_param_options() {
+  static const std::vector<ParamOption> opts{{"--max-sigma", true},
+                                             {"--min-sigma", true},
+                                             {"--max-k", true},
+                                             {"--hard-curvature", false},
+                                             {"--max-iterations", true},
+                                             {"--no-cetm", false},
+                                             {"--trust-region", false},
+                                             {"--subproblem-tol", true},
+                                             {"--subproblem-tol-factor", true},
+                                             {"--subproblem-max-iter", true},
+                                             {"--cetm-threshold", true},
+                                             {"--endgame-threshold", true},
+                                             {"--endgame-lambda", true},
+                                             {"--endgame-stall-steps", true},
+                                             {"--endgame-stall-fraction", true},
+                                             {"--cetm-max-energy-growth", true},
+                                             {"--no-cetm-fallback", false}};
+  return opts;
+}
+
+const std::vector<ParamOption>& per_model_param_options() {
+  static const std::vector<ParamOption> opts{
+      {"--reference", true},        {"--bounds-per-face", true},  {"--initial-metric", true},
+      {"--cones-one-based", false}, {"--cones-curvature", false}, {"--cones-renormalize", false}};
+  return opts;
+}
+
+const std::vector<std::string>& batch_controlled_param_options() {
+  static const std::vector<std::string> opts{
+      "-o",           "--report",  "--quiet", "--threads",
+      "--time-limit", "--variant", "--cones", "--save-metric",
+      "--dump-socp",  "--help",    "-h"};
+  return opts;
+}
+
+const ParamOption* find_param_option(const std::string& name, bool per_model) {
+  for (const ParamOption& o : forwarded_param_options()) {
+    if (o.name == name) return &o;
+  }
+  if (per_model) {
+    for (const ParamOption& o : per_model_param_options()) {
+      if (o.name == name) return &o;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace bdflat::cli
