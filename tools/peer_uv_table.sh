@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Measures the peer UV layouts shipped in ../shared/data/penner-closed-myles (their `vt`) with
 # verify_uv.py --scale-free and prints a Markdown table: model, faces, max sqrt(tau), mean
-# sqrt(tau), flips, valid. With a second argument (an OUT_DIR of tools/run_dataset.sh) it adds
-# bdflat's V1 result for the same model from OUT_DIR/<tag>.json.
+# sqrt(tau), flips, valid. With a second argument (the OUT_DIR of a bdflat batch run, e.g. of
+# tools/run_dataset.sh) it adds bdflat's V1 result for the same model from
+# OUT_DIR/models/penner-closed-myles/<name>.json.
 # Usage: tools/peer_uv_table.sh [OUT_DIR_FOR_CONES] [DATASET_OUT_DIR]
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,7 +26,7 @@ name, ours = sys.argv[2], sys.argv[3]
 f = lambda v: f"{v:.4g}" if isinstance(v, (int, float)) else "-"
 row = [name, str(p.get("faces", "-")), f(p.get("max_sqrt_tau")), f(p.get("mean_sqrt_tau")),
        str(p.get("flipped", "-"))]
-rep = os.path.join(ours, f"penner-closed-myles_{name}.json") if ours else ""
+rep = os.path.join(ours, "models", "penner-closed-myles", f"{name}.json") if ours else ""
 if rep and os.path.exists(rep):
     r = json.load(open(rep))
     row += [f(r["distortion"]["sqrt_tau"]["max"]), str(r["scp"]["iterations"]),

@@ -27,9 +27,9 @@ struct ScratchCleanup {
   std::string tag;
   ~ScratchCleanup() {
     std::error_code ec;
-    std::filesystem::remove_all(
-        std::filesystem::temp_directory_path() / ("bdflat_" + tag + "_" + std::to_string(::getpid())),
-        ec);
+    std::filesystem::remove_all(std::filesystem::temp_directory_path() /
+                                    ("bdflat_" + tag + "_" + std::to_string(::getpid())),
+                                ec);
   }
 };
 

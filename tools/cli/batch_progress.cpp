@@ -58,6 +58,15 @@ std::string BatchProgress::status_line(int running) const {
   return s;
 }
 
+void BatchProgress::started(int threads) {
+  if (mode_ == ProgressMode::kQuiet) return;
+  std::fprintf(out_,
+               "[batch] %d models to run, %d skipped (already in the table with the same "
+               "settings); %d at once, %d thread%s each\n",
+               total_, skipped_, jobs_, threads, threads == 1 ? "" : "s");
+  std::fflush(out_);
+}
+
 void BatchProgress::finished(const nlohmann::json& row) {
   static const nlohmann::json kNull;
   auto field = [&row](const char* k) -> const nlohmann::json& {

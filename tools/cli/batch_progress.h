@@ -18,6 +18,8 @@ class BatchProgress {
  public:
   // total: models this run will run; skipped: models already in the table (not run).
   BatchProgress(ProgressMode mode, int total, int skipped, int jobs, std::FILE* out = stderr);
+  // The plan: how many run, how many are already in the table, children and threads.
+  void started(int threads);
   void finished(const nlohmann::json& row);  // a model ended (its row)
   void tick(int running);                    // refresh the status line (terminal only)
   void done();                               // end the status line

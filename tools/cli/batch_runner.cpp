@@ -106,6 +106,7 @@ class Loop {
     size_t next = 0;
     bool forwarded = false;
     auto last_tick = Clock::now() - std::chrono::seconds(10);
+    progress_.started(s_.options.threads);
     while ((next < plan_.run.size() && g_stop_signal == 0) || !running_.empty()) {
       while (g_stop_signal == 0 && running_.size() < static_cast<size_t>(s_.jobs) &&
              next < plan_.run.size()) {

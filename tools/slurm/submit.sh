@@ -6,13 +6,14 @@
 #   tools/slurm/submit.sh N OUT_DIR INPUTS... [batch / param options]
 #
 # sbatch options come from the environment (SBATCH_PARTITION, SBATCH_TIMELIMIT,
-# SBATCH_ACCOUNT, ...; see `man sbatch`), e.g. SBATCH_TIMELIMIT=02:00:00. BDFLAT names the
+# SBATCH_ACCOUNT, ...; see `man sbatch`), e.g. SBATCH_TIMELIMIT=02:00:00; CPUS_PER_TASK
+# (default 1) is each task's --cpus-per-task and so its thread count. BDFLAT names the
 # executable (default: build/tools/bdflat of this checkout); it must be reachable from the
 # compute nodes, like OUT_DIR and the inputs.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 if (($# < 3)); then
-  sed -n '2,12p' "${BASH_SOURCE[0]}" >&2
+  awk 'NR > 1 && !/^#/ {exit} NR > 1 {print}' "${BASH_SOURCE[0]}" >&2
   exit 2
 fi
 n="$1"
@@ -24,7 +25,8 @@ if ! [[ "$n" =~ ^[1-9][0-9]*$ ]]; then
 fi
 export BDFLAT="${BDFLAT:-$ROOT/build/tools/bdflat}"
 mkdir -p "$out/slurm"
-array=$(sbatch --parsable --array="1-$n" --output="$out/slurm/shard-%a.log" \
+array=$(sbatch --parsable --array="1-$n" --cpus-per-task="${CPUS_PER_TASK:-1}" \
+  --output="$out/slurm/shard-%a.log" \
   "$ROOT/tools/slurm/bdflat-array.sbatch" "$out" "$@")
 array="${array%%;*}"
 merge=$(sbatch --parsable --dependency="afterany:$array" --job-name=bdflat-merge \
