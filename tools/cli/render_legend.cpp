@@ -135,11 +135,16 @@ void draw_histogram(cairo_t* cr, const Histogram& hist, Measure measure, const P
   draw_text(cr, x0 - 4, y_top + font * 0.5, buf, font, TextAlign::kRight);
   std::string caption = std::string("area-weighted histogram of ") + measure_symbol(measure);
   if (hist.above > 0) {
-    std::snprintf(buf, sizeof buf, " (%.2f%% \u2265 %g, in the last bin)", 100 * hist.above,
-                  hist.hi);
+    std::snprintf(buf, sizeof buf, "; %.1f%% \u2265 %g (last bin)", 100 * hist.above, hist.hi);
     caption += buf;
   }
-  draw_text(cr, x0, box.y + font * 1.2, caption, font, TextAlign::kLeft);
+  // Smaller type rather than a caption cut off at the picture's edge.
+  cairo_set_font_size(cr, font);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, caption.c_str(), &ext);
+  const double cx = box.x + 0.03 * box.w, room = 0.94 * box.w;
+  const double caption_font = ext.x_advance > room ? font * room / ext.x_advance : font;
+  draw_text(cr, cx, box.y + font * 1.2, caption, caption_font, TextAlign::kLeft);
 }
 
 }  // namespace bdflat::cli
