@@ -4,7 +4,23 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "variants/variant.h"
+
 namespace bdflat::cli {
+
+Status BatchOptions::validate() const {
+  if (!variants::parse_variant(variant)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "variant must be v1..v5 (got '" + variant + "')");
+  }
+  if (time_limit_s && !(*time_limit_s > 0)) {
+    return make_error(ErrorCode::kInvalidArgument, "time_limit_s must be > 0");
+  }
+  if (!(kill_grace_s >= 0))
+    return make_error(ErrorCode::kInvalidArgument, "kill_grace_s must be >= 0");
+  if (threads < 1) return make_error(ErrorCode::kInvalidArgument, "threads must be >= 1");
+  return ok();
+}
 
 JobPaths job_paths(const std::string& dir, const ModelSpec& model) {
   const std::string base = dir + "/models/" + model.name;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "batch_inputs.h"
+#include "kernels/expected.h"
 
 namespace bdflat::cli {
 
@@ -18,6 +19,9 @@ struct BatchOptions {
   std::optional<double> time_limit_s;   // param --time-limit, and the kill deadline
   double kill_grace_s = 60;             // SIGTERM this long after the time limit
   int threads = 1;                      // param --threads per child
+
+  // variant v1..v5, time limit > 0, grace >= 0, threads >= 1; names the first bad field.
+  [[nodiscard]] Status validate() const;
 };
 
 struct JobPaths {

@@ -250,6 +250,23 @@ class Loop {
 
 }  // namespace
 
+Status RunnerSettings::validate() const {
+  if (auto st = options.validate(); !st) return st;
+  auto bad = [](const std::string& what) { return make_error(ErrorCode::kInvalidArgument, what); };
+  if (jobs < 1 || jobs > 1024) return bad("jobs must be in [1, 1024]");
+  if (shard_count < 0 || (shard_count > 0 && (shard_index < 1 || shard_index > shard_count)) ||
+      (shard_count == 0 && shard_index != 0)) {
+    return bad("shard must be I/N with 1 <= I <= N");
+  }
+  if (thumbnail_px < 200 || thumbnail_px > 8000) return bad("thumbnail_px must be in [200, 8000]");
+  for (const std::string& r : retry) {
+    if (r != "flat" && r != "not_flat" && r != "error") {
+      return bad("retry takes flat, not_flat, error (got '" + r + "')");
+    }
+  }
+  return ok();
+}
+
 Plan plan_runs(const std::vector<ModelSpec>& models,
                const RowSet& rows,
                const BatchOptions& options,

@@ -28,6 +28,10 @@ struct RunnerSettings {
   int thumbnail_px = 480;
   ProgressMode progress = ProgressMode::kLines;
   std::set<std::string> retry;  // statuses to rerun even with the same settings
+
+  // options, jobs in [1, 1024], 1 <= shard_index <= shard_count (or both 0), thumbnail_px
+  // in [200, 8000], retry statuses among flat / not_flat / error.
+  [[nodiscard]] Status validate() const;
 };
 
 struct Plan {

@@ -131,21 +131,13 @@ std::vector<std::string> forwarded_args(const Args& a) {
 std::string settings_from(const Args& a, RunnerSettings* s) {
   std::string err;
   if (auto n = a.get_int("--jobs", &err)) s->jobs = static_cast<int>(*n);
-  if (!err.empty()) return err;
-  if (s->jobs < 1 || s->jobs > 1024) return "--jobs must be in [1, 1024]";
-  s->options.threads = std::max(1, available_cpus() / s->jobs);
+  s->options.threads = std::max(1, available_cpus() / std::max(1, s->jobs));
   if (auto n = a.get_int("--threads", &err)) s->options.threads = static_cast<int>(*n);
-  if (!err.empty()) return err;
-  if (s->options.threads < 1) return "--threads must be >= 1";
   if (auto t = a.get_double("--time-limit", &err)) s->options.time_limit_s = *t;
-  if (!err.empty()) return err;
-  if (s->options.time_limit_s && !(*s->options.time_limit_s > 0)) return "--time-limit must be > 0";
   if (auto g = a.get_double("--kill-grace", &err)) s->options.kill_grace_s = *g;
-  if (!err.empty()) return err;
-  if (!(s->options.kill_grace_s >= 0)) return "--kill-grace must be >= 0";
-  if (auto v = a.get("--variant")) s->options.variant = *v;
   if (auto n = a.get_int("--thumbnail-size", &err)) s->thumbnail_px = static_cast<int>(*n);
   if (!err.empty()) return err;
+  if (auto v = a.get("--variant")) s->options.variant = *v;
   if (auto sh = a.get("--shard")) {
     if (!parse_shard(*sh, &s->shard_index, &s->shard_count)) {
       return "--shard must be I/N with 1 <= I <= N (got '" + *sh + "')";
@@ -153,12 +145,7 @@ std::string settings_from(const Args& a, RunnerSettings* s) {
   }
   if (auto r = a.get("--retry")) {
     std::stringstream ss(*r);
-    for (std::string item; std::getline(ss, item, ',');) {
-      if (item != "flat" && item != "not_flat" && item != "error") {
-        return "--retry takes flat, not_flat, error (comma-separated), got '" + item + "'";
-      }
-      s->retry.insert(item);
-    }
+    for (std::string item; std::getline(ss, item, ',');) s->retry.insert(item);
   }
   s->options.param_args = forwarded_args(a);
   s->thumbnails = !a.has("--no-thumbnails");
@@ -167,6 +154,7 @@ std::string settings_from(const Args& a, RunnerSettings* s) {
   } else {
     s->progress = isatty(STDERR_FILENO) ? ProgressMode::kTerminal : ProgressMode::kLines;
   }
+  if (auto st = s->validate(); !st) return st.error().message;
   return "";
 }
 

@@ -1,5 +1,4 @@
-// Color bar and area-weighted histogram under the panels [CLW16 §9.1 figure style], and
-// the text helper (Cairo's toy font API, "sans-serif" through fontconfig).
+// Color bar and area-weighted histogram under the panels [CLW16 §9.1 figure style].
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,19 +26,6 @@ const char* measure_symbol(Measure m) {
 
 }  // namespace
 
-void draw_text(
-    cairo_t* cr, double x, double y, const std::string& text, double size, TextAlign align) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, text.c_str(), &ext);
-  double x0 = x - ext.x_bearing;
-  if (align == TextAlign::kCenter) x0 = x - ext.x_bearing - 0.5 * ext.width;
-  if (align == TextAlign::kRight) x0 = x - ext.x_bearing - ext.width;
-  cairo_move_to(cr, x0, y);
-  cairo_show_text(cr, text.c_str());
-}
-
 void draw_color_bar(cairo_t* cr, Measure measure, const PanelBox& box) {
   const MeasureScale sc = measure_scale(measure);
   const double font = std::max(9.0, box.h * 0.16);
@@ -64,18 +50,17 @@ void draw_color_bar(cairo_t* cr, Measure measure, const PanelBox& box) {
     cairo_line_to(cr, x, bar_y + bar_h + 4);
     cairo_stroke(cr);
     draw_text(cr, x, bar_y + bar_h + 4 + font, (i == ticks ? "\u2265" : "") + tick_label(v), font,
-              TextAlign::kCenter);
+              0.5);
   }
   draw_text(cr, x0, box.y + font * 1.2,
-            std::string(measure_symbol(measure)) + " (dark blue: none, red: high)", font,
-            TextAlign::kLeft);
+            std::string(measure_symbol(measure)) + " (dark blue: none, red: high)", font, 0.0);
   // Key of the marks, one after the other.
   const double ky = bar_y + bar_h + 4 + font * 2.6;
   const double r = std::max(3.0, font * 0.35);
   double x = x0;
   auto label = [&](const std::string& text) {
     cairo_set_source_rgb(cr, 0, 0, 0);
-    draw_text(cr, x, ky, text, font, TextAlign::kLeft);
+    draw_text(cr, x, ky, text, font, 0.0);
     cairo_text_extents_t ext;
     cairo_text_extents(cr, text.c_str(), &ext);
     x += ext.x_advance + 2.5 * r;
@@ -128,11 +113,11 @@ void draw_histogram(cairo_t* cr, const Histogram& hist, Measure measure, const P
     cairo_move_to(cr, x, y_base);
     cairo_line_to(cr, x, y_base + 4);
     cairo_stroke(cr);
-    draw_text(cr, x, y_base + 4 + font, tick_label(v), font, TextAlign::kCenter);
+    draw_text(cr, x, y_base + 4 + font, tick_label(v), font, 0.5);
   }
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.1f%%", 100 * fmax);
-  draw_text(cr, x0 - 4, y_top + font * 0.5, buf, font, TextAlign::kRight);
+  draw_text(cr, x0 - 4, y_top + font * 0.5, buf, font, 1.0);
   std::string caption = std::string("area-weighted histogram of ") + measure_symbol(measure);
   if (hist.above > 0) {
     std::snprintf(buf, sizeof buf, "; %.1f%% \u2265 %g (last bin)", 100 * hist.above, hist.hi);
@@ -144,7 +129,7 @@ void draw_histogram(cairo_t* cr, const Histogram& hist, Measure measure, const P
   cairo_text_extents(cr, caption.c_str(), &ext);
   const double cx = box.x + 0.03 * box.w, room = 0.94 * box.w;
   const double caption_font = ext.x_advance > room ? font * room / ext.x_advance : font;
-  draw_text(cr, cx, box.y + font * 1.2, caption, caption_font, TextAlign::kLeft);
+  draw_text(cr, cx, box.y + font * 1.2, caption, caption_font, 0.0);
 }
 
 }  // namespace bdflat::cli

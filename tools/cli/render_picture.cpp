@@ -54,8 +54,8 @@ void draw_picture(cairo_t* cr,
                 sum.measure.mean, sum.faces, sum.cones, sum.seam_edges, sum.flips);
   cairo_set_source_rgb(cr, 0, 0, 0);
   const double font = 0.38 * header;
-  draw_text(cr, 0.01 * width, 0.42 * header, s.title, font, TextAlign::kLeft);
-  draw_text(cr, 0.01 * width, 0.88 * header, buf, 0.85 * font, TextAlign::kLeft);
+  draw_text(cr, 0.01 * width, 0.42 * header, s.title, font, 0.0);
+  draw_text(cr, 0.01 * width, 0.88 * header, buf, 0.85 * font, 0.0);
 }
 
 Status check_surface(cairo_surface_t* surface, const std::string& what) {
