@@ -50,11 +50,11 @@ std::string BatchProgress::status_line(int running) const {
     eta = format_duration(left * per_model / jobs_);
   }
   char buf[256];
-  std::snprintf(buf, sizeof buf, "[batch] %d/%d done, %d running, %d failed, elapsed %s, ETA %s",
-                finished_, total_, running, failed_, format_duration(el.count()).c_str(),
-                eta.c_str());
+  // Short enough for one 80-column line, so that \r redraws it in place.
+  std::snprintf(buf, sizeof buf, "[batch] %d/%d done, %d running, %d failed, %s, ETA %s", finished_,
+                total_, running, failed_, format_duration(el.count()).c_str(), eta.c_str());
   std::string s = buf;
-  if (skipped_ > 0) s += " (" + std::to_string(skipped_) + " skipped: already in the table)";
+  if (skipped_ > 0) s += ", " + std::to_string(skipped_) + " skipped";
   return s;
 }
 
@@ -74,6 +74,7 @@ void BatchProgress::finished(const nlohmann::json& row) {
     return it == row.end() ? kNull : *it;
   };
   ++finished_;
+  running_ = std::max(0, running_ - 1);
   const std::string status = row.value("status", std::string("error"));
   if (status != "flat") ++failed_;
   const double wall = field("wall_s").is_number() ? field("wall_s").get<double>() : 0.0;
