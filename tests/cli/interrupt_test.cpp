@@ -38,10 +38,21 @@ Child start_helmet(const std::string& out, const std::string& extra_report) {
   if (c.pid == 0) {
     const std::string redirect = c.err_path;
     if (std::freopen(redirect.c_str(), "w", stderr) == nullptr) _exit(99);
-    std::vector<std::string> args = {kExe,        "param",       mesh,          "--cones",
-                                      cones,       "-o",          out,           "--threads",
-                                      "1",         "--time-limit", "600",         "--report",
-                                      extra_report, "--save-metric", out + ".metric"};
+    std::vector<std::string> args = {kExe,
+                                     "param",
+                                     mesh,
+                                     "--cones",
+                                     cones,
+                                     "-o",
+                                     out,
+                                     "--threads",
+                                     "1",
+                                     "--time-limit",
+                                     "600",
+                                     "--report",
+                                     extra_report,
+                                     "--save-metric",
+                                     out + ".metric"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -16,8 +16,8 @@
 
 #include "args.h"
 #include "command.h"
-#include "interrupt.h"
 #include "cone_options.h"
+#include "interrupt.h"
 #include "io/cones.h"
 #include "io/metric_file.h"
 #include "io/read_mesh.h"

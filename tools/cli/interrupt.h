@@ -25,9 +25,9 @@ class OutputScope {
   OutputScope& operator=(const OutputScope&) = delete;
 };
 
-[[nodiscard]] bool interrupted() noexcept;        // a first signal arrived
-[[nodiscard]] int interrupt_signal() noexcept;    // its number, 0 if none
-[[nodiscard]] int interrupt_exit_code() noexcept;  // 128 + signal (130 SIGINT, 143 SIGTERM)
+[[nodiscard]] bool interrupted() noexcept;            // a first signal arrived
+[[nodiscard]] int interrupt_signal() noexcept;        // its number, 0 if none
+[[nodiscard]] int interrupt_exit_code() noexcept;     // 128 + signal (130 SIGINT, 143 SIGTERM)
 [[nodiscard]] const char* interrupt_name() noexcept;  // "SIGINT", "SIGTERM" or ""
 
 }  // namespace bdflat::cli
