@@ -70,7 +70,7 @@ def test_bad_arrays_raise_value_error():
         bdflat.parametrize(W, F)
     with pytest.raises(ValueError, match="Gauss-Bonnet violated on component 0"):
         bdflat.parametrize(V, F, np.full(len(V), 2 * np.pi))
-    with pytest.raises(ValueError, match="needs cones"):
+    with pytest.raises(ValueError, match="no flat metric without cones"):
         bdflat.parametrize(V, F)  # a closed genus-0 mesh without cones
     with pytest.raises(ValueError, match="max_k must be > 1"):
         bdflat.parametrize(V, F, theta, max_k=1.0)

@@ -108,7 +108,7 @@ TEST_CASE("api.empty_theta_is_flat_interior_free_boundary") {
   const bdflat::Result c = bdflat::parametrize(cube.V, cube.F);
   CHECK(c.status == bdflat::Outcome::kError);
   CHECK(c.bad_input);
-  CHECK(c.message.find("needs cones") != std::string::npos);
+  CHECK(c.message.find("no flat metric without cones") != std::string::npos);
 }
 
 TEST_CASE("api.bad_input_gives_the_cli_message") {
