@@ -24,12 +24,15 @@ bdflat_core_module(metric bdflat::kernels)
 bdflat_core_module(curvature bdflat::core_mesh bdflat::core_metric)
 bdflat_core_module(cetm bdflat::core_curvature bdflat::kernels)
 bdflat_core_module(layout bdflat::core_mesh bdflat::core_metric)
+# Automatic cones: the Poisson solve on the CETM Hessian (cotangent Laplacian), io's
+# Gauss-Bonnet residuals.
+bdflat_core_module(cone_placement bdflat::core_cetm bdflat::core_io bdflat::kernels)
 bdflat_core_module(variants bdflat::core_curvature bdflat::ipm)
 bdflat_core_module(scp bdflat::core_variants bdflat::core_cetm bdflat::core_layout)
 bdflat_core_module(pipeline bdflat::core_scp bdflat::core_io)
 
 add_library(bdflat_core INTERFACE)
 target_link_libraries(bdflat_core INTERFACE bdflat_core_pipeline bdflat_core_io
-  bdflat_core_scp bdflat_core_variants bdflat_core_cetm bdflat_core_layout
+  bdflat_core_scp bdflat_core_cone_placement bdflat_core_variants bdflat_core_cetm bdflat_core_layout
   bdflat_core_curvature bdflat_core_metric bdflat_core_mesh)
 add_library(bdflat::core ALIAS bdflat_core)

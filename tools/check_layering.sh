@@ -6,7 +6,7 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 bad=0
-core_modules="mesh|io|metric|curvature|variants|scp|cetm|layout|pipeline"
+core_modules="mesh|io|metric|curvature|variants|scp|cetm|layout|cone_placement|pipeline"
 
 check() {  # check <folder> <regex of forbidden include prefixes> <why>
   local hits
@@ -21,13 +21,14 @@ check() {  # check <folder> <regex of forbidden include prefixes> <why>
 check kernels "ipm|$core_modules" "kernels may include only Eigen, CHOLMOD, OpenMP"
 check ipm "$core_modules" "ipm knows cones, not meshes"
 # Within src/: the dependency edges of src/CMakeLists.txt.
-check src/mesh "io|metric|curvature|variants|scp|cetm|layout|pipeline" "mesh -> kernels"
-check src/metric "mesh|io|curvature|variants|scp|cetm|layout|pipeline|ipm" "metric -> kernels"
-check src/io "metric|curvature|variants|scp|cetm|layout|pipeline|ipm" "io -> mesh"
-check src/curvature "io|variants|scp|cetm|layout|pipeline|ipm" "curvature -> mesh, metric"
-check src/cetm "io|variants|scp|layout|pipeline|ipm" "cetm -> curvature, kernels"
-check src/layout "io|curvature|variants|scp|cetm|pipeline|ipm" "layout -> mesh, metric"
-check src/variants "io|scp|cetm|layout|pipeline" "variants -> curvature, ipm"
-check src/scp "io|pipeline" "scp -> variants, cetm, layout"
+check src/mesh "io|metric|curvature|variants|scp|cetm|layout|pipeline|cone_placement" "mesh -> kernels"
+check src/metric "mesh|io|curvature|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "metric -> kernels"
+check src/io "metric|curvature|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "io -> mesh"
+check src/curvature "io|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "curvature -> mesh, metric"
+check src/cetm "io|variants|scp|layout|pipeline|ipm|cone_placement" "cetm -> curvature, kernels"
+check src/layout "io|curvature|variants|scp|cetm|pipeline|ipm|cone_placement" "layout -> mesh, metric"
+check src/variants "io|scp|cetm|layout|pipeline|cone_placement" "variants -> curvature, ipm"
+check src/scp "io|cone_placement|pipeline" "scp -> variants, cetm, layout"
+check src/cone_placement "variants|scp|layout|pipeline|ipm" "cone_placement -> cetm, io"
 if ((bad)); then exit 1; fi
 echo "layering ok"

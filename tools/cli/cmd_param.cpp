@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "args.h"
+#include "auto_cones_options.h"
 #include "command.h"
 #include "io/cones.h"
 #include "io/metric_file.h"
@@ -148,6 +149,7 @@ Expected<std::vector<double>> read_targets(const Args& a, const io::LoadedMesh& 
     opt.one_based = a.has("--cones-one-based");
     opt.values_are_curvature = a.has("--cones-curvature");
     opt.renormalize = a.has("--cones-renormalize");
+    if (a.has("--auto-cones")) opt.gauss_bonnet_tolerance = INFINITY;  // placed cones complete it
     auto c = io::read_cones(*path, topo, opt);
     if (!c) return c.error();
     return c->theta_hat;
@@ -160,6 +162,7 @@ Expected<std::vector<double>> read_targets(const Args& a, const io::LoadedMesh& 
       theta[vs] = std::numeric_limits<double>::quiet_NaN();
     }
   }
+  if (a.has("--auto-cones")) return theta;  // the placed cones satisfy Gauss-Bonnet
   for (double r : io::gauss_bonnet_residuals(topo, theta)) {
     if (std::isfinite(r) && std::abs(r) > 1e-6) {
       return make_error(ErrorCode::kInvalidCones,
@@ -214,17 +217,21 @@ int run_param(const std::vector<std::string>& argv) {
                   "--cetm-max-energy-growth",
                   "--endgame-stall-steps",
                   "--endgame-stall-fraction"};
+  add_auto_cone_options(&spec);  // --auto-cones --cone-sigma --max-cones --cone-quantum
   Args a;
   std::string err;
   if (!parse_args(argv, spec, &a, &err)) return usage_error(err);
   if (a.has("--help") || a.has("-h")) {
     std::fputs(kUsage, stdout);
+    std::fputs(kAutoConeUsage, stdout);
     return 0;
   }
   if (a.positional.size() != 1) return usage_error("expected exactly one MESH");
   if (!a.get("-o")) return usage_error("-o OUT.obj is required");
   pipeline::Settings s;
   if (std::string e = read_settings(a, &s); !e.empty()) return usage_error(e);
+  AutoConeOptions auto_cones;
+  if (std::string e = read_auto_cone_options(a, &auto_cones); !e.empty()) return usage_error(e);
   const std::string out = *a.get("-o");
 
   auto loaded = io::load_mesh(a.positional[0]);
@@ -232,6 +239,13 @@ int run_param(const std::vector<std::string>& argv) {
   const mesh::Topology& topo = loaded->topology;
   auto theta = read_targets(a, *loaded);
   if (!theta) return fail(theta.error().message);
+  nlohmann::json cone_report;  // --auto-cones: cones added to the targets
+  if (auto_cones.enabled) {
+    auto placed = place_auto_cones(loaded->mesh, topo, *theta, auto_cones.settings);
+    if (!placed) return fail(placed.error().message);
+    *theta = std::move(placed->theta_hat);
+    cone_report = std::move(placed->report);
+  }
   if (auto path = a.get("--bounds-per-face")) {
     auto fb = pipeline::read_face_bounds(*path, topo.num_faces);
     if (!fb) return fail(fb.error().message);
@@ -280,6 +294,7 @@ int run_param(const std::vector<std::string>& argv) {
                   {"edges", topo.num_edges},       {"components", topo.num_components},
                   {"genus", topo.genus()},         {"boundary_loops", topo.boundary_loops.size()}};
     j["output"] = target;
+    if (auto_cones.enabled) j["cone_placement"] = cone_report;
     // The targets actually used (after any renormalization), non-2π ones only, as
     // [vertex, angle] pairs: what verify_uv.py --cones needs.
     nlohmann::json targets = nlohmann::json::array();

@@ -1,0 +1,124 @@
+// `bdflat cones` and `bdflat param --auto-cones` end to end: a closed mesh without cones
+// becomes flat and passes /work/shared/tools/verify_uv.py (skipped with a message when
+// absent) with the placed cones; the sparse file of `bdflat cones` read back by
+// `param --cones` gives the identical output; the report names the cones and the stop
+// reason; bad options are usage errors.
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = BDFLAT_EXE;
+const std::string kData = BDFLAT_TEST_DATA_DIR;
+const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
+
+int run(const std::string& cmd) {
+  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path scratch_dir() {
+  return fs::temp_directory_path() / ("bdflat_cones_test_" + std::to_string(::getpid()));
+}
+
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    std::error_code ec;
+    fs::remove_all(scratch_dir(), ec);
+  }
+} const kCleanup;
+
+std::string scratch(const std::string& name) {
+  fs::create_directories(scratch_dir());
+  return (scratch_dir() / name).string();
+}
+
+bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
+
+}  // namespace
+
+TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
+  const std::string mesh = kData + "/cube_grid.obj";
+  const std::string cones = scratch("cube_grid.cones"), crep = scratch("cones.json");
+  REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --report " + crep) == 0);
+  auto cj = nlohmann::json::parse(slurp(crep))["cone_placement"];
+  CHECK(cj["num_cones"].get<int>() >= 3);
+  CHECK(cj["stop_reason"] == "target_reached");
+  CHECK(cj["gauss_bonnet_residual"].get<double>() < 1e-12);
+
+  const std::string a = scratch("auto.obj"), arep = scratch("auto.json");
+  REQUIRE(run(kExe + " param " + mesh + " --auto-cones -o " + a + " --report " + arep +
+              " --quiet") == 0);
+  auto j = nlohmann::json::parse(slurp(arep));
+  CHECK(j["status"] == "flat");
+  CHECK(j["flips"] == 0);
+  CHECK(j["cone_placement"]["cones"] == cj["cones"]);
+  CHECK(j["targets"].size() == cj["cones"].size());
+  CHECK(j["cone_placement"]["seconds"].get<double>() >= 0);
+
+  // The written cones given back: same targets, byte-identical parametrization.
+  const std::string b = scratch("given.obj");
+  REQUIRE(run(kExe + " param " + mesh + " --cones " + cones + " -o " + b + " --quiet") == 0);
+  CHECK(!slurp(a).empty());
+  CHECK(slurp(a) == slurp(b));
+
+  if (!have_verifier()) {
+    MESSAGE("verify_uv.py not found at " << kVerify << ": independent check skipped");
+    return;
+  }
+  CHECK(run("python3 " + kVerify + " " + mesh + " " + a + " --angle-tol 1e-8 --cones " + cones) ==
+        0);
+}
+
+TEST_CASE("cli.cones.quantum_and_max_cones") {
+  const std::string mesh = kData + "/cube_grid.obj";
+  const std::string cones = scratch("q.cones");
+  REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --cone-quantum pi/2 --cone-sigma 1.2") == 0);
+  std::istringstream in(slurp(cones));
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    long v = 0;
+    double t = 0;
+    const bool parsed = static_cast<bool>(ls >> v >> t);
+    REQUIRE(parsed);
+    CHECK(t == doctest::Approx(1.5 * M_PI));  // the cube's corners
+    ++n;
+  }
+  CHECK(n == 8);
+  // A sphere cannot be flattened with 2 cones of positive angle >= pi/4: exit 1, and no file.
+  const std::string two = scratch("two.cones");
+  CHECK(run(kExe + " cones " + mesh + " -o " + two + " --max-cones 2") == 1);
+  CHECK(!fs::exists(two));
+}
+
+TEST_CASE("cli.cones.usage_errors") {
+  const std::string mesh = kData + "/cube_grid.obj", out = scratch("u.cones");
+  CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-sigma 0.5") == 2);
+  CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-quantum banana") == 2);
+  CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-quantum 1") == 2);
+  CHECK(run(kExe + " cones " + mesh + " -o " + out + " --max-cones -1") == 2);
+  CHECK(run(kExe + " cones " + mesh) == 2);
+  CHECK(run(kExe + " param " + mesh + " -o " + out + " --auto-cones --cone-sigma x") == 2);
+  CHECK(run(kExe + " cones --help") == 0);
+}
