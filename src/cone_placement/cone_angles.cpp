@@ -71,7 +71,8 @@ Status finalize_cone_angles(const mesh::Topology& topo,
   const std::vector<mesh::Index> comp = mesh::vertex_components(topo);
   const auto nc = static_cast<size_t>(topo.num_components);
   std::vector<std::vector<mesh::Index>> by_comp(nc);
-  for (mesh::Index c : placed) by_comp[static_cast<size_t>(comp[static_cast<size_t>(c)])].push_back(c);
+  for (mesh::Index c : placed)
+    by_comp[static_cast<size_t>(comp[static_cast<size_t>(c)])].push_back(c);
   const std::vector<double> exact = *theta;
   if (quantum > 0) {
     for (mesh::Index c : placed) {

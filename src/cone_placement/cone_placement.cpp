@@ -15,8 +15,8 @@
 #include "curvature/curvature.h"
 #include "io/cones.h"
 #include "kernels/timer.h"
-#include "metric/angles.h"
 #include "mesh/topology.h"
+#include "metric/angles.h"
 
 namespace bdflat::cone_placement {
 namespace {
@@ -202,15 +202,16 @@ Status greedy(State& st, ScaleFactorSolver& solver, const Settings& s, Result* r
     if (auto a = add_cone(st, solver, v); !a) return a;
   }
   if (!gauss_bonnet_satisfiable(solver)) {
-    return make_error(ErrorCode::kInvalidCones,
-                      "cone placement: a closed component needs cones for Gauss-Bonnet, but " +
-                          r->message);
+    return make_error(
+        ErrorCode::kInvalidCones,
+        "cone placement: a closed component needs cones for Gauss-Bonnet, but " + r->message);
   }
   const HistoryEntry& last = r->history.back();
   if (last.worst_angle < kMinConeAngle || last.worst_angle > kMaxConeAngle) {
-    return make_error(ErrorCode::kInvalidCones,
-                      "cone placement: " + r->message + ", and a cone would get the angle " +
-                          fmt("%.4g", last.worst_angle) + " (valid: [pi/4, 4pi]); allow more cones");
+    return make_error(ErrorCode::kInvalidCones, "cone placement: " + r->message +
+                                                    ", and a cone would get the angle " +
+                                                    fmt("%.4g", last.worst_angle) +
+                                                    " (valid: [pi/4, 4pi]); allow more cones");
   }
   return ok();
 }
@@ -250,16 +251,15 @@ Expected<Result> place_cones(const mesh::Topology& topo,
                              const Settings& settings) {
   kernels::Timer timer;
   if (auto v = settings.validate(); !v) return v.error();
-  if (e0.size() != topo.num_edges ||
-      given_theta.size() != static_cast<size_t>(topo.num_vertices)) {
+  if (e0.size() != topo.num_edges || given_theta.size() != static_cast<size_t>(topo.num_vertices)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "cone placement: metric / targets do not match the mesh");
   }
   if (auto c = curvature::check_metric(topo, e0); !c) return c.error();
   State st = initial_state(topo, e0, given_theta);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(topo.num_vertices);
-  auto solver = ScaleFactorSolver::create(topo, cetm::energy_hessian(topo, e0, zero),
-                                          vertex_areas(topo, e0));
+  auto solver =
+      ScaleFactorSolver::create(topo, cetm::energy_hessian(topo, e0, zero), vertex_areas(topo, e0));
   if (!solver) return solver.error();
   Result r;
   r.theta_hat = given_theta;
@@ -272,7 +272,8 @@ Expected<Result> place_cones(const mesh::Topology& topo,
   if (auto rs = solver->reset(fin.dirichlet, fin.b); !rs) return rs.error();
   r.final_log_range = log_range(fin, *solver);
   for (double res : io::gauss_bonnet_residuals(topo, r.theta_hat)) {
-    if (!std::isnan(res)) r.gauss_bonnet_residual = std::max(r.gauss_bonnet_residual, std::fabs(res));
+    if (!std::isnan(res))
+      r.gauss_bonnet_residual = std::max(r.gauss_bonnet_residual, std::fabs(res));
   }
   for (Index c : st.placed) {
     const double t = r.theta_hat[static_cast<size_t>(c)];

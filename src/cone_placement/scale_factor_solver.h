@@ -63,19 +63,19 @@ class ScaleFactorSolver {
   [[nodiscard]] Status update_solution();
 
   const mesh::Topology* topo_ = nullptr;
-  SparseMatrix laplacian_;                // full L
-  SparseMatrix system_;                   // upper triangle of M0 (L with Dirichlet rows = I)
-  Eigen::VectorXd base_values_;           // the values of upper(L) in system_'s pattern
-  std::vector<Index> entry_row_;          // per stored entry of system_: its row
-  std::vector<Index> entry_col_;          // ... and column
-  Eigen::VectorXd area_;                  // vertex areas (gauge weights)
-  std::vector<Index> component_;          // per vertex; kInvalid if unreferenced
-  std::vector<uint8_t> pinned_;           // per component: no Dirichlet vertex at reset
-  std::vector<double> projected_sum_;     // per component
+  SparseMatrix laplacian_;             // full L
+  SparseMatrix system_;                // upper triangle of M0 (L with Dirichlet rows = I)
+  Eigen::VectorXd base_values_;        // the values of upper(L) in system_'s pattern
+  std::vector<Index> entry_row_;       // per stored entry of system_: its row
+  std::vector<Index> entry_col_;       // ... and column
+  Eigen::VectorXd area_;               // vertex areas (gauge weights)
+  std::vector<Index> component_;       // per vertex; kInvalid if unreferenced
+  std::vector<uint8_t> pinned_;        // per component: no Dirichlet vertex at reset
+  std::vector<double> projected_sum_;  // per component
   kernels::SpdFactorization factorization_;
-  Eigen::VectorXd u0_;                    // M0⁻¹ b (gauge-shifted)
-  std::vector<Index> added_;              // A
-  Eigen::MatrixXd green_;                 // G = M0⁻¹ E_A, one column per added vertex
+  Eigen::VectorXd u0_;        // M0⁻¹ b (gauge-shifted)
+  std::vector<Index> added_;  // A
+  Eigen::MatrixXd green_;     // G = M0⁻¹ E_A, one column per added vertex
   Eigen::VectorXd u_;
 };
 

@@ -15,6 +15,8 @@
 #include <string>
 #include <system_error>
 
+#include "support/cli_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -23,33 +25,10 @@ const std::string kExe = BDFLAT_EXE;
 const std::string kData = BDFLAT_TEST_DATA_DIR;
 const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
 
-int run(const std::string& cmd) {
-  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using bdflat::test::run;
+using bdflat::test::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path scratch_dir() {
-  return fs::temp_directory_path() / ("bdflat_cones_test_" + std::to_string(::getpid()));
-}
-
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    std::error_code ec;
-    fs::remove_all(scratch_dir(), ec);
-  }
-} const kCleanup;
-
-std::string scratch(const std::string& name) {
-  fs::create_directories(scratch_dir());
-  return (scratch_dir() / name).string();
-}
+std::string scratch(const std::string& name) { return bdflat::test::scratch(name).string(); }
 
 bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
 
@@ -91,7 +70,8 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
 TEST_CASE("cli.cones.quantum_and_max_cones") {
   const std::string mesh = kData + "/cube_grid.obj";
   const std::string cones = scratch("q.cones");
-  REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --cone-quantum pi/2 --cone-sigma 1.2") == 0);
+  REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --cone-quantum pi/2 --cone-sigma 1.2") ==
+          0);
   std::istringstream in(slurp(cones));
   std::string line;
   int n = 0;

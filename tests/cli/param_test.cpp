@@ -14,6 +14,8 @@
 #include <string>
 #include <system_error>
 
+#include "support/cli_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -23,34 +25,9 @@ const std::string kData = BDFLAT_TEST_DATA_DIR;
 const std::string kShared = BDFLAT_SHARED_DATA_DIR;
 const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
 
-int run(const std::string& cmd) {
-  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path scratch_dir() {
-  return fs::temp_directory_path() / ("bdflat_param_test_" + std::to_string(::getpid()));
-}
-
-// Removes the scratch directory when the test binary exits.
-struct ScratchCleanup {
-  ~ScratchCleanup() {
-    std::error_code ec;
-    fs::remove_all(scratch_dir(), ec);
-  }
-} const kCleanup;
-
-fs::path scratch(const std::string& name) {
-  fs::create_directories(scratch_dir());
-  return scratch_dir() / name;
-}
+using bdflat::test::run;
+using bdflat::test::scratch;
+using bdflat::test::slurp;
 
 // verify_uv.py wants `index angle` lines: convert a Th_hat (one angle per vertex).
 std::string th_hat_to_cones(const std::string& th_hat) {

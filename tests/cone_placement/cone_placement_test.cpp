@@ -68,7 +68,8 @@ bdflat::kernels::SparseMatrix laplacian(const Fixture& f) {
 
 double gauss_bonnet(const bdflat::mesh::Topology& topo, const std::vector<double>& theta) {
   double worst = 0;
-  for (double r : bdflat::io::gauss_bonnet_residuals(topo, theta)) worst = std::max(worst, std::fabs(r));
+  for (double r : bdflat::io::gauss_bonnet_residuals(topo, theta))
+    worst = std::max(worst, std::fabs(r));
   return worst;
 }
 
@@ -136,7 +137,8 @@ TEST_CASE("cone_placement.solver.dirichlet_matches_dense_solve_and_capacitance")
   }
   for (Index c : cones) CHECK(s->u()[c] == 0.0);
   // The induced cone curvatures absorb all of Gauss-Bonnet: Σ (K0 + L u) over cones = 4π.
-  const Eigen::VectorXd k = bdflat::curvature::gaussian_curvature(topo, f.e0) + s->curvature_change();
+  const Eigen::VectorXd k =
+      bdflat::curvature::gaussian_curvature(topo, f.e0) + s->curvature_change();
   double sum = 0;
   for (Index c : cones) sum += k[c];
   CHECK(sum == doctest::Approx(4 * M_PI).epsilon(1e-10));
@@ -217,7 +219,8 @@ TEST_CASE("cone_placement.place.boundary_stays_free_and_given_cones_kept") {
   for (size_t v = 0; v < r->theta_hat.size(); ++v) {
     if (topo.vertex_on_boundary[v] != 0) CHECK(std::isnan(r->theta_hat[v]));
   }
-  for (const cp::Cone& c : r->cones) CHECK(topo.vertex_on_boundary[static_cast<size_t>(c.vertex)] == 0);
+  for (const cp::Cone& c : r->cones)
+    CHECK(topo.vertex_on_boundary[static_cast<size_t>(c.vertex)] == 0);
 
   // Given cones on a closed mesh (not satisfying Gauss-Bonnet alone) are kept; the placed
   // ones complete it.
@@ -259,6 +262,6 @@ TEST_CASE("cone_placement.angles.quantization_keeps_gauss_bonnet") {
   CHECK(theta[10] == doctest::Approx(M_PI));
   CHECK(theta[20] == doctest::Approx(1.5 * M_PI));
   CHECK(theta[40] == doctest::Approx(0.5 * M_PI));
-  CHECK(cp::round_angle(0.1, M_PI / 2) == M_PI / 2);  // never 0
+  CHECK(cp::round_angle(0.1, M_PI / 2) == M_PI / 2);   // never 0
   CHECK(cp::round_angle(20.0, M_PI / 2) == 4 * M_PI);  // at most 4π
 }

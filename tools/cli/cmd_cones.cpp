@@ -107,8 +107,8 @@ int run_cones(const std::vector<std::string>& argv) {
   auto placed = place_auto_cones(loaded->mesh, topo, given, opt.settings);
   if (!placed) return fail(placed.error().message);
   const std::string out = *a.get("-o");
-  if (auto w = write_text(out, cone_file_text(a.positional[0], topo, placed->theta_hat,
-                                              placed->report));
+  if (auto w =
+          write_text(out, cone_file_text(a.positional[0], topo, placed->theta_hat, placed->report));
       !w) {
     return fail(w.error().message);
   }
