@@ -57,6 +57,47 @@ Status distribute(std::vector<mesh::Index> cones,
   return ok();
 }
 
+// Clamps the component's cones into [lo, hi]; on a closed component the angle the clamp
+// removed (or added) goes to the unclamped cones in proportion to their room to the bound,
+// so the angle sum (Gauss-Bonnet) is unchanged and no cone leaves [lo, hi].
+Status clamp_component(const std::vector<mesh::Index>& cones,
+                       bool closed,
+                       AngleBounds b,
+                       size_t component,
+                       std::vector<double>* theta,
+                       int32_t* num_clamped) {
+  double delta = 0;
+  std::vector<mesh::Index> rest;
+  for (mesh::Index c : cones) {
+    double& t = (*theta)[static_cast<size_t>(c)];
+    const double clamped = std::clamp(t, b.min, b.max);
+    if (clamped == t) {
+      rest.push_back(c);
+      continue;
+    }
+    delta += clamped - t;
+    t = clamped;
+    ++*num_clamped;
+  }
+  if (!closed || delta == 0) return ok();
+  auto room = [&](mesh::Index c) {
+    const double t = (*theta)[static_cast<size_t>(c)];
+    return delta < 0 ? b.max - t : t - b.min;
+  };
+  double total = 0;
+  for (mesh::Index c : rest) total += room(c);
+  if (total < std::fabs(delta)) {
+    return make_error(ErrorCode::kInvalidCones,
+                      "cone placement: the " + std::to_string(cones.size()) +
+                          " cones of component " + std::to_string(component) +
+                          " cannot all get angles in [" + fmt(b.min) + ", " + fmt(b.max) +
+                          "] (Gauss-Bonnet); allow more cones");
+  }
+  const double share = -delta / total;
+  for (mesh::Index c : rest) (*theta)[static_cast<size_t>(c)] += share * room(c);
+  return ok();
+}
+
 }  // namespace
 
 double round_angle(double x, double q) {
@@ -67,12 +108,22 @@ double round_angle(double x, double q) {
 Status finalize_cone_angles(const mesh::Topology& topo,
                             const std::vector<mesh::Index>& placed,
                             double quantum,
-                            std::vector<double>* theta) {
+                            AngleBounds bounds,
+                            std::vector<double>* theta,
+                            int32_t* num_clamped) {
   const std::vector<mesh::Index> comp = mesh::vertex_components(topo);
   const auto nc = static_cast<size_t>(topo.num_components);
   std::vector<std::vector<mesh::Index>> by_comp(nc);
   for (mesh::Index c : placed)
     by_comp[static_cast<size_t>(comp[static_cast<size_t>(c)])].push_back(c);
+  *num_clamped = 0;
+  const std::vector<double> before = io::gauss_bonnet_residuals(topo, *theta);
+  for (size_t k = 0; k < nc; ++k) {
+    if (auto s = clamp_component(by_comp[k], !std::isnan(before[k]), bounds, k, theta, num_clamped);
+        !s) {
+      return s;
+    }
+  }
   const std::vector<double> exact = *theta;
   if (quantum > 0) {
     for (mesh::Index c : placed) {

@@ -206,13 +206,6 @@ Status greedy(State& st, ScaleFactorSolver& solver, const Settings& s, Result* r
         ErrorCode::kInvalidCones,
         "cone placement: a closed component needs cones for Gauss-Bonnet, but " + r->message);
   }
-  const HistoryEntry& last = r->history.back();
-  if (last.worst_angle < kMinConeAngle || last.worst_angle > kMaxConeAngle) {
-    return make_error(ErrorCode::kInvalidCones, "cone placement: " + r->message +
-                                                    ", and a cone would get the angle " +
-                                                    fmt("%.4g", last.worst_angle) +
-                                                    " (valid: [pi/4, 4pi]); allow more cones");
-  }
   return ok();
 }
 
@@ -264,8 +257,13 @@ Expected<Result> place_cones(const mesh::Topology& topo,
   Result r;
   r.theta_hat = given_theta;
   if (auto g = greedy(st, *solver, settings, &r); !g) return g.error();
-  if (auto f = finalize_cone_angles(topo, st.placed, settings.quantum, &r.theta_hat); !f) {
+  if (auto f = finalize_cone_angles(topo, st.placed, settings.quantum,
+                                    {kMinConeAngle, kMaxConeAngle}, &r.theta_hat, &r.num_clamped);
+      !f) {
     return f.error();
+  }
+  if (r.num_clamped > 0) {
+    r.message += "; " + std::to_string(r.num_clamped) + " cone angles clamped into [pi/4, 4pi]";
   }
   // Independent measure: the Poisson solve with every final angle prescribed.
   State fin = initial_state(topo, e0, r.theta_hat);

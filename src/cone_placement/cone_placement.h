@@ -69,6 +69,9 @@ struct Result {
   double final_log_range = 0;         // u range re-solved with the final (rounded) angles
   double gauss_bonnet_residual = 0;   // max |Σ K_hat − 2πχ| over fully prescribed components
   std::vector<HistoryEntry> history;  // one entry per solve of the greedy
+  int32_t num_clamped = 0;  // placed cones whose induced angle was outside the valid range
+                            // at the stop (max_cones / no candidates): clamped, the excess
+                            // spread over the other cones (cone_angles.h)
   int32_t num_factorizations = 0;
   double seconds = 0;
 };
@@ -76,7 +79,7 @@ struct Result {
 // e0: squared edge lengths (a valid metric); given_theta: per vertex the given target angle
 // sum or NaN (free); interior vertices at 2π are flat. Given cones need not satisfy
 // Gauss-Bonnet (placed cones absorb the rest). Errors: sizes, invalid settings, a component
-// whose cones cannot get valid angles within max_cones (e.g. a sphere needs 3), numerics.
+// whose cones cannot get valid angles even after clamping (e.g. a sphere needs 3), numerics.
 [[nodiscard]] Expected<Result> place_cones(const mesh::Topology& topo,
                                            const Eigen::VectorXd& e0,
                                            const std::vector<double>& given_theta,

@@ -243,15 +243,18 @@ TEST_CASE("cone_placement.place.boundary_stays_free_and_given_cones_kept") {
 TEST_CASE("cone_placement.angles.quantization_keeps_gauss_bonnet") {
   const Fixture f = load("cube_grid.obj");
   const auto& topo = f.m.topology;
-  // Four cones with angles off the grid that sum to the right total (Σ K = 4π).
+  // Four cones with angles off the grid that sum to the right total (Σ θ = 4·2π − 4π).
   std::vector<double> theta = flat_targets(topo);
   const std::vector<Index> placed = {0, 10, 20, 40};
-  // Rounded to the nearest multiples of π/2 they sum to 5π instead of 4π: two cones must
-  // move down a step (the two closest to rounding down, ties by vertex).
-  const double k[4] = {2.2, 2.2, 2.2, 4 * M_PI - 3 * 2.2};
-  for (size_t i = 0; i < 4; ++i) theta[static_cast<size_t>(placed[i])] = 2 * M_PI - k[i];
+  // Rounded to the nearest multiples of π/2 they sum to 4.5π: one cone moves down a step,
+  // the one farthest above its exact angle (vertex 0: 3π/2 - 4.0).
+  const double th[4] = {4.0, 4.1, 3.3, 4 * M_PI - 11.4};
+  for (size_t i = 0; i < 4; ++i) theta[static_cast<size_t>(placed[i])] = th[i];
   REQUIRE(gauss_bonnet(topo, theta) < 1e-12);
-  REQUIRE(cp::finalize_cone_angles(topo, placed, M_PI / 2, &theta));
+  int32_t clamped = -1;
+  REQUIRE(cp::finalize_cone_angles(topo, placed, M_PI / 2, {cp::kMinConeAngle, cp::kMaxConeAngle},
+                                   &theta, &clamped));
+  CHECK(clamped == 0);
   for (Index c : placed) {
     const double steps = theta[static_cast<size_t>(c)] / (M_PI / 2);
     CHECK(std::fabs(steps - std::round(steps)) < 1e-12);
@@ -259,9 +262,35 @@ TEST_CASE("cone_placement.angles.quantization_keeps_gauss_bonnet") {
   }
   CHECK(gauss_bonnet(topo, theta) < 1e-12);
   CHECK(theta[0] == doctest::Approx(M_PI));
-  CHECK(theta[10] == doctest::Approx(M_PI));
-  CHECK(theta[20] == doctest::Approx(1.5 * M_PI));
+  CHECK(theta[10] == doctest::Approx(1.5 * M_PI));
+  CHECK(theta[20] == doctest::Approx(M_PI));
   CHECK(theta[40] == doctest::Approx(0.5 * M_PI));
   CHECK(cp::round_angle(0.1, M_PI / 2) == M_PI / 2);   // never 0
   CHECK(cp::round_angle(20.0, M_PI / 2) == 4 * M_PI);  // at most 4π
+}
+
+TEST_CASE("cone_placement.angles.clamping_keeps_gauss_bonnet") {
+  const Fixture f = load("cube_grid.obj");
+  const auto& topo = f.m.topology;
+  // Eight cones (Σ θ = 8·2π − 4π): one above 4π, one below π/4; both are clamped, the six
+  // others take the difference in equal shares (equal room).
+  std::vector<double> theta = flat_targets(topo);
+  const std::vector<Index> placed = {0, 10, 20, 30, 40, 50, 5, 15};
+  const double rest = (12 * M_PI - 13.5) / 6;
+  const double th[8] = {13.0, rest, rest, rest, rest, rest, rest, 0.5};
+  for (size_t i = 0; i < 8; ++i) theta[static_cast<size_t>(placed[i])] = th[i];
+  REQUIRE(gauss_bonnet(topo, theta) < 1e-12);
+  int32_t clamped = 0;
+  REQUIRE(cp::finalize_cone_angles(topo, placed, 0, {cp::kMinConeAngle, cp::kMaxConeAngle}, &theta,
+                                   &clamped));
+  CHECK(clamped == 2);
+  CHECK(theta[0] == doctest::Approx(cp::kMaxConeAngle));
+  CHECK(theta[15] == doctest::Approx(cp::kMinConeAngle));
+  CHECK(theta[10] == doctest::Approx(theta[50]));
+  CHECK(theta[10] > rest);
+  for (Index c : placed) {
+    CHECK(theta[static_cast<size_t>(c)] >= cp::kMinConeAngle - 1e-12);
+    CHECK(theta[static_cast<size_t>(c)] <= cp::kMaxConeAngle + 1e-12);
+  }
+  CHECK(gauss_bonnet(topo, theta) < 1e-12);
 }

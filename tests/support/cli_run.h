@@ -31,8 +31,7 @@ inline std::string slurp(const std::string& path) {
 }
 
 inline std::filesystem::path scratch_dir() {
-  return std::filesystem::temp_directory_path() /
-         ("bdflat_cli_test_" + std::to_string(::getpid()));
+  return std::filesystem::temp_directory_path() / ("bdflat_cli_test_" + std::to_string(::getpid()));
 }
 
 // A path in the scratch directory (created on first use).
