@@ -14,6 +14,7 @@
 #include "cone_placement/scale_factor_solver.h"
 #include "curvature/curvature.h"
 #include "io/cones.h"
+#include "kernels/blas_info.h"
 #include "kernels/timer.h"
 #include "mesh/topology.h"
 #include "metric/angles.h"
@@ -243,6 +244,9 @@ Expected<Result> place_cones(const mesh::Topology& topo,
                              const std::vector<double>& given_theta,
                              const Settings& settings) {
   kernels::Timer timer;
+  // One OpenBLAS thread: CHOLMOD's supernodal BLAS calls here are small, and OpenBLAS's own
+  // threads spent most of the time in sched_yield (igea 270K: 16.2 s, 68% spinning).
+  const kernels::ScopedBlasThreads one_blas_thread(1);
   if (auto v = settings.validate(); !v) return v.error();
   if (e0.size() != topo.num_edges || given_theta.size() != static_cast<size_t>(topo.num_vertices)) {
     return make_error(ErrorCode::kInvalidArgument,
