@@ -330,11 +330,16 @@ std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topo,
   return res;
 }
 
-Expected<std::vector<double>> flat_targets(const mesh::Topology& topo) {
+std::vector<double> flat_interior_targets(const mesh::Topology& topo) {
   std::vector<double> theta(static_cast<size_t>(topo.num_vertices), 2.0 * M_PI);
   for (size_t v = 0; v < theta.size(); ++v) {
     if (topo.vertex_on_boundary[v] != 0 || topo.vertex_referenced[v] == 0) theta[v] = kNaN;
   }
+  return theta;
+}
+
+Expected<std::vector<double>> flat_targets(const mesh::Topology& topo) {
+  std::vector<double> theta = flat_interior_targets(topo);
   const std::vector<double> res = gauss_bonnet_residuals(topo, theta);
   for (size_t c = 0; c < res.size(); ++c) {
     if (!std::isfinite(res[c]) || std::abs(res[c]) <= 1e-6) continue;

@@ -101,5 +101,8 @@ std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topology,
 // torus (Gauss-Bonnet: a flat metric there needs cones); the message says what the cone
 // curvatures must sum to, with an example, and to give a cone file (--cones FILE).
 Expected<std::vector<double>> flat_targets(const mesh::Topology& topology);
+// The same targets without the Gauss-Bonnet check (for callers that add cones to them, e.g.
+// automatic cone placement).
+std::vector<double> flat_interior_targets(const mesh::Topology& topology);
 
 }  // namespace bdflat::io

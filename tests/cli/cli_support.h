@@ -1,9 +1,12 @@
 // Helpers of the CLI tests (one executable, bdflat_tests_cli): the paths they use, a
-// per-process scratch directory removed when the binary exits, and reading a file whole.
+// per-process scratch directory removed when the binary exits, running a command for its
+// exit code, and reading a file whole.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -34,6 +37,13 @@ inline const ScratchCleanup kScratchCleanup;
 inline std::filesystem::path scratch(const std::string& name) {
   std::filesystem::create_directories(scratch_dir());
   return scratch_dir() / name;
+}
+
+// Exit code of `cmd` run by the shell with stdout and stderr discarded; -1 if it did not
+// exit normally.
+inline int run(const std::string& cmd) {
+  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 inline std::string slurp(const std::string& path) {

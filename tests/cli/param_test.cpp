@@ -20,12 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using namespace bdflat::cli_test;  // kExe, kData, kShared, kVerify, scratch, slurp
-
-int run(const std::string& cmd) {
-  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using namespace bdflat::cli_test;  // kExe, kData, kShared, kVerify, run, scratch, slurp
 
 // verify_uv.py wants `index angle` lines: convert a Th_hat (one angle per vertex).
 std::string th_hat_to_cones(const std::string& th_hat) {

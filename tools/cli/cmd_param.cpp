@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "args.h"
+#include "auto_cones_options.h"
 #include "command.h"
 #include "cone_options.h"
 #include "interrupt.h"
@@ -39,6 +40,8 @@ constexpr const char* kUsage =
     "                        (radians, 0-based). Without: interior flat, boundary free\n"
     "  --cones-one-based  --cones-curvature  --cones-renormalize  --cones-format auto|th_hat|\n"
     "                        sparse  --cones-tolerance X: how the file is read (--help-all)\n"
+    "  --auto-cones          place cones automatically (added to --cones): --cone-sigma X,\n"
+    "                        --max-cones N, --cone-quantum Q (--help-all)\n"
     "Outputs\n"
     "  -o OUT.obj            UVs (mesh units), written only when flat, else OUT.not_flat.obj\n"
     "  --uv-normalize        fit the UVs into [0,1]^2 instead, aspect ratio kept\n"
@@ -237,6 +240,7 @@ ArgSpec param_spec() {
                   {"--endgame-stall-steps", "--stall-steps"},
                   {"--endgame-stall-fraction", "--stall-fraction"}};
   add_cone_options(&spec);
+  add_auto_cone_options(&spec);  // --auto-cones --cone-sigma --max-cones --cone-quantum
   return spec;
 }
 
@@ -306,7 +310,8 @@ void print_cones(const std::string& path, const io::ConeTargets& c, const mesh::
 // One run of `bdflat param` after the command line was read.
 class ParamRun {
  public:
-  ParamRun(const Args& a, pipeline::Settings s) : a_(a), s_(std::move(s)) {
+  ParamRun(const Args& a, pipeline::Settings s, AutoConeOptions auto_cones)
+      : a_(a), s_(std::move(s)), auto_cones_(std::move(auto_cones)) {
     inputs_.mesh_path = a.positional[0];
     inputs_.cones_path = a.get("--cones").value_or("");
     quiet_ = a.has("--quiet");
@@ -318,7 +323,10 @@ class ParamRun {
     const mesh::Topology& topo = loaded->topology;
     std::vector<double> theta;
     if (!inputs_.cones_path.empty()) {
-      auto c = io::read_cones(inputs_.cones_path, topo, cone_options);
+      io::ConeReadOptions read_options = cone_options;
+      // The placed cones complete Gauss-Bonnet; the given ones alone need not satisfy it.
+      if (auto_cones_.enabled) read_options.gauss_bonnet_tolerance = INFINITY;
+      auto c = io::read_cones(inputs_.cones_path, topo, read_options);
       if (!c) return input_error(c.error().message);
       inputs_.cones_convention = io::describe_convention(*c);
       inputs_.cone_warnings = c->warnings;
@@ -326,9 +334,25 @@ class ParamRun {
       for (const auto& w : c->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
       theta = std::move(c->theta_hat);
     } else {
+    }
+    else if (auto_cones_.enabled) {
+      theta = io::flat_interior_targets(topo);
+    }
+    else {
       auto t = io::flat_targets(topo);
       if (!t) return input_error(t.error().message);
       theta = std::move(*t);
+    }
+    if (auto_cones_.enabled) {
+      auto placed = place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings);
+      if (!placed) return input_error(placed.error().message);
+      theta = std::move(placed->theta_hat);
+      cone_report_ = std::move(placed->report);
+      if (!quiet_) {
+        std::fprintf(stderr, "auto-cones: %zu cones placed (%s)\n",
+                     cone_report_.value("cones", nlohmann::json::array()).size(),
+                     cone_report_.value("stop_reason", std::string("?")).c_str());
+      }
     }
     if (auto path = a_.get("--bounds-per-face")) {
       auto fb = pipeline::read_face_bounds(*path, topo.num_faces);
@@ -394,6 +418,7 @@ class ParamRun {
     if (auto path = a_.get("--report")) {
       nlohmann::json j = pipeline::report_json(rep, topo, theta, inputs_);
       j["uv"] = {{"units", normalize ? "unit_square" : "mesh"}, {"scale", uv_scale}};
+      if (auto_cones_.enabled) j["cone_placement"] = cone_report_;
       if (interrupted()) {  // the hook's "stopped", named after what stopped it
         j["scp"]["stop_reason"] = "interrupted";
         j["summary"]["stop_reason"] = "interrupted";
@@ -422,6 +447,8 @@ class ParamRun {
   const Args& a_;
   pipeline::Settings s_;
   pipeline::RunInputs inputs_;
+  AutoConeOptions auto_cones_;
+  nlohmann::json cone_report_;  // --auto-cones: the placement's report object
   bool quiet_ = false;
 };
 
@@ -430,7 +457,8 @@ int run_param(const std::vector<std::string>& argv) {
   std::string err;
   if (!parse_args(argv, param_spec(), &a, &err)) return usage_error(err);
   if (a.has("--help-all")) {
-    std::printf("%sHow the cone file is read\n%s%s", kUsage, kConeOptionsHelp, kExpertUsage);
+    std::printf("%sHow the cone file is read\n%sAutomatic cones\n%s%s", kUsage, kConeOptionsHelp,
+                kAutoConeUsage, kExpertUsage);
     return 0;
   }
   if (a.has("--help") || a.has("-h")) {
@@ -447,7 +475,9 @@ int run_param(const std::vector<std::string>& argv) {
   if (std::string e = read_cone_options(a, &cone_options); !e.empty()) return usage_error(e);
   pipeline::Settings s;
   if (std::string e = read_settings(a, &s); !e.empty()) return usage_error(e);
-  return ParamRun(a, std::move(s)).run(cone_options);
+  AutoConeOptions auto_cones;
+  if (std::string e = read_auto_cone_options(a, &auto_cones); !e.empty()) return usage_error(e);
+  return ParamRun(a, std::move(s), std::move(auto_cones)).run(cone_options);
 }
 
 const RegisterCommand kRegister("param",
