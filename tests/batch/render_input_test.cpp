@@ -87,5 +87,28 @@ TEST_CASE("render.picture.png_svg_and_errors") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("render.picture.sliver_triangle") {
+  // A 3D sliver (height 1e-10) with a proper UV triangle: its screen -> UV map is far beyond
+  // Cairo's fixed-point range; it is drawn flat instead of failing the whole picture.
+  RenderInput in;
+  in.mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0.5, 1e-10, 0}};
+  in.mesh.faces = {{0, 1, 2}};
+  in.mesh.uvs = {{0, 0}, {1, 0}, {0.5, 0.8}};
+  in.mesh.face_uvs = {{0, 1, 2}};
+  auto topo = mesh::build_topology(in.mesh);
+  REQUIRE(topo);
+  in.topology = *topo;
+  in.distortion = mesh_distortion(in.mesh);
+  find_seams_and_cones(&in);
+  const fs::path png =
+      fs::temp_directory_path() / ("bdflat_render_sliver_" + std::to_string(::getpid()) + ".png");
+  RenderSettings s;
+  s.size_px = 400;
+  auto r = render_picture(in, s, png.string());
+  CHECK(r);
+  CHECK(fs::exists(png));
+  fs::remove(png);
+}
+
 }  // namespace
 }  // namespace bdflat::cli

@@ -106,10 +106,6 @@ void set_checker_source(cairo_t* cr,
   const double qa = (q[1][0] - q[0][0]) / check, qb = (q[2][0] - q[0][0]) / check;
   const double qc = (q[1][1] - q[0][1]) / check, qd = (q[2][1] - q[0][1]) / check;
   const double qdet = qa * qd - qb * qc;
-  if (!(std::abs(sdet) > 1e-12) || !(std::abs(qdet) > 1e-18)) {
-    cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
-    return;
-  }
   // A = Q S^-1 with S^-1 = [[sd, -sb], [-sc, sa]] / sdet.
   cairo_matrix_t mat;
   mat.xx = (qa * sd - qb * sc) / sdet;
@@ -118,6 +114,17 @@ void set_checker_source(cairo_t* cr,
   mat.yy = (-qc * sb + qd * sa) / sdet;
   mat.x0 = q[0][0] / check - mat.xx * s[0][0] - mat.xy * s[0][1];
   mat.y0 = q[0][1] / check - mat.yx * s[0][0] - mat.yy * s[0][1];
+  // A sub-pixel (edge-on) screen triangle or a collapsed UV one gives a matrix that pixman's
+  // 16.16 fixed-point transforms cannot hold (Cairo then fails with "out of memory"): those
+  // triangles are too thin to show a checker and get flat grey.
+  const double limit = 1e4;
+  const bool usable = std::abs(sdet) > 1e-3 && std::abs(qdet) > 1e-18 && std::abs(mat.xx) < limit &&
+                      std::abs(mat.xy) < limit && std::abs(mat.yx) < limit &&
+                      std::abs(mat.yy) < limit && std::abs(mat.x0) < 1e9 && std::abs(mat.y0) < 1e9;
+  if (!usable) {
+    cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+    return;
+  }
   cairo_pattern_set_matrix(checker, &mat);
   cairo_set_source(cr, checker);
 }
