@@ -358,7 +358,8 @@ Expected<std::vector<double>> flat_targets(const mesh::Topology& topo) {
                           "curvatures (2pi - angle) must sum to 2pi*chi = " +
                           std::to_string(2 * chi) + "pi (" + fmt("%.6g", 2 * M_PI * chi) + "), " +
                           example +
-                          ". Give the cone angles with --cones FILE ('bdflat info MESH --cones "
+                          ". Give the cone angles with --cones FILE, or let bdflat place them with "
+                          "--auto-cones ('bdflat info MESH --cones "
                           "FILE' checks a file)");
   }
   return theta;
