@@ -1,4 +1,4 @@
-# The `bdflat` executable: main.cpp, args.cpp and one cmd_<name>.cpp per subcommand. The
+# The `bdflat` executable: main.cpp, one cmd_<name>.cpp per subcommand and their helpers. The
 # batch runner and the renderer (batch_*.cpp, render_*.cpp) are a static library of their
 # own so that tests/batch can call them directly.
 find_package(PkgConfig REQUIRED)
@@ -11,8 +11,8 @@ target_include_directories(bdflat_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(bdflat_cli_support PUBLIC bdflat::core PkgConfig::CAIRO
   PRIVATE bdflat_warnings)
 
-file(GLOB BDFLAT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/cli/args.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_*.cpp)
+file(GLOB BDFLAT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(FILTER BDFLAT_CLI_SOURCES EXCLUDE REGEX "/(batch|render)_[^/]*\\.cpp$")
 add_executable(bdflat ${BDFLAT_CLI_SOURCES})
 target_link_libraries(bdflat PRIVATE bdflat_cli_support bdflat::core bdflat_warnings)
 target_compile_definitions(bdflat PRIVATE BDFLAT_VERSION="${PROJECT_VERSION}")

@@ -333,12 +333,9 @@ class ParamRun {
       if (!quiet_) print_cones(inputs_.cones_path, *c, topo);
       for (const auto& w : c->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
       theta = std::move(c->theta_hat);
-    } else {
-    }
-    else if (auto_cones_.enabled) {
+    } else if (auto_cones_.enabled) {
       theta = io::flat_interior_targets(topo);
-    }
-    else {
+    } else {
       auto t = io::flat_targets(topo);
       if (!t) return input_error(t.error().message);
       theta = std::move(*t);
