@@ -28,7 +28,11 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--min-change-curvature-weight", true},
                                              {"--stall-steps", true},
                                              {"--stall-fraction", true},
-                                             {"--uv-normalize", false}};
+                                             {"--uv-normalize", false},
+                                             {"--auto-cones", false},
+                                             {"--cone-sigma", true},
+                                             {"--max-cones", true},
+                                             {"--cone-quantum", true}};
   return opts;
 }
 

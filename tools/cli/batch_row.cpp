@@ -125,10 +125,10 @@ json make_row(const ModelSpec& model,
   } else {
     row["status"] = "error";
     row["message"] = facts.log_first_line.empty() ? "no report written" : facts.log_first_line;
-    if (info) {
-      for (const char* k : {"vertices", "faces", "genus", "boundary_loops", "components"}) {
-        row[k] = at(*info, {k});
-      }
+  }
+  if (info) {  // topology the report did not give (no report, or an input error's)
+    for (const char* k : {"vertices", "faces", "genus", "boundary_loops", "components"}) {
+      if (!row.contains(k) || row[k].is_null()) row[k] = at(*info, {k});
     }
   }
   // The process outcome overrides: a crash, a kill or an exit code that contradicts the report.

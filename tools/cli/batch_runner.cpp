@@ -189,9 +189,12 @@ class Loop {
     f.log_first_line = first_line(r.paths.log);
     std::optional<nlohmann::json> report = read_json(r.paths.report);
     std::optional<nlohmann::json> info;
-    // Topology for rows without a report, from `bdflat info` (not for a pipe or device,
-    // which the child may already have drained or may block on).
-    if (!report && fs::is_regular_file(r.model.mesh)) {
+    // Topology for rows whose report lacks it (none written, or an input-error report), from
+    // `bdflat info` (not for a pipe or device, which the child may already have drained or
+    // may block on).
+    const bool has_topology =
+        report && report->contains("input") && (*report)["input"].contains("faces");
+    if (!has_topology && fs::is_regular_file(r.model.mesh)) {
       const std::string info_path = r.paths.log.substr(0, r.paths.log.size() - 4) + ".info.json";
       if (auto ie = run_to_file({s_.exe, "info", r.model.mesh, "--json"}, info_path, 60);
           ie && ie->exited) {
