@@ -20,6 +20,7 @@
 #include "batch_runner.h"
 #include "batch_table.h"
 #include "command.h"
+#include "usage.h"
 
 namespace bdflat::cli {
 namespace {
@@ -60,15 +61,9 @@ constexpr const char* kUsage =
     "  Exit code: 0 the batch ran to the end (model failures are rows of the table), 1 the\n"
     "  batch could not run, 2 usage error, 128+signal when stopped (rerun to resume).\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat batch: %s\n%s", msg.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& msg) { return cli::usage_error("batch", msg); }
 
-int fail(const std::string& msg) {
-  std::fprintf(stderr, "bdflat batch: %s\n", msg.c_str());
-  return 1;
-}
+int fail(const std::string& msg) { return failure("batch", msg); }
 
 int available_cpus() {
   cpu_set_t set;

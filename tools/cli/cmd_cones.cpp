@@ -14,6 +14,7 @@
 #include "command.h"
 #include "io/cones.h"
 #include "io/read_mesh.h"
+#include "usage.h"
 
 namespace bdflat::cli {
 namespace {
@@ -29,15 +30,9 @@ constexpr const char* kUsageHead =
     "  --cones-curvature     values of FILE are curvatures K instead of angles\n"
     "  --report R.json       the placement report (cones, angles, why it stopped, seconds)\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat cones: %s\n%s%s", msg.c_str(), kUsageHead, kAutoConeUsage);
-  return 2;
-}
+int usage_error(const std::string& msg) { return cli::usage_error("cones", msg); }
 
-int fail(const std::string& msg) {
-  std::fprintf(stderr, "bdflat cones: %s\n", msg.c_str());
-  return 1;
-}
+int fail(const std::string& msg) { return failure("cones", msg); }
 
 Status write_text(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";

@@ -12,6 +12,7 @@
 #include "command.h"
 #include "render_input.h"
 #include "render_picture.h"
+#include "usage.h"
 
 namespace bdflat::cli {
 namespace {
@@ -32,10 +33,7 @@ constexpr const char* kUsage =
     "  --json                print the summary (max, mean, faces, cones, seams, flips) as JSON\n"
     "  Exit code: 0 written, 1 unreadable input or unwritable output, 2 usage error.\n";
 
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "bdflat render: %s\n%s", msg.c_str(), kUsage);
-  return 2;
-}
+int usage_error(const std::string& msg) { return cli::usage_error("render", msg); }
 
 nlohmann::json summary_json(const RenderSummary& s, Measure m, const std::string& out) {
   auto num = [](double x) -> nlohmann::json {
