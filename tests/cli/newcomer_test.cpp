@@ -67,7 +67,7 @@ TEST_CASE("cli.newcomer.top_level_help_and_version_go_to_stdout") {
 }
 
 TEST_CASE("cli.newcomer.help_of_every_command_fits_a_screen") {
-  for (const char* cmd : {"param", "info", "socp"}) {
+  for (const char* cmd : {"param", "info", "socp", "batch", "render", "cones"}) {
     const Run h = run_bdflat(std::string(cmd) + " --help");
     INFO(cmd << ":\n" << h.out);
     CHECK(h.code == 0);
@@ -106,6 +106,9 @@ TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
       {"info " + cube + " --bogus",
        "bdflat info: unknown option --bogus (see 'bdflat info --help')"},
       {"socp", "bdflat socp: expected exactly one FILE.cbf (see 'bdflat socp --help')"},
+      {"batch --bogus", "bdflat batch: unknown option --bogus (see 'bdflat batch --help')"},
+      {"render x.obj", "bdflat render: -o FILE.png|FILE.svg is required (see"},
+      {"cones " + cube, "bdflat cones: -o CONES is required (see 'bdflat cones --help')"},
   };
   for (const Case& c : cases) {
     const Run r = run_bdflat(c.args);

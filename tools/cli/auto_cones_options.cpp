@@ -16,9 +16,8 @@ const char* const kAutoConeUsage =
     "  --cone-sigma X        target scale distortion of the conformal map with the cones (> 1,\n"
     "                        default 2); the V1 result's max sqrt(tau) is at most about this\n"
     "  --max-cones N         at most N placed cones (default 64)\n"
-    "  --cone-quantum Q      cone angles multiples of Q (radians or pi/k, e.g. pi/2), "
-    "Gauss-Bonnet\n"
-    "                        kept exact\n";
+    "  --cone-quantum Q      cone angles multiples of Q (radians or pi/k, e.g. pi/2),\n"
+    "                        Gauss-Bonnet kept exact\n";
 
 void add_auto_cone_options(ArgSpec* spec) {
   spec->flags.insert("--auto-cones");
