@@ -3,11 +3,18 @@
 # built with clang under AddressSanitizer + UndefinedBehaviorSanitizer, plus the libFuzzer
 # targets of tests/fuzz, each fuzzing its seed corpus for BDFLAT_FUZZ_SECONDS (default 15).
 # Build in $BDFLAT_ASAN_BUILD_DIR (default build-asan/). Any sanitizer report fails the run.
-# Usage: tools/sanitize.sh [ctest args]   (e.g. -L fuzz, -R io:)
+# Usage: tools/sanitize.sh [--fuzz-only] [ctest args]   (e.g. -L fuzz, -R io:)
+#   --fuzz-only: build just the fuzz targets (the libraries they link, no tests or tools) and
+#   run them: the bounded fuzzing that tools/test.sh runs after the Release suite.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BDFLAT_ASAN_BUILD_DIR:-$ROOT/build-asan}"
 JOBS="${BDFLAT_JOBS:-$(nproc)}"
+fuzz_only=0
+if [[ "${1:-}" == "--fuzz-only" ]]; then
+  fuzz_only=1
+  shift
+fi
 need=()
 for p in clang libclang-rt-14-dev libomp-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
@@ -27,7 +34,13 @@ env -u CI cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
   -DBDFLAT_SANITIZE="address;undefined" -DBDFLAT_FUZZ=ON -DBDFLAT_BUILD_BENCH=OFF \
   -DBDFLAT_FUZZ_SECONDS="${BDFLAT_FUZZ_SECONDS:-15}" >/dev/null
-cmake --build "$BUILD_DIR" -j "$JOBS"
+if ((fuzz_only)); then
+  cmake --build "$BUILD_DIR" -j "$JOBS" --target bdflat_fuzz_mesh bdflat_fuzz_side_files \
+    bdflat_fuzz_cbf
+  set -- -L fuzz "$@"
+else
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+fi
 cd "$BUILD_DIR"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# README command 2: install what is missing, build (Release), run every test.
+# README command 2: install what is missing, build (Release), run every test; then the
+# bounded fuzzing of every reader (clang + ASan/UBSan, tools/sanitize.sh --fuzz-only).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/tools/setup.sh"
@@ -8,3 +9,6 @@ cd "$BUILD_DIR"
 # See tools/cli/main.cpp: spinning OpenMP threads starve OpenBLAS on 2 cores.
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ctest --output-on-failure -j "${BDFLAT_JOBS:-$(nproc)}" "$@"
+if [[ $# -eq 0 && "${BDFLAT_SKIP_FUZZ:-0}" != 1 ]]; then
+  "$ROOT/tools/sanitize.sh" --fuzz-only
+fi

@@ -82,8 +82,8 @@ void decide_status(Report* r) {
   } else if (r->scp.status == scp::Status::kNotFlat) {
     r->status = Status::kNotFlat;
     char buf[48];
-    std::snprintf(buf, sizeof buf, "%.3g", r->worst_angle_error);
-    r->message = r->scp.message + "; curvature error " + buf + " rad; layout: " + lr.message;
+    std::snprintf(buf, sizeof buf, "%.3g", r->worst_angle_error * 180.0 / std::numbers::pi);
+    r->message = r->scp.message + "; curvature error " + buf + " deg; layout: " + lr.message;
   } else if (lr.status != layout::LayoutStatus::kValid || r->flips > 0) {
     r->status = Status::kError;
     r->message = std::string("flat metric but the layout check failed: ") +
