@@ -7,22 +7,28 @@
 #include "bdflat/bdflat.h"
 
 namespace bdflat {
+namespace {
 
-const char* to_string(Variant v) noexcept {
+variants::Variant internal_variant(Variant v) {
   switch (v) {
     case Variant::kV1:
-      return "v1";
+      return variants::Variant::kV1;
     case Variant::kV2:
-      return "v2";
+      return variants::Variant::kV2;
     case Variant::kV3:
-      return "v3";
+      return variants::Variant::kV3;
     case Variant::kV4:
-      return "v4";
+      return variants::Variant::kV4;
     case Variant::kV5:
-      return "v5";
+      return variants::Variant::kV5;
   }
-  return "?";
+  return variants::Variant::kV1;
 }
+
+}  // namespace
+
+// The names of the internal variants (one table: variants::to_string).
+const char* to_string(Variant v) noexcept { return variants::to_string(internal_variant(v)); }
 
 const char* to_string(Outcome s) noexcept {
   switch (s) {
@@ -49,22 +55,6 @@ bdflat::Status check_bound(const std::optional<double>& x, const char* name, boo
     return bad(std::string(name) + (k ? " must be > 1" : " must be > 0"));
   }
   return ok();
-}
-
-variants::Variant internal_variant(Variant v) {
-  switch (v) {
-    case Variant::kV1:
-      return variants::Variant::kV1;
-    case Variant::kV2:
-      return variants::Variant::kV2;
-    case Variant::kV3:
-      return variants::Variant::kV3;
-    case Variant::kV4:
-      return variants::Variant::kV4;
-    case Variant::kV5:
-      return variants::Variant::kV5;
-  }
-  return variants::Variant::kV1;
 }
 
 template <class T>

@@ -15,17 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
+
 namespace {
 
-const std::string kData = BDFLAT_TEST_DATA_DIR;
+using bdflat::cli_test::kData;
+using bdflat::cli_test::slurp;
 const std::string kBad = kData + "/bad/";
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Case {
   std::string args;                 // after the executable; OUT is appended for param

@@ -21,10 +21,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kExe = BDFLAT_EXE;
-const std::string kData = BDFLAT_TEST_DATA_DIR;
-const std::string kVerify = std::string(BDFLAT_SHARED_TOOLS_DIR) + "/verify_uv.py";
-
+using bdflat::cli_test::kData;
+using bdflat::cli_test::kExe;
+using bdflat::cli_test::kVerify;
 using bdflat::cli_test::run;
 using bdflat::cli_test::slurp;
 
