@@ -46,8 +46,9 @@ void KktSystem::assemble(const NtScaling& W) {
   B_.setZero(nr_, kb);
   C_.setZero(kb, kb);
   const double* hsd = values_.data() + H_.nonZeros();
+  // Rows ns_.. of the border (reduced row groups, qd_) are set by assemble_row_groups().
   for (int32_t d = 0; d < kd; ++d)
-    B_.col(d) = Eigen::Map<const Eigen::VectorXd>(
+    B_.col(d).head(ns_) = Eigen::Map<const Eigen::VectorXd>(
         hsd + static_cast<size_t>(d) * static_cast<size_t>(ns_), ns_);
   const double* hdd = hsd + static_cast<size_t>(ns_) * static_cast<size_t>(kd);
   for (int32_t a = 0; a < kd; ++a) {
