@@ -18,3 +18,9 @@ foreach(src ${_benches})
   target_compile_definitions(bdflat_bench_${module} PRIVATE
     BDFLAT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endforeach()
+
+# The CLI's param through the public C++ API, timed (compares a library caller with the CLI).
+if(BDFLAT_BUILD_CORE)
+  add_executable(bdflat_param_api param_api_main.cpp)
+  target_link_libraries(bdflat_param_api PRIVATE bdflat::bdflat bdflat_warnings)
+endif()

@@ -22,7 +22,6 @@ target_include_directories(bdflat_kernels PRIVATE ${BDFLAT_MUMPS_INCLUDE}
   ${BDFLAT_MUMPS_INCLUDE}/mumps_seq)
 target_link_libraries(bdflat_kernels PRIVATE ${BDFLAT_DMUMPS_LIB} ${BDFLAT_MUMPS_COMMON_LIB}
   ${BDFLAT_PORD_LIB} ${BDFLAT_MPISEQ_LIB})
-if(BDFLAT_OPENMP)
-  target_link_libraries(bdflat_kernels PUBLIC OpenMP::OpenMP_CXX)
-  target_compile_definitions(bdflat_kernels PUBLIC BDFLAT_HAVE_OPENMP=1)
-endif()
+# Our parallel loops run on kernels/thread_pool.cpp's std::threads (no OpenMP: libgomp's
+# workers spin between regions unless the environment says otherwise, issue 14).
+target_link_libraries(bdflat_kernels PUBLIC Threads::Threads)

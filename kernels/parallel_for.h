@@ -1,8 +1,8 @@
-// parallel_for / parallel_sum: OpenMP loops whose results do not depend on the thread
-// count. Loops below kSerialThreshold run serially. Reductions split [0, n) into fixed
-// chunks of kReductionChunk (independent of threads), sum each chunk serially, then add
-// the chunk sums in chunk order, so the floating-point result is bit-identical at any
-// number of threads.
+// parallel_for / parallel_sum: parallel loops (on kernels/thread_pool.h's threads) whose
+// results do not depend on the thread count. Loops below kSerialThreshold run serially.
+// Reductions split [0, n) into fixed chunks of kReductionChunk (independent of threads), sum
+// each chunk serially, then add the chunk sums in chunk order, so the floating-point result
+// is bit-identical at any number of threads.
 #pragma once
 
 #include <algorithm>
@@ -10,28 +10,29 @@
 #include <vector>
 
 #include "kernels/blas_info.h"
-
-#ifdef BDFLAT_HAVE_OPENMP
-#include <omp.h>
-#endif
+#include "kernels/thread_pool.h"
 
 namespace bdflat::kernels {
 
 inline constexpr int64_t kSerialThreshold = 4096;  // below this many items: no threads
 inline constexpr int64_t kReductionChunk = 2048;   // fixed chunk of deterministic reductions
 
-// Calls f(i) for i in [0, n). f must only write to data owned by index i.
+// Calls f(i) for i in [0, n). f must only write to data owned by index i. The threads take
+// contiguous chunks of about n / (4 threads) indices as they become free (a thread the
+// machine does not schedule holds up at most its one chunk).
 template <class F>
 void parallel_for(int64_t n, F&& f, int64_t serial_threshold = kSerialThreshold) {
-#ifdef BDFLAT_HAVE_OPENMP
-  if (n >= serial_threshold && omp_get_max_threads() > 1) {
-#pragma omp parallel for schedule(static)
+  const int32_t threads = in_parallel_region() ? 1 : max_threads();
+  if (n < serial_threshold || threads <= 1) {
     for (int64_t i = 0; i < n; ++i) f(i);
     return;
   }
-#endif
-  (void)serial_threshold;
-  for (int64_t i = 0; i < n; ++i) f(i);
+  parallel_team(n, (n + 4 * threads - 1) / (4 * threads), [&](detail::WorkCounter& work) {
+    int64_t lo = 0, hi = 0;
+    while (work.take(lo, hi)) {
+      for (int64_t i = lo; i < hi; ++i) f(i);
+    }
+  });
 }
 
 inline constexpr int64_t kVectorChunk = 32768;  // elements per task of parallel_blocks
@@ -83,33 +84,26 @@ double parallel_max(int64_t n, double init, F&& f) {
   return total;
 }
 
-// Sets the OpenMP thread count for the lifetime of the object (0 = leave unchanged) and
-// keeps OpenBLAS on one thread meanwhile, whatever `threads` is: OpenBLAS's results depend on
-// its own thread count (measured: penner-closed-myles/block's UV differed between 1 and 2
-// OpenBLAS threads through CHOLMOD), and at --threads 1 its idle threads kept the second core
-// busy spinning in sched_yield (helmet: 194% CPU, the second core all system time). Our
-// parallelism is OpenMP over independent work (kernels/parallel_for.h, supernodal_ldl).
+// Sets the calling thread's thread count of our parallel loops (max_threads()) for the
+// lifetime of the object (0 = leave unchanged) and keeps OpenBLAS on one thread meanwhile,
+// whatever `threads` is: OpenBLAS's results depend on its own thread count (measured:
+// penner-closed-myles/block's UV differed between 1 and 2 OpenBLAS threads through CHOLMOD),
+// and at --threads 1 its idle threads kept the second core busy spinning in sched_yield
+// (helmet: 194% CPU, the second core all system time). Our parallelism is the pool's threads
+// over independent work (kernels/parallel_for.h, supernodal_ldl).
 class ScopedNumThreads {
  public:
-  explicit ScopedNumThreads(int32_t threads) : blas_(1) {
-#ifdef BDFLAT_HAVE_OPENMP
-    previous_ = omp_get_max_threads();
-    if (threads > 0) omp_set_num_threads(threads);
-#else
-    (void)threads;
-#endif
+  explicit ScopedNumThreads(int32_t threads)
+      : blas_(1), previous_(detail::thread_count_override()) {
+    if (threads > 0) detail::set_thread_count_override(threads);
   }
-  ~ScopedNumThreads() {
-#ifdef BDFLAT_HAVE_OPENMP
-    omp_set_num_threads(previous_);
-#endif
-  }
+  ~ScopedNumThreads() { detail::set_thread_count_override(previous_); }
   ScopedNumThreads(const ScopedNumThreads&) = delete;
   ScopedNumThreads& operator=(const ScopedNumThreads&) = delete;
 
  private:
   ScopedBlasThreads blas_;
-  int previous_ = 1;
+  int32_t previous_ = 0;
 };
 
 }  // namespace bdflat::kernels

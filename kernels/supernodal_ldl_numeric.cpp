@@ -15,10 +15,7 @@
 #include "kernels/blas_info.h"
 #include "kernels/parallel_for.h"
 #include "kernels/supernodal_ldl_impl.h"
-
-#ifdef BDFLAT_HAVE_OPENMP
-#include <omp.h>
-#endif
+#include "kernels/thread_pool.h"
 
 extern "C" void dgemm_(const char* transa,
                        const char* transb,
@@ -156,12 +153,12 @@ bool dense_ldl(double* L, int32_t nr, int32_t nc, double* D, Workspace& ws, bool
         continue;
       }
       const int32_t h = ntr / 2;
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp parallel for num_threads(2) schedule(static, 1) if (omp_get_max_threads() > 1)
-#endif
-      for (int32_t piece = 0; piece < 2; ++piece) {
-        trailing_piece(L, nr, j0, j1, b, W, ntr, piece == 0 ? 0 : h, piece == 0 ? h : ntr);
-      }
+      parallel_for(
+          2,
+          [&](int64_t piece) {
+            trailing_piece(L, nr, j0, j1, b, W, ntr, piece == 0 ? 0 : h, piece == 0 ? h : ntr);
+          },
+          2);
     }
   }
   return true;
@@ -204,17 +201,17 @@ bool factor_top_supernode(
   double* Lt = gather_block(s, a, t);
   const size_t block = static_cast<size_t>(nc) * static_cast<size_t>(nr);
   scratch.assign(block, 0.0);
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp parallel for num_threads(2) schedule(static, 1) if (omp_get_max_threads() > 1)
-#endif
-  for (int32_t piece = 0; piece < 2; ++piece) {
-    Workspace& w = ws[piece];
-    set_relmap(s, t, w);
-    double* dst = piece == 0 ? Lt : scratch.data();
-    for (int64_t u = piece == 0 ? u0 : um; u < (piece == 0 ? um : u1); ++u) {
-      apply_update(s, s.upd[static_cast<size_t>(u)], t, dst, nr, w);
-    }
-  }
+  parallel_for(
+      2,
+      [&](int64_t piece) {
+        Workspace& w = ws[piece];
+        set_relmap(s, t, w);
+        double* dst = piece == 0 ? Lt : scratch.data();
+        for (int64_t u = piece == 0 ? u0 : um; u < (piece == 0 ? um : u1); ++u) {
+          apply_update(s, s.upd[static_cast<size_t>(u)], t, dst, nr, w);
+        }
+      },
+      2);
   for (size_t i = 0; i < block; ++i) Lt[i] += scratch[i];
   return dense_ldl(Lt, nr, nc, s.d.data() + s.super[t], ws[0], true);
 }
@@ -238,21 +235,16 @@ FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expecte
   // slowing the solves that follow (measured at 100K triangles: IPM 20.0 s with BLAS threads
   // in the top phase, 18.4 s without).
   const ScopedBlasThreads one_blas_thread(1);
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp parallel if (ntasks > 1 && omp_get_max_threads() > 1)
-#endif
-  {
+  parallel_team(ntasks, 1, [&](detail::WorkCounter& work) {  // one workspace per thread
     Workspace ws(s);
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp for schedule(dynamic, 1)
-#endif
-    for (int32_t k = 0; k < ntasks; ++k) {
+    int64_t k = 0, end = 0;
+    while (work.take(k, end)) {
       const int32_t r = s.task_root[static_cast<size_t>(k)];
       for (int32_t t = s.first_desc[static_cast<size_t>(r)]; t <= r && !failed.load(); ++t) {
         if (!factor_supernode(s, a, t, ws)) failed = true;
       }
     }
-  }
+  });
   if (failed) return FactorStatus::kNotPositiveDefinite;
   Workspace ws[2] = {Workspace(s), Workspace(s)};
   std::vector<double> scratch;
@@ -268,17 +260,17 @@ FactorStatus SupernodalLdl::factorize(const SparseMatrix& upper, int64_t expecte
 namespace {
 
 // Calls f(task, lo, hi) for every parallel subtree [lo, hi] of the schedule (supernodes in
-// postorder), on the OpenMP threads; each call must only write data owned by its subtree.
+// postorder), on the pool's threads; each call must only write data owned by its subtree.
 template <class F>
 void for_each_subtree(const Impl& s, F&& f) {
   const auto ntasks = static_cast<int32_t>(s.task_root.size());
-#ifdef BDFLAT_HAVE_OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (ntasks > 1 && omp_get_max_threads() > 1)
-#endif
-  for (int32_t task = 0; task < ntasks; ++task) {
-    const int32_t hi = s.task_root[static_cast<size_t>(task)];
-    f(task, s.first_desc[static_cast<size_t>(hi)], hi);
-  }
+  parallel_for(
+      ntasks,
+      [&](int64_t task) {
+        const int32_t hi = s.task_root[static_cast<size_t>(task)];
+        f(static_cast<int32_t>(task), s.first_desc[static_cast<size_t>(hi)], hi);
+      },
+      2);
 }
 
 // Per-thread scratch of the triangular passes: the below-diagonal rows of one supernode for

@@ -18,7 +18,7 @@ check() {  # check <folder> <regex of forbidden include prefixes> <why>
   fi
 }
 
-check kernels "ipm|$core_modules" "kernels may include only Eigen, CHOLMOD, OpenMP"
+check kernels "ipm|$core_modules" "kernels may include only Eigen, CHOLMOD, MUMPS, BLAS"
 check ipm "$core_modules" "ipm knows cones, not meshes"
 # Within src/: the dependency edges of src/CMakeLists.txt.
 check src/mesh "io|metric|curvature|variants|scp|cetm|layout|pipeline|cone_placement" "mesh -> kernels"

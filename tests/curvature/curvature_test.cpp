@@ -12,11 +12,8 @@
 #include <string>
 
 #include "curvature/test_meshes.h"
+#include "kernels/parallel_for.h"
 #include "mesh/topology.h"
-
-#ifdef BDFLAT_HAVE_OPENMP
-#include <omp.h>
-#endif
 
 namespace bdflat::curvature {
 namespace {
@@ -165,17 +162,14 @@ TEST_CASE("curvature.jacobian_thread_count_independent") {
   const mesh::Topology topo = topology_of(m);
   const Eigen::VectorXd e = perturb(topo, lengths_of(topo, m), rng, 0.1);
   CurvatureJacobian a(topo), b(topo);
-#ifdef BDFLAT_HAVE_OPENMP
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  a.update(e);
-  omp_set_num_threads(std::max(2, threads));
-  b.update(e);
-  omp_set_num_threads(threads);
-#else
-  a.update(e);
-  b.update(e);
-#endif
+  {
+    const kernels::ScopedNumThreads one(1);
+    a.update(e);
+  }
+  {
+    const kernels::ScopedNumThreads two(std::max(2, kernels::max_threads()));
+    b.update(e);
+  }
   // Same pattern, bit-identical values.
   REQUIRE(a.num_nonzeros() == b.num_nonzeros());
   CHECK(std::equal(a.matrix().valuePtr(), a.matrix().valuePtr() + a.num_nonzeros(),
