@@ -17,7 +17,7 @@
 namespace bdflat::ipm {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int32_t>;
-// Row-major copy of a matrix: its products with vectors run in parallel (Eigen + OpenMP).
+// Row-major copy of a matrix: its products with vectors run in parallel (ipm/sparse_products.h).
 using RowSparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t>;
 using Vector = Eigen::VectorXd;
 

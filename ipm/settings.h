@@ -72,7 +72,7 @@ struct Settings {
   double corrector_beta_max = 10.0;  // upper end (a correction is at least -beta_max sigma mu)
   double corrector_min_gain = 1.01;  // kept only if the step grows by this factor
   int32_t verbosity = 0;             // 0 silent, 1 one line per iteration to stdout
-  int32_t num_threads = 0;           // OpenMP threads for assembly/cones; 0 = runtime default
+  int32_t num_threads = 0;           // threads of our parallel loops; 0 = all CPUs
   // --- KKT linear algebra ---
   double static_reg = 1e-10;  // delta = static_reg + static_reg_proportional * max diag(H);
                               // 1e-8 needed ~25% more refinement solves (V1 synthetic, SCP dumps)

@@ -10,9 +10,8 @@
 // problem with the same pattern (Problem::same_pattern). Dense columns of G (e.g. a shared epigraph
 // t) and the rows of A are eliminated through a dense k x k Schur complement (k = dense columns +
 // rows of A): equality constraints are meant to be few (<= ~100s). Thread count:
-// settings.num_threads for our OpenMP loops; CHOLMOD uses the BLAS threads. On a loaded machine run
-// with OMP_WAIT_POLICY=passive (OpenMP spinning next to OpenBLAS's threads costs up to 20x;
-// measured).
+// settings.num_threads for our parallel loops (kernels/thread_pool.h: workers sleep between
+// regions, no environment variable needed); OpenBLAS is kept on one thread meanwhile.
 #pragma once
 
 #include <memory>

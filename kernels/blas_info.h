@@ -18,7 +18,7 @@ BlasInfo loaded_blas();
 int blas_threads();
 
 // Sets OpenBLAS's own thread count for the lifetime of the object and restores it after
-// (no effect with another BLAS). Our OpenMP-parallel kernels call BLAS from several threads:
+// (no effect with another BLAS). Our parallel kernels call BLAS from several threads:
 // OpenBLAS's threads would then compete with ours (measured: spinning in sched_yield).
 class ScopedBlasThreads {
  public:

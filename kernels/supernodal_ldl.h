@@ -5,9 +5,9 @@
 // stable for quasidefinite matrices (Vanderbei 1995), so the order is static.
 // Numeric phase: left-looking supernodal (per supernode: gather of A, updates from its
 // descendants in ascending order, blocked dense LDL' of the panel); independent subtrees run in
-// parallel (OpenMP). Every supernode's arithmetic is the same whatever the schedule, so the
-// factor is bit-identical at any thread count. Same contract as QuasidefiniteLdl: analyze once,
-// factorize(values, expected negative pivots) per iteration, then solve().
+// parallel (kernels/thread_pool.h). Every supernode's arithmetic is the same whatever the schedule,
+// so the factor is bit-identical at any thread count. Same contract as QuasidefiniteLdl: analyze
+// once, factorize(values, expected negative pivots) per iteration, then solve().
 #pragma once
 
 #include <Eigen/Core>

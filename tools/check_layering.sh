@@ -43,5 +43,15 @@ for f in include/bdflat/*.h ipm/problem.h ipm/settings.h ipm/result.h ipm/status
     bad=1
   fi
 done
+# No OpenMP in our code: our loops run on kernels/thread_pool.h (libgomp's workers spin between
+# regions unless OMP_WAIT_POLICY=passive is set before it loads, which a library cannot do for
+# its callers: issue 14). The build has no -fopenmp, so a pragma would silently run serially.
+hits=$(grep -rnE '#pragma omp|#include <omp\.h>|\bomp_[a-z_]+\(' kernels ipm src tools include python \
+  bench tests --include='*.h' --include='*.cpp' 2>/dev/null || true)
+if [[ -n "$hits" ]]; then
+  echo "OpenMP in our code (use kernels/parallel_for.h / thread_pool.h):"
+  echo "$hits"
+  bad=1
+fi
 if ((bad)); then exit 1; fi
 echo "layering ok"

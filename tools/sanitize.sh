@@ -16,7 +16,7 @@ if [[ "${1:-}" == "--fuzz-only" ]]; then
   shift
 fi
 need=()
-for p in clang libclang-rt-14-dev libomp-dev; do
+for p in clang libclang-rt-14-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
 done
 if ((${#need[@]})); then
@@ -44,5 +44,4 @@ fi
 cd "$BUILD_DIR"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ctest --output-on-failure -j "$JOBS" "$@"

@@ -7,7 +7,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BDFLAT_BUILD_DIR:-$ROOT/build}"
 PACKAGES=(cmake g++ make libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
-  doctest-dev libbenchmark-dev libomp-dev nlohmann-json3-dev python3
+  doctest-dev libbenchmark-dev nlohmann-json3-dev python3
   libmumps-seq-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-dev
   libcairo2-dev pkg-config fonts-dejavu-core slurm-wlm parallel)
 

@@ -6,8 +6,6 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/tools/setup.sh"
 BUILD_DIR="${BDFLAT_BUILD_DIR:-$ROOT/build}"
 cd "$BUILD_DIR"
-# See tools/cli/main.cpp: spinning OpenMP threads starve OpenBLAS on 2 cores.
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ctest --output-on-failure -j "${BDFLAT_JOBS:-$(nproc)}" "$@"
 if [[ $# -eq 0 && "${BDFLAT_SKIP_FUZZ:-0}" != 1 ]]; then
   "$ROOT/tools/sanitize.sh" --fuzz-only

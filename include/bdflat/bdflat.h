@@ -97,7 +97,7 @@ struct Options {
   // V5 reference map: UV positions (#UV×2) and per face the UV index of each corner (#F×3).
   Eigen::MatrixXd reference_uv;
   Eigen::MatrixXi reference_fuv;
-  int32_t threads = 0;          // OpenMP threads (0 = runtime default); results do not depend on it
+  int32_t threads = 0;          // threads (0 = all CPUs); results do not depend on it
   double time_limit_s = -1;     // wall-clock cap in seconds (<= 0: none)
   int32_t max_iterations = -1;  // SCP iteration cap (< 0: the default 500)
   ProgressCallback progress;    // optional, see ProgressCallback
@@ -164,7 +164,8 @@ struct Result {
 // theta_hat: per vertex the target angle sum in radians, NaN = free; empty = every interior
 // vertex flat (2π), boundary free, as `bdflat param` without --cones. V: #V×3, F: #F×3
 // 0-based, counter-clockwise. Thread-safe for distinct calls (no global state besides
-// OpenMP's).
+// the pool of worker threads: a parallel loop that finds it in use by another call runs
+// serially, with the same result).
 [[nodiscard]] Result parametrize(const Eigen::MatrixXd& V,
                                  const Eigen::MatrixXi& F,
                                  const Eigen::VectorXd& theta_hat = Eigen::VectorXd(),

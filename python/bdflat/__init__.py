@@ -12,15 +12,10 @@ import os
 from dataclasses import dataclass, field
 from typing import Any, Callable, Optional
 
-# libgomp reads OMP_WAIT_POLICY once, when it is loaded (with the extension below). Spinning
-# OpenMP workers next to the solver's serial stretches cost up to 20x on a loaded 2-core
-# machine (the CLI sets the same policy, tools/cli/main.cpp); a value set by the user wins.
-os.environ.setdefault("OMP_WAIT_POLICY", "passive")
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from . import _bdflat  # noqa: E402
-from . import socp  # noqa: E402,F401
+from . import _bdflat
+from . import socp  # noqa: F401
 
 __version__ = _bdflat.__version__
 

@@ -51,7 +51,7 @@ using mesh::Index;
 //   ∂α_k/∂l_j = −cot α_i/(2 l_j) [CLW16 App. C]. Rows of unreferenced vertices are empty.
 // Usage: CurvatureJacobian jac(topo); jac.update(e); use jac.matrix() / jac.curvature();
 // later jac.update(e2) writes new values into the same arrays (no allocation after the
-// first update). Per-face kernels run in parallel (OpenMP), accumulation is serial.
+// first update). Per-face kernels run in parallel (kernels::parallel_for), accumulation is serial.
 class CurvatureJacobian {
  public:
   explicit CurvatureJacobian(const mesh::Topology& topo);

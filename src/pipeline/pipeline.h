@@ -38,7 +38,7 @@ struct Settings {
   layout::Settings layout{.tol_length_rel = 1e-5};
   std::vector<mesh::Vec2> reference_uvs;      // V5: reference map UVs (e.g. the input `vt`)
   std::vector<mesh::Tri> reference_face_uvs;  // V5: per face the UV index of each corner
-  int32_t num_threads = 0;  // OpenMP threads (0 = runtime default); results do not depend on it
+  int32_t num_threads = 0;                    // threads (0 = all CPUs); results do not depend on it
 
   [[nodiscard]] bdflat::Status validate() const;
 };

@@ -184,29 +184,6 @@ TEST_CASE("cli.param.subproblem_accuracy_options") {
   CHECK(run(base + "-o x.obj --subproblem-tol-factor nan") == 2);  // not finite
 }
 
-TEST_CASE("cli.param.openmp_waits_passively") {
-  // libgomp reads OMP_WAIT_POLICY before main; the CLI re-executes itself with it set to
-  // passive (spinning OpenMP threads made block.obj 8x slower at the default thread count
-  // on a loaded machine). libgomp's own report of its settings must end with spin count 0.
-  const std::string log = scratch("omp_env.txt").string();
-  std::system(("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=verbose " + kExe + " info --version > " +
-               log + " 2>&1")
-                  .c_str());
-  const std::string text = slurp(log);
-  const size_t at = text.rfind("GOMP_SPINCOUNT");
-  if (at == std::string::npos) {
-    MESSAGE("OpenMP runtime does not print GOMP_SPINCOUNT (not libgomp?): check skipped");
-    return;
-  }
-  CHECK(text.substr(at, text.find('\n', at) - at).find("'0'") != std::string::npos);
-  // A user's own choice is kept (no re-exec, no override).
-  std::system(("OMP_WAIT_POLICY=active OMP_DISPLAY_ENV=verbose " + kExe + " info --version > " +
-               log + " 2>&1")
-                  .c_str());
-  const std::string active = slurp(log);
-  CHECK(active.find("OMP_WAIT_POLICY = 'ACTIVE'") != std::string::npos);
-}
-
 // --save-metric writes the final metric also when not flat; --initial-metric resumes from it
 // (to flat, verified), and a metric of another mesh or a broken file is refused with its
 // file:line.

@@ -61,7 +61,7 @@ constexpr const char* kUsage =
     "Limits\n"
     "  --time-limit S        wall-clock limit in seconds (default: none)\n"
     "  --max-iterations N    SCP iterations (default 500)\n"
-    "  --threads N           OpenMP threads (default: all; the output is identical for any N)\n"
+    "  --threads N           threads (default: all CPUs; the output is identical for any N)\n"
     "Exit code: 0 flat and verified, 1 not flat or failed, 2 usage error, 130/143 interrupted.\n";
 
 // The SCP internals; defaults are echoed in the report's "settings".

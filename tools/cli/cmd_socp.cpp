@@ -27,7 +27,7 @@ constexpr const char* kUsage =
     "                seconds, residuals, timings, per-iteration log) instead of text\n"
     "  --tol X       feasibility and gap tolerances (abs and rel), default 1e-8\n"
     "  --max-iter N  IPM iteration cap, default 100\n"
-    "  --threads N   OpenMP threads (0 = runtime default)\n"
+    "  --threads N   threads (0 = all CPUs)\n"
     "  --kkt M       KKT factorization: auto (default), cholmod, mumps, ldl\n"
     "  --equilibrate N  Ruiz equilibration passes on the data (default 0 = off; try 10 for\n"
     "                badly scaled problems)\n"

@@ -1,9 +1,6 @@
 // `bdflat <subcommand> ...`: dispatch to the registered subcommands. The only
 // catch site for exceptions (std::bad_alloc, I/O) in the project.
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <new>
 #include <string>
@@ -39,16 +36,6 @@ void print_usage(std::FILE* to) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // OpenMP threads that spin-wait between parallel regions fight OpenBLAS's own
-  // threads inside CHOLMOD (measured up to 20x slower on a loaded 2-core machine).
-  // Passive waiting unless the user chose otherwise. libgomp reads the variable when it is
-  // loaded, before main (a setenv here alone left GOMP_SPINCOUNT at 300000: block.obj took
-  // 42 s at the default thread count instead of 5 s), so re-execute once with it set; the
-  // variable itself guards against a loop. If exec fails we go on with the default policy.
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
-    setenv("OMP_WAIT_POLICY", "passive", /*overwrite=*/0);
-    execv("/proc/self/exe", argv);
-  }
   if (argc < 2) {
     print_usage(stderr);
     return 2;
