@@ -1,4 +1,4 @@
-// bdflat_param_api MESH CONES OUT.obj [--max-sigma X] [--threads N] [--time-limit S]
+// bdflat_param_api MESH CONES|- OUT.obj [--max-sigma X] [--threads N] [--time-limit S]
 // [--max-iter N]: `bdflat param` through the public C++ API (bdflat::parametrize), timed, to
 // compare a library caller with the CLI on the same input (issue 14: no environment variable
 // needed for the CLI's speed). Prints the outcome and the wall time of parametrize().
@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   if (argc < 4) {
     std::fprintf(stderr,
-                 "usage: bdflat_param_api MESH CONES OUT.obj [--max-sigma X] [--threads N] "
+                 "usage: bdflat_param_api MESH CONES|- OUT.obj [--max-sigma X] [--threads N] "
                  "[--time-limit S] [--max-iter N]\n");
     return 2;
   }
@@ -35,10 +35,14 @@ int main(int argc, char** argv) {
   }
   auto m = bdflat::read_mesh(argv[1]);
   if (!m) return std::fprintf(stderr, "%s\n", m.error().message.c_str()), 1;
-  auto theta = bdflat::read_cones(argv[2], m->V, m->F);
-  if (!theta) return std::fprintf(stderr, "%s\n", theta.error().message.c_str()), 1;
+  Eigen::VectorXd theta;  // CONES "-": none (interior flat, boundary free)
+  if (std::string(argv[2]) != "-") {
+    auto read = bdflat::read_cones(argv[2], m->V, m->F);
+    if (!read) return std::fprintf(stderr, "%s\n", read.error().message.c_str()), 1;
+    theta = *read;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const bdflat::Result r = bdflat::parametrize(m->V, m->F, *theta, opt);
+  const bdflat::Result r = bdflat::parametrize(m->V, m->F, theta, opt);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("param: %s (%s), max sqrt(tau) %.6g, %d flips, %d SCP / %d IPM iterations, %.3f s\n",
               bdflat::to_string(r.status), r.message.c_str(), r.distortion.sqrt_tau.max, r.flips,
