@@ -57,6 +57,10 @@ struct Result {
   KktMethod kkt_method = KktMethod::kNormalCholmod;  // the KKT method used (kAuto resolved)
   int32_t num_unreduced_rows = 0;  // orthant rows kept unreduced (kQuasidefiniteMumps)
   double factor_nonzeros = 0;      // nnz(L) of the sparse factor
+  // Fallbacks this solve used: refactorizations with a raised regularization shift (all
+  // iterations), and whether x, s, z, y are the best iterate rather than the last one.
+  int32_t factor_retries = 0;
+  bool best_iterate_returned = false;
   std::vector<IterationInfo> history;
   Timings timings;
   std::string message;  // the stopping predicate with its numbers

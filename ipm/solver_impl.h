@@ -30,6 +30,7 @@ struct LoopState {
       std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
       std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   int32_t k = 0, small_steps = 0, since_best = 0, refine = 0, retries = 0;
+  int32_t total_retries = 0;  // retries summed over the solve (Result::factor_retries)
   double alpha = 0.0, sigma = 0.0;
 };
 

@@ -115,7 +115,9 @@ bool Solver::Impl::predictor_corrector(const Metrics& mt, LoopState& st) {
   if (!scale_cones()) {
     return !stop(st, Status::kNumericalError, "numerical error: iterate left the cone interior");
   }
-  if (!factor_kkt(W, st.retries)) {
+  const bool factored = factor_kkt(W, st.retries);
+  st.total_retries += st.retries;
+  if (!factored) {
     return !stop(st, Status::kNumericalError,
                  "numerical error: KKT factorization failed after " + std::to_string(st.retries) +
                      " retries");
@@ -148,6 +150,7 @@ void Solver::Impl::finalize(const Problem& problem, LoopState& st, Result& res) 
     fm = detail::compute_metrics(sp, K, it, r);
   } else if (std::isfinite(st.best_merit)) {
     it = st.best;
+    res.best_iterate_returned = true;
     if (detail::is_solved(st.best_m, settings, true)) {
       st.message = std::string(to_string(st.status)) +
                    "; best iterate meets reduced tolerances: " + describe("almost solved", fm);
@@ -172,6 +175,7 @@ void Solver::Impl::finalize(const Problem& problem, LoopState& st, Result& res) 
   res.dres = fm.dres;
   res.iterations = st.k;
   res.message = st.message;
+  res.factor_retries = st.total_retries;
 }
 
 Expected<Result> Solver::solve(const Problem& problem) {

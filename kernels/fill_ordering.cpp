@@ -2,6 +2,7 @@
 // zero-copy stype = +1 view of the pattern; see fill_ordering.h.
 #include "kernels/fill_ordering.h"
 
+#include <new>
 #include <numeric>
 #include <string>
 
@@ -42,6 +43,7 @@ Expected<std::vector<int32_t>> fill_reducing_order(const SparseMatrix& upper, Or
   }
   const int status = c.status;
   cholmod_finish(&c);
+  if (status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
   if (!ok || status < CHOLMOD_OK) {
     return make_error(ErrorCode::kNumerical, std::string("CHOLMOD ordering '") +
                                                  to_string(ordering) + "' failed (status " +

@@ -8,8 +8,10 @@
 #include <dmumps_c.h>
 
 #include <algorithm>
+#include <new>
 #include <vector>
 
+#include "kernels/blas_buffers.h"
 #include "kernels/fill_ordering.h"
 
 namespace bdflat::kernels {
@@ -25,8 +27,8 @@ constexpr MUMPS_INT kOrderingGiven = 1;
 
 FactorStatus map_error(MUMPS_INT info1) {
   if (info1 >= 0) return FactorStatus::kOk;
-  if (info1 == -10) return FactorStatus::kNotPositiveDefinite;  // numerically singular
-  if (info1 == -13 || info1 == -8 || info1 == -9) return FactorStatus::kOutOfMemory;
+  if (info1 == -10) return FactorStatus::kNotPositiveDefinite;             // numerically singular
+  if (info1 == -13 || info1 == -8 || info1 == -9) throw std::bad_alloc();  // after the retries
   if (info1 == -51 || info1 == -52) return FactorStatus::kTooLarge;
   if (info1 == -6 || info1 == -16) return FactorStatus::kInvalidInput;
   return FactorStatus::kFailed;
@@ -83,6 +85,7 @@ QuasidefiniteLdl::QuasidefiniteLdl(QuasidefiniteLdl&&) noexcept = default;
 QuasidefiniteLdl& QuasidefiniteLdl::operator=(QuasidefiniteLdl&&) noexcept = default;
 
 FactorStatus QuasidefiniteLdl::analyze(const SparseMatrix& upper, Ordering ordering) {
+  reserve_blas_buffers();  // before the factor's memory (blas_buffers.h)
   Impl& s = *impl_;
   s.have_analysis = s.have_factor = false;
   if (!s.initialized) return FactorStatus::kFailed;

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <new>
 
+#include "kernels/blas_buffers.h"
 #include "kernels/cholmod_view.h"
 
 namespace bdflat::kernels {
@@ -15,8 +17,6 @@ const char* to_string(FactorStatus s) noexcept {
       return "ok";
     case FactorStatus::kNotPositiveDefinite:
       return "not positive definite";
-    case FactorStatus::kOutOfMemory:
-      return "out of memory";
     case FactorStatus::kTooLarge:
       return "problem too large";
     case FactorStatus::kInvalidInput:
@@ -110,7 +110,7 @@ struct SpdFactorization::Impl {
       case CHOLMOD_NOT_POSDEF:
         return FactorStatus::kNotPositiveDefinite;
       case CHOLMOD_OUT_OF_MEMORY:
-        return FactorStatus::kOutOfMemory;
+        throw std::bad_alloc();  // like every allocation of ours (spd_factorization.h)
       case CHOLMOD_TOO_LARGE:
         return FactorStatus::kTooLarge;
       case CHOLMOD_INVALID:
@@ -136,6 +136,7 @@ SpdFactorization::SpdFactorization(SpdFactorization&&) noexcept = default;
 SpdFactorization& SpdFactorization::operator=(SpdFactorization&&) noexcept = default;
 
 FactorStatus SpdFactorization::analyze(const SparseMatrix& upper) {
+  reserve_blas_buffers();  // before the factor's memory (blas_buffers.h)
   Impl& m = *impl_;
   if (upper.rows() != upper.cols() || !upper.isCompressed()) return FactorStatus::kInvalidInput;
   m.release();

@@ -15,10 +15,11 @@ namespace bdflat::kernels {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int32_t>;
 
+// Running out of memory is not a status: it throws std::bad_alloc, from CHOLMOD's or MUMPS's
+// allocator as from ours, so one catch site (the API, the CLI) reports it.
 enum class FactorStatus {
   kOk,                   // factorization / solve succeeded
   kNotPositiveDefinite,  // a pivot <= 0 at column minor() (CHOLMOD_NOT_POSDEF warning)
-  kOutOfMemory,          // CHOLMOD_OUT_OF_MEMORY
   kTooLarge,             // CHOLMOD_TOO_LARGE (integer overflow in sizes)
   kInvalidInput,         // wrong shape, pattern differs from the analyzed one, not square
   kNotAnalyzed,          // factorize/solve called before analyze / factorize

@@ -8,9 +8,11 @@
 #include <cholmod.h>
 
 #include <algorithm>
+#include <new>
 #include <numeric>
 #include <vector>
 
+#include "kernels/blas_buffers.h"
 #include "kernels/cholmod_view.h"
 #include "kernels/fill_ordering.h"
 #include "kernels/supernodal_ldl_impl.h"
@@ -40,7 +42,12 @@ FactorStatus cholmod_symbolic(const SparseMatrix& upper, std::vector<int32_t>& o
   cholmod_factor* L = cholmod_analyze_p(&A, order.data(), nullptr, 0, &c);
   FactorStatus st = FactorStatus::kOk;
   if (L == nullptr || c.status < CHOLMOD_OK) {
-    st = c.status == CHOLMOD_OUT_OF_MEMORY ? FactorStatus::kOutOfMemory : FactorStatus::kFailed;
+    if (c.status == CHOLMOD_OUT_OF_MEMORY) {
+      cholmod_free_factor(&L, &c);
+      cholmod_finish(&c);
+      throw std::bad_alloc();
+    }
+    st = FactorStatus::kFailed;
   } else if (L->is_super == 0) {
     st = FactorStatus::kFailed;
   } else {
@@ -251,6 +258,7 @@ SupernodalLdl::SupernodalLdl(SupernodalLdl&&) noexcept = default;
 SupernodalLdl& SupernodalLdl::operator=(SupernodalLdl&&) noexcept = default;
 
 FactorStatus SupernodalLdl::analyze(const SparseMatrix& upper, Ordering ordering) {
+  reserve_blas_buffers();  // before the factor's memory (blas_buffers.h)
   Impl& s = *impl_;
   s.have_analysis = s.have_factor = false;
   if (upper.rows() != upper.cols() || !upper.isCompressed()) return FactorStatus::kInvalidInput;

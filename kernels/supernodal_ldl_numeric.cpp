@@ -13,23 +13,10 @@
 #include <vector>
 
 #include "kernels/blas_info.h"
+#include "kernels/blas_symbols.h"
 #include "kernels/parallel_for.h"
 #include "kernels/supernodal_ldl_impl.h"
 #include "kernels/thread_pool.h"
-
-extern "C" void dgemm_(const char* transa,
-                       const char* transb,
-                       const int* m,
-                       const int* n,
-                       const int* k,
-                       const double* alpha,
-                       const double* a,
-                       const int* lda,
-                       const double* b,
-                       const int* ldb,
-                       const double* beta,
-                       double* c,
-                       const int* ldc);
 
 namespace bdflat::kernels {
 namespace {

@@ -30,7 +30,11 @@ fi
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # Developer mode (forced on by CI=...) would also build the benchmarks: not needed here.
+# -O1 with line tables only: the sanitizers' usual setting (readable stacks), and a faster
+# build than -O2 -g, which CI pays on every change.
 env -u CI cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
   -DBDFLAT_SANITIZE="address;undefined" -DBDFLAT_FUZZ=ON -DBDFLAT_BUILD_BENCH=OFF \
   -DBDFLAT_FUZZ_SECONDS="${BDFLAT_FUZZ_SECONDS:-15}" >/dev/null
@@ -40,6 +44,10 @@ if ((fuzz_only)); then
   set -- -L fuzz "$@"
 else
   cmake --build "$BUILD_DIR" -j "$JOBS"
+  # Not here: the installed-package consumer and the Python module link the instrumented
+  # static libraries into uninstrumented programs (no ASan runtime), and the repo checks
+  # (format, layering, README examples) test files, not memory: the Release suite runs them.
+  set -- -LE "consumer|python|repo" "$@"
 fi
 cd "$BUILD_DIR"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=0}"

@@ -9,6 +9,7 @@
 #include "io/cones.h"
 #include "io/read_mesh.h"
 #include "io/uv_obj.h"
+#include "kernels/memory_info.h"
 #include "mesh/topology.h"
 
 namespace bdflat {
@@ -19,7 +20,7 @@ auto guarded(F&& f) -> decltype(f()) {
   try {
     return f();
   } catch (const std::bad_alloc&) {
-    return make_error(ErrorCode::kInternal, "out of memory");
+    return make_error(ErrorCode::kInternal, kernels::out_of_memory_message());
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInternal, e.what());
   }

@@ -11,6 +11,8 @@
 #include "bdflat/bdflat.h"
 #include "curvature/curvature.h"
 #include "io/cones.h"
+#include "kernels/blas_buffers.h"
+#include "kernels/memory_info.h"
 #include "mesh/topology.h"
 #include "metric/triangle_metric.h"
 #include "pipeline/pipeline.h"
@@ -166,9 +168,10 @@ Result parametrize(const Eigen::MatrixXd& V,
                    const Eigen::VectorXd& theta_hat,
                    const Options& options) {
   try {
+    kernels::reserve_blas_buffers();  // while memory is free (kernels/blas_buffers.h)
     return run(V, F, theta_hat, options);
   } catch (const std::bad_alloc&) {
-    return error_result("out of memory", false);
+    return error_result(kernels::out_of_memory_message(), false);
   } catch (const std::exception& e) {
     return error_result(e.what(), false);
   } catch (...) {

@@ -84,6 +84,7 @@ void decide_status(Report* r) {
     char buf[48];
     std::snprintf(buf, sizeof buf, "%.3g", r->worst_angle_error * 180.0 / std::numbers::pi);
     r->message = r->scp.message + "; curvature error " + buf + " deg; layout: " + lr.message;
+    if (!r->tightest_bound.message.empty()) r->message += "; " + r->tightest_bound.message;
   } else if (lr.status != layout::LayoutStatus::kValid || r->flips > 0) {
     r->status = Status::kError;
     r->message = std::string("flat metric but the layout check failed: ") +
@@ -136,11 +137,17 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
       is_cone[vs] = layout::full_turn_flag(2.0 * std::numbers::pi - in.target_curvature[v]);
     }
   }
-  {  // Stage 1: SCP + CETM.
+  {  // Stage 1: SCP + CETM; if the bounds stopped it, the V1 run naming the tightest bound.
     kernels::ScopedTimer t(&r.timings.scp_s);
+    variants::BuilderInput in_v1;  // a copy of the input only if it may be needed
+    if (settings.suggest_tightest_bound) in_v1 = in;
     auto sum = scp::minimize(std::move(in), r.settings.scp, progress);
     if (!sum) return sum.error();
     r.scp = std::move(*sum);
+    if (wants_tightest_bound(settings, in_v1.bounds, r.scp)) {
+      r.tightest_bound =
+          tightest_bound(std::move(in_v1), r.settings, settings.scp.time_limit_s - total.seconds());
+    }
   }
   r.timings.cetm_s = r.scp.cetm_seconds;
   r.worst_angle_error = r.scp.final_curvature_error;

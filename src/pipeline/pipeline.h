@@ -16,6 +16,7 @@
 #include "layout/layout.h"
 #include "layout/lscm_layout.h"
 #include "mesh/mesh.h"
+#include "pipeline/tightest_bound.h"
 #include "scp/scp.h"
 #include "variants/variant.h"
 
@@ -39,6 +40,10 @@ struct Settings {
   std::vector<mesh::Vec2> reference_uvs;      // V5: reference map UVs (e.g. the input `vt`)
   std::vector<mesh::Tri> reference_face_uvs;  // V5: per face the UV index of each corner
   int32_t num_threads = 0;                    // threads (0 = all CPUs); results do not depend on it
+  // A run stopped by its bounds (no step inside them lowers the curvature error) then runs V1
+  // without bounds on the same mesh and cones, within the time left, to name the tightest
+  // bound that can be met (Report::tightest_bound, tightest_bound.h).
+  bool suggest_tightest_bound = true;
 
   [[nodiscard]] bdflat::Status validate() const;
 };
@@ -82,6 +87,7 @@ struct Report {
   double worst_angle_error = 0;  // max over constrained vertices |K(e) − K0| (rad)
   int32_t num_constrained = 0;   // vertices with a curvature target
   int32_t num_cones = 0;         // constrained vertices whose target is not flat
+  TightestBound tightest_bound;  // computed only when the bounds stopped the run
   StageTimings timings;
   Settings settings;  // the effective settings
 };

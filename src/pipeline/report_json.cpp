@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "kernels/memory_info.h"
+
 namespace bdflat::pipeline {
 namespace {
 
@@ -12,6 +14,14 @@ nlohmann::json bound_json(const variants::FaceBounds& b) {
   return {{"max_sigma", b.has_sigma_a() ? num(std::sqrt(b.max_sigma_a_sq)) : nlohmann::json()},
           {"min_sigma", b.has_sigma_b() ? num(std::sqrt(b.min_sigma_b_sq)) : nlohmann::json()},
           {"max_k", b.has_k() ? num(std::sqrt(b.max_k_sq)) : nlohmann::json()}};
+}
+
+nlohmann::json solver_events_json(const scp::SolverEvents& e) {
+  return {{"factor_retries", e.factor_retries},
+          {"best_iterate_returns", e.best_iterate_returns},
+          {"exact_resolves", e.exact_resolves},
+          {"kkt_path_switches", e.kkt_path_switches},
+          {"unusable_subproblems", e.unusable_subproblems}};
 }
 
 nlohmann::json stat_json(const Stat& s) { return {{"max", num(s.max)}, {"mean", num(s.mean)}}; }
@@ -31,6 +41,17 @@ nlohmann::json summary_json(const Report& r) {
           {"ipm_iterations", r.scp.ipm_iterations},
           {"seconds", r.timings.total_s},
           {"message", r.message}};
+}
+
+// Peak resident (VmHWM) and virtual (VmPeak) memory of the process so far and its
+// address-space limit, in MiB; null where unknown / unlimited.
+nlohmann::json memory_json() {
+  auto mib = [](int64_t bytes) {
+    return bytes < 0 ? nlohmann::json() : nlohmann::json(static_cast<double>(bytes) / 1048576.0);
+  };
+  return {{"peak_rss_mib", mib(kernels::peak_resident_bytes())},
+          {"peak_virtual_mib", mib(kernels::peak_virtual_bytes())},
+          {"address_space_limit_mib", mib(kernels::address_space_limit_bytes())}};
 }
 
 nlohmann::json input_json(const RunInputs& in) {
@@ -133,6 +154,7 @@ nlohmann::json report_json(const Report& r) {
         {"stop_reason", scp::to_string(r.scp.reason)},
         {"message", r.scp.message},
         {"initial_curvature_error", num(r.scp.initial_curvature_error)},
+        {"start_scale", r.scp.start_scale},
         {"final_curvature_error", num(r.scp.final_curvature_error)},
         {"initial_energy", num(r.scp.initial_energy)},
         {"final_energy", num(r.scp.final_energy)},
@@ -141,7 +163,8 @@ nlohmann::json report_json(const Report& r) {
         {"finisher", scp::to_string(r.scp.finisher)},
         {"endgame_stalls", r.scp.endgame_stalls},
         {"ipm_analyses", r.scp.ipm_analyses},
-        {"ipm_iterations", r.scp.ipm_iterations}}},
+        {"ipm_iterations", r.scp.ipm_iterations},
+        {"solver_events", solver_events_json(r.scp.events)}}},
       {"distortion",
        {{"sqrt_tau", stat_json(r.distortion.sqrt_tau)},
         {"sigma_a", stat_json(r.distortion.sigma_a)},
@@ -168,7 +191,20 @@ nlohmann::json report_json(const Report& r) {
         {"layout_s", r.timings.layout_s},
         {"stats_s", r.timings.stats_s},
         {"total_s", r.timings.total_s}}},
+      {"memory", memory_json()},
   };
+  if (r.tightest_bound.computed || !r.tightest_bound.message.empty()) {
+    const TightestBound& t = r.tightest_bound;
+    j["tightest_bound"] = {{"computed", t.computed},
+                           {"v1_status", scp::to_string(t.v1_status)},
+                           {"max_sqrt_tau", num(t.max_sqrt_tau)},
+                           {"max_sigma", num(t.max_sqrt_tau)},
+                           {"min_sigma", num(1.0 / t.max_sqrt_tau)},
+                           {"max_conformal_distortion", num(t.max_conformal)},
+                           {"scp_iterations", t.scp_iterations},
+                           {"seconds", t.seconds},
+                           {"message", t.message}};
+  }
   if (r.scp.fallback_iteration >= 0) {  // a flat CETM metric was kept as the fallback
     j["scp"]["cetm_fallback"] = {
         {"kept", true},
@@ -214,6 +250,7 @@ nlohmann::json error_report_json(const std::string& message,
           {"message", message},
           {"settings", settings_json(settings)},
           {"input", input_json(inputs)},
+          {"memory", memory_json()},
           {"output", inputs.output}};
 }
 

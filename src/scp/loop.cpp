@@ -205,6 +205,8 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
   sum.ipm_seconds += res->timings.total_s;
   sum.ipm_analyses += res->timings.analyses;
   sum.ipm_iterations += res->iterations;
+  sum.events.factor_retries += res->factor_retries;
+  sum.events.best_iterate_returns += res->best_iterate_returned ? 1 : 0;
   rec.ipm_iterations += res->iterations;
   rec.ipm_status = ipm::to_string(res->status);
   rec.ipm_tol = is.tol_gap_rel;
@@ -251,6 +253,7 @@ Expected<bool> Loop::step() {
     }
     const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
     if (accepted || !loose || res->status == ipm::Status::kMaxTime) break;
+    if (attempt == 0) ++sum.events.exact_resolves;
     is = subproblem_settings(true);
   }
   if (!use && res->status != ipm::Status::kMaxTime && s.kkt_fallback) {
@@ -265,7 +268,9 @@ Expected<bool> Loop::step() {
       return st.error();
     }
     rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";
+    ++sum.events.kkt_path_switches;
   }
+  if (!use) ++sum.events.unusable_subproblems;
   if (accepted && !endgame) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
   if (accepted) {
     last_step = endgame ? Finisher::kEndgame : Finisher::kScp;
@@ -344,6 +349,22 @@ void Loop::find_anchor() {
     c = std::max(1.0, 2.0 * lo);
   }
   if (builder.max_bound_violation(c * e0) < 0.0) anchor = c * e0;
+}
+
+void Loop::scale_start_into_bounds() {
+  if (builder.max_bound_violation(e) <= s.bound_tol_rel) return;
+  const auto [lo, hi] = builder.feasible_scale_range(e);
+  if (!(lo < hi)) return;
+  constexpr double kMargin = 1.02;  // strictly inside, by 2% of the scale
+  double c = 0.0;
+  if (lo * kMargin < hi / kMargin) {
+    c = std::clamp(1.0, lo * kMargin, hi / kMargin);
+  } else {
+    c = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
+  }
+  if (!(builder.max_bound_violation(c * e) < 0.0)) return;
+  e *= c;
+  sum.start_scale = c;
 }
 
 }  // namespace bdflat::scp::detail

@@ -107,6 +107,7 @@ Expected<Summary> minimize(variants::BuilderInput input,
                     Finisher::kStart};
   loop.err = loop.error_of(loop.e);
   loop.find_anchor();
+  if (!warm) loop.scale_start_into_bounds();
   if (settings.record_iterates) sum.iterates.push_back(loop.e);
   sum.initial_curvature_error = loop.err;
   sum.initial_energy = builder.energy(loop.e);
@@ -115,7 +116,10 @@ Expected<Summary> minimize(variants::BuilderInput input,
   loop.stall_gate = settings.cetm_threshold;
   bool running = true;
   while (running) {
-    if (loop.err <= settings.flat_tol_abs) {
+    // Flat counts only inside the bounds: a flat start that breaks them (and that no uniform
+    // scale brings inside) goes on to the SCP steps, whose points are inside.
+    if (loop.err <= settings.flat_tol_abs &&
+        !(builder.max_bound_violation(loop.e) > settings.bound_tol_rel)) {
       sum.reason = StopReason::kFlat;
       sum.message = "curvature error " + fmt(loop.err) + " <= " + fmt(settings.flat_tol_abs);
       break;

@@ -202,6 +202,16 @@ struct IterationRecord {
   double seconds = 0;       // wall time of this iteration
 };
 
+// The fallbacks a run needed, counted over all its subproblems (the report's
+// scp.solver_events). A run that needed none has zeros everywhere.
+struct SolverEvents {
+  int32_t factor_retries = 0;        // IPM refactorizations with a raised regularization shift
+  int32_t best_iterate_returns = 0;  // IPM solves that returned their best, not last, iterate
+  int32_t exact_resolves = 0;        // loose subproblems solved again at full accuracy
+  int32_t kkt_path_switches = 0;     // subproblems solved again on the other KKT path
+  int32_t unusable_subproblems = 0;  // SCP iterations whose subproblem gave no usable point
+};
+
 struct Summary {
   Status status = Status::kError;
   StopReason reason = StopReason::kSolverFailure;
@@ -228,6 +238,8 @@ struct Summary {
   double cetm_seconds = 0;                // time inside cetm::solve
   int32_t ipm_analyses = 0;               // symbolic analyses (1: one solver per run)
   int32_t ipm_iterations = 0;             // IPM iterations over all SCP steps
+  SolverEvents events;                    // fallbacks used
+  double start_scale = 1.0;               // e0 scaled into the bounds (Loop::scale_start_...)
   Eigen::VectorXd e;                      // final squared lengths (original units)
   std::vector<Eigen::VectorXd> iterates;  // e_0, e_1, ... if Settings::record_iterates
 };

@@ -46,6 +46,19 @@ inline int run(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// verify_uv.py wants `index angle` lines: converts a Th_hat (one angle per vertex) into a
+// scratch file and returns its path.
+inline std::string th_hat_to_cones(const std::string& th_hat) {
+  const std::filesystem::path out =
+      scratch(std::filesystem::path(th_hat).filename().string() + ".cones");
+  std::ifstream in(th_hat);
+  std::ofstream o(out);
+  o.precision(17);
+  double v = 0;
+  for (int i = 0; in >> v; ++i) o << i << " " << v << "\n";
+  return out.string();
+}
+
 inline std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::stringstream ss;

@@ -22,17 +22,6 @@ namespace {
 
 using namespace bdflat::cli_test;  // kExe, kData, kShared, kVerify, run, scratch, slurp
 
-// verify_uv.py wants `index angle` lines: convert a Th_hat (one angle per vertex).
-std::string th_hat_to_cones(const std::string& th_hat) {
-  const fs::path out = scratch(fs::path(th_hat).filename().string() + ".cones");
-  std::ifstream in(th_hat);
-  std::ofstream o(out);
-  o.precision(17);
-  double v = 0;
-  for (int i = 0; in >> v; ++i) o << i << " " << v << "\n";
-  return out.string();
-}
-
 bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
 
 // Runs param on MESH (+ Th_hat), expects exit 0 and a verify_uv.py pass.

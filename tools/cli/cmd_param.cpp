@@ -23,6 +23,7 @@
 #include "io/metric_file.h"
 #include "io/read_mesh.h"
 #include "io/uv_obj.h"
+#include "kernels/memory_info.h"
 #include "layout/uv_normalize.h"
 #include "pipeline/face_bounds_file.h"
 #include "pipeline/pipeline.h"
@@ -317,7 +318,18 @@ class ParamRun {
     quiet_ = a.has("--quiet");
   }
 
+  // Out of memory anywhere in the run (ours, CHOLMOD's or MUMPS's allocator: std::bad_alloc)
+  // is an error with its report, like bad input; no output is written.
   int run(const io::ConeReadOptions& cone_options) {
+    try {
+      return run_guarded(cone_options);
+    } catch (const std::bad_alloc&) {
+      return input_error(kernels::out_of_memory_message());
+    }
+  }
+
+ private:
+  int run_guarded(const io::ConeReadOptions& cone_options) {
     auto loaded = io::load_mesh(inputs_.mesh_path);
     if (!loaded) return input_error(loaded.error().message);
     const mesh::Topology& topo = loaded->topology;
@@ -388,7 +400,6 @@ class ParamRun {
     return finish(*loaded, theta, *rep);
   }
 
- private:
   // A failure before any result: the one-line message, and the report says "error".
   int input_error(const std::string& msg) {
     if (auto path = a_.get("--report")) {

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "command.h"
+#include "kernels/blas_buffers.h"
+#include "kernels/memory_info.h"
 
 namespace bdflat::cli {
 std::map<std::string, Command>& command_registry() {
@@ -57,9 +59,11 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> args(argv + 2, argv + argc);
   try {
+    bdflat::kernels::reserve_blas_buffers();  // while memory is free (kernels/blas_buffers.h)
     return it->second.run(args);
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "bdflat %s: out of memory\n", name.c_str());
+    std::fprintf(stderr, "bdflat %s: %s\n", name.c_str(),
+                 bdflat::kernels::out_of_memory_message().c_str());
     return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bdflat %s: %s\n", name.c_str(), e.what());

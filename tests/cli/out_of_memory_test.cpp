@@ -1,0 +1,96 @@
+// Out of memory during `bdflat param` (issue 19): under an address-space limit (prlimit
+// --as) that the start fits in but the solve does not, the run ends with the error status in
+// its report and a message saying "out of memory", exit code 1 (not an abort, not a hang in
+// OpenBLAS: kernels/blas_buffers.h), and no output file, an existing one left untouched.
+// The limit is placed 64 MiB above the peak virtual size of a tiny run with the same
+// settings, measured here, so it adapts to the machine's thread stacks and BLAS buffers.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_support.h"
+
+namespace bdflat::cli_test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// An n x m torus (2nm triangles, genus 1: flat without cones).
+void write_torus(const fs::path& path, int n, int m) {
+  std::ofstream f(path);
+  const double pi = std::acos(-1.0), R = 1.0, r = 0.35;
+  char line[128];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * pi * i / n, v = 2 * pi * j / m;
+      std::snprintf(line, sizeof line, "v %.9f %.9f %.9f\n", (R + r * std::cos(v)) * std::cos(u),
+                    (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+      f << line;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      const int a = i * m + j + 1, b = ((i + 1) % n) * m + j + 1,
+                c = ((i + 1) % n) * m + (j + 1) % m + 1, d = i * m + (j + 1) % m + 1;
+      f << "f " << a << ' ' << b << ' ' << c << "\nf " << a << ' ' << c << ' ' << d << '\n';
+    }
+  }
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(slurp(p.string())); }
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BDFLAT_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define BDFLAT_TEST_ASAN 1
+#endif
+
+TEST_CASE("cli.param.out_of_memory_is_an_error_with_its_report") {
+#ifdef BDFLAT_TEST_ASAN
+  // ASan reserves terabytes of shadow address space: no address-space limit can hold it.
+  MESSAGE("skipped under AddressSanitizer (the Release suite runs it)");
+  return;
+#endif
+  const fs::path tiny = scratch("oom_tiny.obj"), big = scratch("oom_big.obj");
+  write_torus(tiny, 8, 4);
+  write_torus(big, 160, 80);  // 25,600 faces: ~200 MiB resident, ~170 MiB over the start
+  const std::string common = " --threads 2 --max-iterations 1 --quiet";
+  const fs::path tiny_report = scratch("oom_tiny.json");
+  REQUIRE(run(kExe + " param " + tiny.string() + " -o " + scratch("oom_tiny_uv.obj").string() +
+              " --report " + tiny_report.string() + common) != -1);
+  const nlohmann::json t = read_json(tiny_report);
+  REQUIRE(t["memory"]["peak_virtual_mib"].is_number());
+  const double limit_mib = t["memory"]["peak_virtual_mib"].get<double>() + 64.0;
+
+  const fs::path out = scratch("oom_out.obj"), report = scratch("oom_report.json");
+  { std::ofstream(out) << "# a good earlier output\n"; }
+  const std::string cmd = "timeout -s KILL 120 prlimit --as=" +
+                          std::to_string(static_cast<long long>(limit_mib * 1048576.0)) + " " +
+                          kExe + " param " + big.string() + " -o " + out.string() + " --report " +
+                          report.string() + common + " 2> " + scratch("oom.stderr").string();
+  const int rc = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(rc));
+  CHECK(WEXITSTATUS(rc) == 1);  // 137: killed by the timeout (a hang), 134: abort
+  const std::string err = slurp(scratch("oom.stderr").string());
+  CHECK(err.find("out of memory") != std::string::npos);
+  CHECK(err.find("address-space limit") != std::string::npos);
+  const nlohmann::json j = read_json(report);
+  CHECK(j["summary"]["status"] == "error");
+  CHECK(j["summary"]["message"].get<std::string>().rfind("out of memory", 0) == 0);
+  // It ran out in the solve, after the start: more resident memory than the whole tiny run.
+  CHECK(j["memory"]["peak_rss_mib"].get<double>() > t["memory"]["peak_rss_mib"].get<double>());
+  CHECK(j["memory"]["address_space_limit_mib"].get<double>() == doctest::Approx(limit_mib));
+  CHECK(slurp(out.string()) == "# a good earlier output\n");
+  CHECK_FALSE(fs::exists(scratch("oom_out.not_flat.obj")));
+}
+
+}  // namespace
+}  // namespace bdflat::cli_test
