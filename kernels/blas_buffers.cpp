@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <latch>
 #include <mutex>
-#include <thread>
 #include <new>
+#include <thread>
 #include <vector>
 
 #include "kernels/blas_info.h"

@@ -40,8 +40,9 @@ std::string out_of_memory_message() {
   const int64_t peak = peak_resident_bytes(), limit = address_space_limit_bytes();
   std::string m = "out of memory";
   if (peak >= 0) m += " (peak resident " + std::to_string(peak >> 20) + " MiB";
-  if (limit >= 0) m += std::string(peak >= 0 ? ", " : " (") + "address-space limit " +
-                       std::to_string(limit >> 20) + " MiB";
+  if (limit >= 0)
+    m += std::string(peak >= 0 ? ", " : " (") + "address-space limit " +
+         std::to_string(limit >> 20) + " MiB";
   if (peak >= 0 || limit >= 0) m += ")";
   return m;
 }

@@ -24,7 +24,6 @@ using Impl = SupernodalLdl::Impl;
 
 constexpr size_t kMaxTasks = 16;     // subtrees factored in parallel, at most
 constexpr double kTaskShare = 0.08;  // split a subtree heavier than this share of all work
-constexpr int64_t kPanel = 64;       // panel width of the dense LDL' (supernodal_ldl_numeric.cpp)
 constexpr double kSplitWork = 4e6;   // top supernodes with more update + panel flops: 2 threads
 
 // CHOLMOD's symbolic supernodal factor of `upper` in the given order; copies the supernode
@@ -117,7 +116,7 @@ bool build_updates(Impl& s) {
   s.max_c = s.max_w = 0;
   for (int32_t t = 0; t < s.nsuper; ++t) {
     for (int64_t q = s.pi[t]; q < s.pi[t + 1]; ++q) mark[static_cast<size_t>(s.rows[q])] = t;
-    s.max_w = std::max<int64_t>(s.max_w, kPanel * s.ncol(t));
+    s.max_w = std::max<int64_t>(s.max_w, int64_t{kPanel} * s.ncol(t));
     for (int64_t u = s.upd_ptr[t]; u < s.upd_ptr[t + 1]; ++u) {
       const Impl::Update& up = s.upd[static_cast<size_t>(u)];
       const int32_t nr = s.nrow(up.d);

@@ -13,6 +13,9 @@
 
 namespace bdflat::kernels {
 
+// Panel width of the dense LDL' of a supernode (numeric) and of its workspace (analysis).
+inline constexpr int32_t kPanel = 64;
+
 struct SupernodalLdl::Impl {
   // One update of a target supernode by descendant d: the rows of d at positions [p1, p2) of
   // its row list fall in the target's columns; rows [p1, nrow(d)) receive the update.

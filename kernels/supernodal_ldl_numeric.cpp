@@ -25,7 +25,6 @@ using Impl = SupernodalLdl::Impl;
 using ConstMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using Map = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
-constexpr int32_t kPanel = 64;  // dense LDL' panel width (== kPanel of the analysis)
 constexpr int64_t kBlasMinFlops =
     int64_t{16} * 1024;  // smaller products: Eigen (no BLAS call overhead)
 

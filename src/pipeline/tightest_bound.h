@@ -18,9 +18,9 @@ namespace bdflat::pipeline {
 struct Settings;
 
 struct TightestBound {
-  bool computed = false;                   // a V1 run was made (see wants_tightest_bound())
+  bool computed = false;  // a V1 run was made (see wants_tightest_bound())
   scp::Status v1_status = scp::Status::kError;
-  double max_sqrt_tau = std::numeric_limits<double>::quiet_NaN();  // T of the V1 result
+  double max_sqrt_tau = std::numeric_limits<double>::quiet_NaN();   // T of the V1 result
   double max_conformal = std::numeric_limits<double>::quiet_NaN();  // its max K = σa/σb
   int32_t scp_iterations = 0;
   double seconds = 0;
