@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <latch>
 #include <mutex>
@@ -19,7 +20,8 @@ namespace bdflat::kernels {
 namespace {
 
 constexpr size_t kBufferBytes = size_t{130} << 20;  // OpenBLAS BUFFER_SIZE (128 MiB) + pages
-constexpr int kWarmSize = 512;  // a product large enough for OpenBLAS to use its threads
+constexpr int kWarmSize = 256;  // a product large enough for OpenBLAS to use its threads
+constexpr std::chrono::milliseconds kWarmWindow{40};
 
 // C = A B' of kWarmSize squares: the BLAS call that makes the calling thread (and, outside a
 // parallel region, OpenBLAS's workers) take their buffers.
@@ -45,8 +47,9 @@ void reserve_once() {
   // Our kernels call BLAS from up to `threads` pool threads at once, OpenBLAS at one thread
   // each: OpenBLAS's buffers are a shared table of slots, one per concurrent call, so as many
   // calls at once take that many slots. (Not through the pool: a worker that wakes late
-  // leaves its share to the others, thread_pool.h.) Each product takes ~10 ms, the latch
-  // starts them together.
+  // leaves its share to the others, thread_pool.h.) The latch starts them together and each
+  // keeps multiplying for kWarmWindow, so that the calls overlap even on a loaded machine
+  // (best effort: a thread not scheduled at all in the window takes no slot).
   const ScopedBlasThreads one_blas_thread(1);
   std::latch start(threads);
   std::vector<std::thread> team;
@@ -54,7 +57,10 @@ void reserve_once() {
   for (int t = 0; t < threads; ++t) {
     team.emplace_back([&start] {
       start.arrive_and_wait();
-      warm_gemm();
+      const auto until = std::chrono::steady_clock::now() + kWarmWindow;
+      do {
+        warm_gemm();
+      } while (std::chrono::steady_clock::now() < until);
     });
   }
   for (std::thread& th : team) th.join();

@@ -3,7 +3,7 @@
 // (blas_memory_alloc in OpenBLAS's memory.c): a run that reaches its address-space limit
 // inside BLAS would hang instead of ending "out of memory". reserve_blas_buffers() lets
 // every thread that will call BLAS (the caller with OpenBLAS's own threads, and each OpenMP
-// thread of our kernels) take its buffer once, early; later calls reuse them.
+// thread of our kernels, best effort) take its buffer once, early; later calls reuse them.
 #pragma once
 
 namespace bdflat::kernels {

@@ -62,7 +62,9 @@ TEST_CASE("cli.param.out_of_memory_is_an_error_with_its_report") {
   const fs::path tiny = scratch("oom_tiny.obj"), big = scratch("oom_big.obj");
   write_torus(tiny, 8, 4);
   write_torus(big, 160, 80);  // 25,600 faces: ~200 MiB resident, ~170 MiB over the start
-  const std::string common = " --threads 2 --max-iterations 1 --quiet";
+  // One thread: the BLAS buffers taken at start are then exactly the ones the run uses
+  // (several threads' concurrent calls are covered best effort, kernels/blas_buffers.h).
+  const std::string common = " --threads 1 --max-iterations 1 --quiet";
   const fs::path tiny_report = scratch("oom_tiny.json");
   REQUIRE(run(kExe + " param " + tiny.string() + " -o " + scratch("oom_tiny_uv.obj").string() +
               " --report " + tiny_report.string() + common) != -1);
