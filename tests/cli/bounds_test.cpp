@@ -53,6 +53,11 @@ TEST_CASE("cli.param.bounds_that_cannot_be_met_name_the_tightest_one") {
   // The partial metric is inside the bounds asked for.
   CHECK(j["distortion"]["sigma_a"]["max"].get<double>() <= 1.05 * (1 + 1e-6));
   CHECK(j["distortion"]["inv_sigma_b"]["max"].get<double>() <= (1 / 0.95) * (1 + 1e-6));
+  // It stopped with no step lowering the error: the last loose subproblem was re-solved
+  // exactly first (scp loop.cpp), which the fallback counters must show.
+  const int exact = j["scp"]["solver_events"]["exact_resolves"].get<int>();
+  CHECK(exact >= 1);
+  CHECK(exact <= j["scp"]["iterations"].get<int>());
   const nlohmann::json& t = j["tightest_bound"];
   REQUIRE(t["computed"] == true);
   REQUIRE(t["v1_status"] == "flat");
@@ -86,9 +91,11 @@ TEST_CASE("cli.param.report_counts_solver_fallbacks_and_memory") {
   for (const char* k : {"factor_retries", "best_iterate_returns", "exact_resolves",
                         "kkt_path_switches", "unusable_subproblems"}) {
     REQUIRE(e.contains(k));
-    CHECK(e[k].get<int>() >= 0);
   }
-  CHECK(e["unusable_subproblems"] == 0);  // a flat run used every subproblem
+  // torus2 needs no fallback: every subproblem used, none re-solved on the other KKT path.
+  CHECK(e["unusable_subproblems"] == 0);
+  CHECK(e["kkt_path_switches"] == 0);
+  CHECK(e["best_iterate_returns"] == 0);
   CHECK(j["memory"]["peak_rss_mib"].get<double>() > 1.0);
   CHECK(j["memory"]["peak_virtual_mib"].get<double>() >= j["memory"]["peak_rss_mib"].get<double>());
 }
