@@ -169,6 +169,50 @@ TEST_CASE("cli.bad_inputs.every_case_named_nonzero_no_output") {
   fs::remove_all(dir);
 }
 
+// Outputs that cannot be written are found before the run (io::check_output_path): the
+// message names the path and the reason, nothing is solved (no progress lines), and the
+// outputs that could be written are left as they were.
+TEST_CASE("cli.bad_inputs.unwritable_outputs_fail_before_the_run") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("bdflat_unw_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "a_dir");
+  const std::string good = (dir / "good.obj").string();
+  const std::string a_file = (dir / "a_file").string();
+  const std::string sentinel = "# a good output from an earlier run\n";
+  for (const std::string& p : {good, a_file}) std::ofstream(p) << sentinel;
+  const std::string mesh = kData + "/tetrahedron.obj --cones " + kData + "/tetrahedron_cones.txt";
+  struct Out {
+    std::string args;
+    std::vector<std::string> expect;
+  };
+  const std::string missing = (dir / "missing" / "uv.obj").string();
+  const std::vector<Out> outs = {
+      {"param " + mesh + " -o " + missing, {missing, "does not exist"}},
+      {"param " + mesh + " -o " + (dir / "a_dir").string(), {"a_dir", "is a directory"}},
+      {"param " + mesh + " -o " + good + " --report " + a_file + "/r.json",
+       {"a_file/r.json", "is not a directory"}},
+      {"param " + mesh + " -o " + good + " --save-metric " + missing, {missing, "does not exist"}},
+      {"cones " + kData + "/tetrahedron.obj -o " + missing, {missing, "does not exist"}},
+  };
+  const std::string err = (dir / "err").string();
+  for (const Out& o : outs) {
+    const std::string cmd =
+        std::string("'") + BDFLAT_EXE + "' " + o.args + " >/dev/null 2>'" + err + "'";
+    const int status = std::system(cmd.c_str());
+    const std::string msg = slurp(err);
+    INFO(o.args);
+    INFO(msg);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    for (const std::string& e : o.expect) CHECK(msg.find(e) != std::string::npos);
+    CHECK(msg.find("progress") == std::string::npos);  // it stopped before the first iteration
+    CHECK(slurp(good) == sentinel);
+    CHECK(slurp(a_file) == sentinel);
+    CHECK_FALSE(fs::exists(dir / "missing"));
+  }
+  fs::remove_all(dir);
+}
+
 // Unreferenced vertices are a warning, not an error: they are kept in index space (so
 // cone and metric files keep their numbering) and ignored by the method.
 TEST_CASE("cli.bad_inputs.isolated_vertex_is_a_named_warning") {

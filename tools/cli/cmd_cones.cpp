@@ -14,6 +14,7 @@
 #include "command.h"
 #include "io/cones.h"
 #include "io/read_mesh.h"
+#include "output_check.h"
 #include "usage.h"
 
 namespace bdflat::cli {
@@ -85,6 +86,7 @@ int run_cones(const std::vector<std::string>& argv) {
   if (!a.get("-o")) return usage_error("-o CONES is required");
   AutoConeOptions opt;
   if (std::string e = read_auto_cone_options(a, &opt); !e.empty()) return usage_error(e);
+  if (std::string e = unwritable_output(a, {"-o", "--report"}); !e.empty()) return fail(e);
 
   auto loaded = io::load_mesh(a.positional[0]);
   if (!loaded) return fail(loaded.error().message);

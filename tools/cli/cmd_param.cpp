@@ -25,6 +25,7 @@
 #include "io/uv_obj.h"
 #include "kernels/memory_info.h"
 #include "layout/uv_normalize.h"
+#include "output_check.h"
 #include "pipeline/face_bounds_file.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/report_json.h"
@@ -330,6 +331,10 @@ class ParamRun {
 
  private:
   int run_guarded(const io::ConeReadOptions& cone_options) {
+    // Before the run: a result that cannot be saved is found out now, not after the solve.
+    if (std::string e = unwritable_output(a_, {"-o", "--report", "--save-metric"}); !e.empty()) {
+      return input_error(e);
+    }
     auto loaded = io::load_mesh(inputs_.mesh_path);
     if (!loaded) return input_error(loaded.error().message);
     const mesh::Topology& topo = loaded->topology;
