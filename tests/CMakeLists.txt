@@ -9,6 +9,14 @@ target_compile_definitions(bdflat_test_main PUBLIC
   BDFLAT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   BDFLAT_SHARED_TOOLS_DIR="${PROJECT_SOURCE_DIR}/../shared/tools")
 
+# The test files of one executable are compiled a few at a time as one unit (CMake's unity
+# build): they share the doctest, Eigen and standard headers and their template instances, so
+# the suite builds in less time (CI builds it twice: Release and under the sanitizers). Names at
+# file scope must therefore be unique within a test folder.
+function(bdflat_unity target)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+endfunction()
+
 function(bdflat_module_tests module)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT _srcs)
@@ -17,6 +25,7 @@ function(bdflat_module_tests module)
   add_executable(bdflat_tests_${module} ${_srcs})
   target_include_directories(bdflat_tests_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(bdflat_tests_${module} PRIVATE bdflat_test_main bdflat_warnings ${ARGN})
+  bdflat_unity(bdflat_tests_${module})
   doctest_discover_tests(bdflat_tests_${module} TEST_PREFIX "${module}:"
     PROPERTIES LABELS ${module})
 endfunction()
@@ -40,6 +49,7 @@ if(BDFLAT_BUILD_TOOLS)
     target_link_libraries(bdflat_tests_cli PRIVATE bdflat_test_main bdflat_warnings)
     target_compile_definitions(bdflat_tests_cli PRIVATE BDFLAT_EXE="$<TARGET_FILE:bdflat>")
     add_dependencies(bdflat_tests_cli bdflat)
+    bdflat_unity(bdflat_tests_cli)
     doctest_discover_tests(bdflat_tests_cli TEST_PREFIX "cli:" PROPERTIES LABELS cli)
   endif()
 endif()

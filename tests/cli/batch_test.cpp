@@ -19,21 +19,13 @@
 #include <thread>
 #include <vector>
 
-#include "cli/cli_run.h"
+#include "cli/cli_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kExe = BDFLAT_EXE;
-const std::string kData = BDFLAT_TEST_DATA_DIR;
-
-const bdflat::test::ScratchCleanup kCleanup{"batch_test"};
-fs::path scratch_dir() { return bdflat::test::scratch_dir("batch_test"); }
-using bdflat::test::slurp;
-int run(const std::string& cmd, std::string* out = nullptr) {
-  return bdflat::test::run_captured(cmd, "batch_test", out);
-}
+using namespace bdflat::cli_test;  // kExe, kData, scratch_dir, slurp, run
 
 // A folder with cube (+ cube_Th_hat), torus, grid_disk and tetrahedron (no cones: error).
 fs::path models(const std::string& name) {

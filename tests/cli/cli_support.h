@@ -39,10 +39,24 @@ inline std::filesystem::path scratch(const std::string& name) {
   return scratch_dir() / name;
 }
 
+// scratch(NAME) as a string, for building command lines.
+inline std::string scratch_file(const std::string& name) { return scratch(name).string(); }
+
 // Exit code of `cmd` run by the shell with stdout and stderr discarded; -1 if it did not
 // exit normally.
 inline int run(const std::string& cmd) {
   const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Exit code of `cmd` (-1 if it did not exit normally) with its stdout + stderr in *out.
+inline int run(const std::string& cmd, std::string* out) {
+  const std::string log = scratch("cmd.log").string();
+  const int rc = std::system((cmd + " > '" + log + "' 2>&1").c_str());
+  std::ifstream f(log, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  *out = ss.str();
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 

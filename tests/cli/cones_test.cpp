@@ -27,7 +27,7 @@ using bdflat::cli_test::kVerify;
 using bdflat::cli_test::run;
 using bdflat::cli_test::slurp;
 
-std::string scratch(const std::string& name) { return bdflat::cli_test::scratch(name).string(); }
+using bdflat::cli_test::scratch_file;
 
 bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
 
@@ -35,14 +35,14 @@ bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") ==
 
 TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   const std::string mesh = kData + "/cube_grid.obj";
-  const std::string cones = scratch("cube_grid.cones"), crep = scratch("cones.json");
+  const std::string cones = scratch_file("cube_grid.cones"), crep = scratch_file("cones.json");
   REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --report " + crep) == 0);
   auto cj = nlohmann::json::parse(slurp(crep))["cone_placement"];
   CHECK(cj["num_cones"].get<int>() >= 3);
   CHECK(cj["stop_reason"] == "target_reached");
   CHECK(cj["gauss_bonnet_residual"].get<double>() < 1e-12);
 
-  const std::string a = scratch("auto.obj"), arep = scratch("auto.json");
+  const std::string a = scratch_file("auto.obj"), arep = scratch_file("auto.json");
   REQUIRE(run(kExe + " param " + mesh + " --auto-cones -o " + a + " --report " + arep +
               " --quiet") == 0);
   auto j = nlohmann::json::parse(slurp(arep));
@@ -53,7 +53,7 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   CHECK(j["cone_placement"]["seconds"].get<double>() >= 0);
 
   // The written cones given back: same targets, byte-identical parametrization.
-  const std::string b = scratch("given.obj");
+  const std::string b = scratch_file("given.obj");
   REQUIRE(run(kExe + " param " + mesh + " --cones " + cones + " -o " + b + " --quiet") == 0);
   CHECK(!slurp(a).empty());
   CHECK(slurp(a) == slurp(b));
@@ -68,7 +68,7 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
 
 TEST_CASE("cli.cones.quantum_and_max_cones") {
   const std::string mesh = kData + "/cube_grid.obj";
-  const std::string cones = scratch("q.cones");
+  const std::string cones = scratch_file("q.cones");
   REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --cone-quantum pi/2 --cone-sigma 1.2") ==
           0);
   std::istringstream in(slurp(cones));
@@ -86,13 +86,13 @@ TEST_CASE("cli.cones.quantum_and_max_cones") {
   }
   CHECK(n == 8);
   // A sphere cannot be flattened with 2 cones of positive angle >= pi/4: exit 1, and no file.
-  const std::string two = scratch("two.cones");
+  const std::string two = scratch_file("two.cones");
   CHECK(run(kExe + " cones " + mesh + " -o " + two + " --max-cones 2") == 1);
   CHECK(!fs::exists(two));
 }
 
 TEST_CASE("cli.cones.usage_errors") {
-  const std::string mesh = kData + "/cube_grid.obj", out = scratch("u.cones");
+  const std::string mesh = kData + "/cube_grid.obj", out = scratch_file("u.cones");
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-sigma 0.5") == 2);
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-quantum banana") == 2);
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-quantum 1") == 2);

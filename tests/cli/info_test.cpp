@@ -12,21 +12,16 @@
 #include <sstream>
 #include <string>
 
+#include "cli/cli_support.h"
+
 namespace {
 
-const std::string kData = BDFLAT_TEST_DATA_DIR;
+using namespace bdflat::cli_test;  // kData, slurp
 
 struct RunResult {
   int exit_code = -1;
   std::string out, err;
 };
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 RunResult run_info(const std::string& args) {
   static int counter = 0;

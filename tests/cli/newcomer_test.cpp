@@ -26,7 +26,6 @@ namespace {
 using namespace bdflat::cli_test;  // kExe, kData, kShared, kVerify, scratch, slurp
 
 // A scratch file name as a string, for the command lines.
-std::string tmp(const std::string& name) { return scratch(name).string(); }
 
 struct Run {
   int code = -1;
@@ -35,7 +34,7 @@ struct Run {
 
 Run run_bdflat(const std::string& args) {
   static int n = 0;
-  const std::string base = tmp("run" + std::to_string(n++));
+  const std::string base = scratch_file("run" + std::to_string(n++));
   const int st =
       std::system((kExe + " " + args + " > " + base + ".out 2> " + base + ".err").c_str());
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(base + ".out"), slurp(base + ".err")};
@@ -122,7 +121,7 @@ TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
 }
 
 TEST_CASE("cli.newcomer.closed_mesh_without_cones_explains_gauss_bonnet_and_reports") {
-  const std::string out = tmp("sphere.obj"), rep = tmp("sphere.json");
+  const std::string out = scratch_file("sphere.obj"), rep = scratch_file("sphere.json");
   write(out, "# a good result of an earlier run\n");
   const Run r = run_bdflat("param " + kData + "/cube.obj -o " + out + " --report " + rep);
   CHECK(r.code == 1);
@@ -140,14 +139,14 @@ TEST_CASE("cli.newcomer.closed_mesh_without_cones_explains_gauss_bonnet_and_repo
 
 TEST_CASE("cli.newcomer.cone_convention_is_visible_and_mistakes_are_caught") {
   const std::string tet = kData + "/tetrahedron.obj";
-  const std::string one_based = tmp("tet1.cones");
+  const std::string one_based = scratch_file("tet1.cones");
   write(one_based,
         "1 3.141592653589793\n2 3.141592653589793\n3 3.141592653589793\n"
         "4 3.141592653589793\n");
   // Forgetting --cones-one-based: index 4 is out of range and the message says why.
-  const std::string rep = tmp("tet1.json");
-  const Run bad = run_bdflat("param " + tet + " --cones " + one_based + " -o " + tmp("t.obj") +
-                             " --report " + rep);
+  const std::string rep = scratch_file("tet1.json");
+  const Run bad = run_bdflat("param " + tet + " --cones " + one_based + " -o " +
+                             scratch_file("t.obj") + " --report " + rep);
   CHECK(bad.code == 1);
   CHECK(lines(bad.err) == 1);
   CHECK(has(bad.err, "vertex index 4 out of range"));
@@ -155,7 +154,7 @@ TEST_CASE("cli.newcomer.cone_convention_is_visible_and_mistakes_are_caught") {
   CHECK(nlohmann::json::parse(slurp(rep))["status"] == "error");
   // With it: stderr and the report name the convention and list the cones.
   const Run ok = run_bdflat("param " + tet + " --cones " + one_based + " --cones-one-based -o " +
-                            tmp("t.obj") + " --report " + rep);
+                            scratch_file("t.obj") + " --report " + rep);
   CHECK(ok.code == 0);
   CHECK(has(ok.err, "1-based indices (--cones-one-based), values are angles (radians)"));
   CHECK(has(ok.err, "vertex 0 (line 1): angle 180 deg = 1 pi"));
@@ -163,14 +162,14 @@ TEST_CASE("cli.newcomer.cone_convention_is_visible_and_mistakes_are_caught") {
   CHECK(has(j["input"]["cones_convention"].get<std::string>(), "1-based indices"));
   CHECK(j["targets"][3]["vertex"] == 3);
   // Curvatures given as angles (all negative): the hint names --cones-curvature.
-  const std::string curv = tmp("neg.cones");
+  const std::string curv = scratch_file("neg.cones");
   write(curv, "0 -1.5\n1 -1.5\n");
-  const Run c = run_bdflat("param " + tet + " --cones " + curv + " -o " + tmp("t.obj"));
+  const Run c = run_bdflat("param " + tet + " --cones " + curv + " -o " + scratch_file("t.obj"));
   CHECK(c.code == 1);
   CHECK(has(c.err, "add --cones-curvature"));
   // A Th_hat file: stderr says so, with the first cones in degrees and multiples of pi.
   const Run th = run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
-                            tmp("c.obj"));
+                            scratch_file("c.obj"));
   CHECK(th.code == 0);
   CHECK(has(th.err, "Th_hat (one value per vertex, file order), values are angles (radians)"));
   CHECK(has(th.err, "vertex 0 (line 1): angle 270 deg = 1.5 pi"));
@@ -201,12 +200,12 @@ TEST_CASE("cli.newcomer.cone_options_are_shared_by_param_and_info") {
   const std::string args = kData + "/cube.obj --cones " + kData +
                            "/cube_Th_hat --cones-format th_hat --cones-tolerance 1e-6";
   CHECK(run_bdflat("info " + args).code == 0);
-  CHECK(run_bdflat("param " + args + " --quiet -o " + tmp("shared.obj")).code == 0);
+  CHECK(run_bdflat("param " + args + " --quiet -o " + scratch_file("shared.obj")).code == 0);
 }
 
 TEST_CASE("cli.newcomer.progress_has_a_legend_degrees_and_true_words") {
   const Run r = run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
-                           tmp("p.obj"));
+                           scratch_file("p.obj"));
   REQUIRE(r.code == 0);
   CHECK(has(r.err, "progress, one line per iteration"));
   CHECK(has(r.err, "error = max |K - K0| over\n  the vertices in degrees"));
@@ -217,7 +216,7 @@ TEST_CASE("cli.newcomer.progress_has_a_legend_degrees_and_true_words") {
   CHECK(has(r.err, "bdflat param: flat after "));
   // --quiet keeps the one summary line.
   const Run q = run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat -o " +
-                           tmp("q.obj") + " --quiet");
+                           scratch_file("q.obj") + " --quiet");
   CHECK(q.code == 0);
   CHECK(lines(q.err) == 1);
   CHECK(q.err.rfind("bdflat param: flat after ", 0) == 0);
@@ -225,7 +224,7 @@ TEST_CASE("cli.newcomer.progress_has_a_legend_degrees_and_true_words") {
 
 TEST_CASE("cli.newcomer.old_option_names_still_work") {
   CHECK(run_bdflat("param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat --quiet -o " +
-                   tmp("old.obj") +
+                   scratch_file("old.obj") +
                    " --endgame-threshold 0.5 --cetm-threshold 1 --endgame-lambda 1e3 "
                    "--endgame-stall-steps 3 --endgame-stall-fraction 0.01")
             .code == 0);
@@ -233,7 +232,8 @@ TEST_CASE("cli.newcomer.old_option_names_still_work") {
 
 TEST_CASE("cli.newcomer.uv_normalize_fits_the_unit_square") {
   const std::string mesh = kData + "/torus.obj";
-  const std::string a = tmp("units.obj"), b = tmp("unit.obj"), rep = tmp("unit.json");
+  const std::string a = scratch_file("units.obj"), b = scratch_file("unit.obj"),
+                    rep = scratch_file("unit.json");
   REQUIRE(run_bdflat("param " + mesh + " --quiet -o " + a).code == 0);
   REQUIRE(
       run_bdflat("param " + mesh + " --quiet --uv-normalize -o " + b + " --report " + rep).code ==
@@ -270,9 +270,9 @@ TEST_CASE("cli.newcomer.unmeetable_bounds_say_so") {
   // tests/data/cube.obj (26 vertices, its sides not planar) with its 8 corner cones under
   // sigma in [0.99, 1.01]: flattening it needs more distortion than that; the run ends saying
   // the bounds are likely too tight (libigl-tutorial-data/camel_b ends the same way).
-  const Run r =
-      run_bdflat("param " + kData + "/cube.obj --cones " + kData +
-                 "/cube_Th_hat --max-sigma 1.01 --min-sigma 0.99 --quiet -o " + tmp("tight.obj"));
+  const Run r = run_bdflat("param " + kData + "/cube.obj --cones " + kData +
+                           "/cube_Th_hat --max-sigma 1.01 --min-sigma 0.99 --quiet -o " +
+                           scratch_file("tight.obj"));
   CHECK(r.code == 1);
   CHECK(has(r.err, "halvings did not lower the curvature error"));
   CHECK(has(r.err, "the distortion bounds are likely too tight for these cones"));

@@ -12,21 +12,13 @@
 #include <sstream>
 #include <string>
 
-#include "cli/cli_run.h"
+#include "cli/cli_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kExe = BDFLAT_EXE;
-const std::string kData = BDFLAT_TEST_DATA_DIR;
-
-const bdflat::test::ScratchCleanup kCleanup{"render_test"};
-fs::path scratch_dir() { return bdflat::test::scratch_dir("render_test"); }
-using bdflat::test::slurp;
-int run(const std::string& cmd, std::string* out = nullptr) {
-  return bdflat::test::run_captured(cmd, "render_test", out);
-}
+using namespace bdflat::cli_test;  // kExe, kData, scratch_dir, slurp, run
 
 // param MESH (+ cones) -> UV OBJ and report; then render --json for both measures and
 // compare with the report's distortion statistics.

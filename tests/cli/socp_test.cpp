@@ -15,7 +15,7 @@ struct Run {
   std::string out;  // stdout and stderr
 };
 
-Run run(const std::string& args) {
+Run run_socp(const std::string& args) {
   const std::string cmd = std::string(BDFLAT_EXE) + " socp " + args + " 2>&1";
   Run r;
   std::FILE* pipe = popen(cmd.c_str(), "r");
@@ -35,7 +35,7 @@ std::string data(const std::string& name) {
 }  // namespace
 
 TEST_CASE("cli.socp.feasible_json_objective") {
-  const Run r = run(data("feasible_qr_max.cbf") + " --json");
+  const Run r = run_socp(data("feasible_qr_max.cbf") + " --json");
   CAPTURE(r.out);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -51,7 +51,7 @@ TEST_CASE("cli.socp.feasible_json_objective") {
 }
 
 TEST_CASE("cli.socp.minimal_text_output") {
-  const Run r = run(data("minimal.cbf") + " --tol 1e-9 --max-iter 50");
+  const Run r = run_socp(data("minimal.cbf") + " --tol 1e-9 --max-iter 50");
   CAPTURE(r.out);
   CHECK(r.exit_code == 0);
   CHECK(r.out.find("status      solved") != std::string::npos);
@@ -61,8 +61,8 @@ TEST_CASE("cli.socp.minimal_text_output") {
 TEST_CASE("cli.socp.equilibrate_option") {
   // Off by default; --equilibrate N turns the Ruiz passes on (echoed in the JSON settings)
   // and gives the same optimum; a negative count is a usage error.
-  const Run off = run(data("minimal.cbf") + " --json");
-  const Run on = run(data("minimal.cbf") + " --json --equilibrate 10");
+  const Run off = run_socp(data("minimal.cbf") + " --json");
+  const Run on = run_socp(data("minimal.cbf") + " --json --equilibrate 10");
   REQUIRE(off.exit_code == 0);
   REQUIRE(on.exit_code == 0);
   const auto a = nlohmann::json::parse(off.out), b = nlohmann::json::parse(on.out);
@@ -71,13 +71,13 @@ TEST_CASE("cli.socp.equilibrate_option") {
   CHECK(b["status"] == "solved");
   CHECK(b["objective"].get<double>() ==
         doctest::Approx(a["objective"].get<double>()).epsilon(1e-7));
-  const Run bad = run(data("minimal.cbf") + " --equilibrate -1");
+  const Run bad = run_socp(data("minimal.cbf") + " --equilibrate -1");
   CHECK(bad.exit_code == 2);
   CHECK(bad.out.find("--equilibrate") != std::string::npos);
 }
 
 TEST_CASE("cli.socp.infeasible_exit_code") {
-  const Run r = run(data("infeasible.cbf") + " --json");
+  const Run r = run_socp(data("infeasible.cbf") + " --json");
   CAPTURE(r.out);
   CHECK(r.exit_code == 1);
   const auto j = nlohmann::json::parse(r.out);
@@ -85,20 +85,20 @@ TEST_CASE("cli.socp.infeasible_exit_code") {
 }
 
 TEST_CASE("cli.socp.malformed_names_the_line") {
-  const Run r = run(data("malformed_cone.cbf"));
+  const Run r = run_socp(data("malformed_cone.cbf"));
   CHECK(r.exit_code == 2);
   CHECK_MESSAGE(r.out.find("malformed_cone.cbf:10: VAR: bad cone name 'QQ'") != std::string::npos,
                 r.out);
 }
 
 TEST_CASE("cli.socp.usage_errors") {
-  CHECK(run("").exit_code == 2);
-  CHECK(run(data("minimal.cbf") + " --tol abc").exit_code == 2);
-  CHECK(run(data("minimal.cbf") + " --bogus").exit_code == 2);
-  const Run missing = run("/nonexistent/file.cbf");
+  CHECK(run_socp("").exit_code == 2);
+  CHECK(run_socp(data("minimal.cbf") + " --tol abc").exit_code == 2);
+  CHECK(run_socp(data("minimal.cbf") + " --bogus").exit_code == 2);
+  const Run missing = run_socp("/nonexistent/file.cbf");
   CHECK(missing.exit_code == 2);
   CHECK(missing.out.find("/nonexistent/file.cbf") != std::string::npos);
-  const Run help = run("--help");
+  const Run help = run_socp("--help");
   CHECK(help.exit_code == 0);
   CHECK(help.out.find("usage: bdflat socp") != std::string::npos);
 }

@@ -10,11 +10,12 @@
 #include <string>
 
 #include "io/read_mesh.h"
+#include "support/test_data.h"
 
 namespace bdflat::io {
 namespace {
 
-const std::string kData = BDFLAT_TEST_DATA_DIR;
+using test::kData;
 
 mesh::Topology topo_of(const std::string& file) {
   auto m = load_mesh(kData + "/" + file);
@@ -39,9 +40,7 @@ std::string parse_err(const std::string& text,
   return c.error().message;
 }
 
-bool contains(const std::string& s, const std::string& sub) {
-  return s.find(sub) != std::string::npos;
-}
+using test::contains;
 
 std::string num(double x) {
   char b[32];

@@ -12,11 +12,12 @@
 #include <string>
 
 #include "io/read_mesh.h"
+#include "support/test_data.h"
 
 namespace bdflat::io {
 namespace {
 
-const std::string kData = BDFLAT_TEST_DATA_DIR;
+using test::kData;
 
 struct Grid {
   LoadedMesh m;

@@ -12,11 +12,12 @@
 #include <string>
 
 #include "mesh/topology_checks.h"
+#include "support/test_data.h"
 
 namespace bdflat::io {
 namespace {
 
-const std::string kData = BDFLAT_TEST_DATA_DIR;
+using test::kData;
 
 mesh::Mesh read_ok(const std::string& path) {
   auto m = read_mesh(path);
@@ -40,9 +41,7 @@ std::string load_error(const std::string& path) {
   return msg;
 }
 
-bool contains(const std::string& s, const std::string& sub) {
-  return s.find(sub) != std::string::npos;
-}
+using test::contains;
 
 TEST_CASE("io.read_mesh.tetrahedron_obj") {
   const mesh::Mesh m = read_ok(kData + "/tetrahedron.obj");

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "metric/triangle_metric.h"
+#include "scp/bumpy_disk.h"
 #include "scp/scp.h"
 #include "variants/test_meshes.h"
 
@@ -18,12 +19,7 @@ using variants::Variant;
 
 namespace {
 
-struct Disk : testing::BumpyDisk {
-  Disk() : BumpyDisk(0.35) {}
-  variants::BuilderInput input() const {
-    return testing::builder_input(topo, e0, Variant::kV4, {}, {1.0, 0.0, 0.0});
-  }
-};
+using Disk = testing::ScpDisk;
 
 // V4 from metric::distortion directly: max_i |η_i| = (σa² − σb²)/4, and the largest
 // relative violation of σb² ≥ 1 (1e300 for an invalid triangle).
@@ -60,7 +56,7 @@ scp::Settings gated() {
 
 TEST_CASE("scp.cetm_fallback_returns_a_flat_metric_inside_the_bounds") {
   Disk d;
-  const auto in = d.input();
+  const auto in = d.input(Variant::kV4);
   scp::Settings s = gated();
   auto on = scp::minimize(in, s);
   s.cetm_fallback = false;
@@ -116,7 +112,7 @@ TEST_CASE("scp.cetm_fallback_is_not_used_when_the_run_ends_flat") {
   scp::Settings s = gated();
   s.endgame_threshold = 0.017453292519943295;
   s.max_iterations = 50;
-  auto r = scp::minimize(d.input(), s);
+  auto r = scp::minimize(d.input(Variant::kV4), s);
   REQUIRE(r);
   INFO(r->message);
   CHECK(r->status == scp::Status::kFlat);
@@ -130,7 +126,7 @@ TEST_CASE("scp.endgame_stall_rule") {
   // A constructed stall: with endgame_stall_fraction 1 − 1e-9 every step is "slow" (it would
   // have to lower the error 1e9-fold), and k = 1: the first endgame step stalls.
   Disk d;
-  const auto in = d.input();
+  const auto in = d.input(Variant::kV4);
   scp::Settings s = gated();
   s.endgame_threshold = 0.017453292519943295;
   s.max_iterations = 50;

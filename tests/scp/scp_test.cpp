@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "metric/triangle_metric.h"
+#include "scp/bumpy_disk.h"
 #include "variants/test_meshes.h"
 
 using namespace bdflat;
@@ -19,13 +20,7 @@ using variants::Variant;
 
 namespace {
 
-struct Disk : testing::BumpyDisk {
-  Disk() : BumpyDisk(0.35) {}
-
-  variants::BuilderInput input(Variant v, variants::FaceBounds user = {}) const {
-    return testing::builder_input(topo, e0, v, user, {1.0, 0.0, 0.0});
-  }
-};
+using Disk = testing::ScpDisk;
 
 // Largest relative bound violation over faces, from metric::distortion(l0, l1) directly.
 double violation(const Disk& d,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "metric/triangle_metric.h"
+#include "scp/bumpy_disk.h"
 #include "scp/scp.h"
 #include "variants/test_meshes.h"
 
@@ -17,12 +18,7 @@ using variants::Variant;
 
 namespace {
 
-struct Disk : testing::BumpyDisk {
-  Disk() : BumpyDisk(0.35) {}
-  variants::BuilderInput input(Variant v) const {
-    return testing::builder_input(topo, e0, v, {}, {1.0, 0.0, 0.0});
-  }
-};
+using Disk = testing::ScpDisk;
 
 // Largest relative violation of the σ bounds, from metric::distortion(l0, l) directly.
 double violation(const Disk& d, const variants::BuilderInput& in, const Eigen::VectorXd& e) {
