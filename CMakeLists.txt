@@ -67,6 +67,14 @@ if(BDFLAT_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage feedback from the libraries
 endif()
 
+# Sources are compiled a few files at a time as one unit (CMake's unity build): the files of a
+# target share Eigen, CHOLMOD and standard headers and their template instances, so a cold
+# build (CI makes two: Release and under the sanitizers) takes less time. Names at file scope
+# (anonymous namespaces) must therefore be unique within a target.
+function(bdflat_unity target)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+endfunction()
+
 # Every module globs its own sources so that files can be added without
 # touching the build; CONFIGURE_DEPENDS re-globs on each build.
 add_subdirectory(kernels)

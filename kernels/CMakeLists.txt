@@ -1,5 +1,6 @@
 file(GLOB BDFLAT_KERNELS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bdflat_kernels STATIC ${BDFLAT_KERNELS_SOURCES})
+bdflat_unity(bdflat_kernels)
 add_library(bdflat::kernels ALIAS bdflat_kernels)
 # In the build tree the repository root; installed, the public headers (include/bdflat/ holds
 # ipm/ and kernels/ with the same sub-paths, so their own includes resolve unchanged).

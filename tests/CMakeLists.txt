@@ -9,14 +9,6 @@ target_compile_definitions(bdflat_test_main PUBLIC
   BDFLAT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   BDFLAT_SHARED_TOOLS_DIR="${PROJECT_SOURCE_DIR}/../shared/tools")
 
-# The test files of one executable are compiled a few at a time as one unit (CMake's unity
-# build): they share the doctest, Eigen and standard headers and their template instances, so
-# the suite builds in less time (CI builds it twice: Release and under the sanitizers). Names at
-# file scope must therefore be unique within a test folder.
-function(bdflat_unity target)
-  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
-endfunction()
-
 function(bdflat_module_tests module)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT _srcs)

@@ -7,6 +7,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 file(GLOB BDFLAT_CLI_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/batch_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_*.cpp)
 add_library(bdflat_cli_support STATIC ${BDFLAT_CLI_SUPPORT_SOURCES})
+bdflat_unity(bdflat_cli_support)
 target_include_directories(bdflat_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(bdflat_cli_support PUBLIC bdflat::core PkgConfig::CAIRO
   PRIVATE bdflat_warnings)

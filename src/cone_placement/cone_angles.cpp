@@ -13,8 +13,6 @@
 namespace bdflat::cone_placement {
 namespace {
 
-constexpr double kTwoPi = 2 * M_PI;
-
 std::string fmt(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", x);

@@ -8,12 +8,15 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "kernels/expected.h"
 #include "mesh/mesh.h"
 
 namespace bdflat::cone_placement {
+
+inline constexpr double kTwoPi = 2 * std::numbers::pi;
 
 struct AngleBounds {
   double min = 0;  // radians

@@ -22,7 +22,6 @@
 namespace bdflat::cone_placement {
 namespace {
 
-constexpr double kTwoPi = 2 * M_PI;
 // Capacitance columns kept before refactoring: k solves + a k x k system per cone vs. one
 // factorization; 32 keeps G at 32 |V| doubles.
 constexpr int32_t kRefactorEvery = 32;

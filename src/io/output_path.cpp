@@ -9,15 +9,19 @@ namespace bdflat::io {
 
 Status check_output_path(const std::string& path) {
   namespace fs = std::filesystem;
-  auto bad = [&](const std::string& what) { return make_error(ErrorCode::kIo, path + ": " + what); };
+  auto bad = [&](const std::string& what) {
+    return make_error(ErrorCode::kIo, path + ": " + what);
+  };
   if (path.empty()) return make_error(ErrorCode::kIo, "empty output path");
   std::error_code ec;
   if (fs::is_directory(path, ec)) return bad("is a directory, not a file");
   fs::path dir = fs::path(path).parent_path();
   if (dir.empty()) dir = ".";
   const fs::file_status st = fs::status(dir, ec);
-  if (!fs::exists(st)) return bad("cannot write it: directory '" + dir.string() + "' does not exist");
-  if (!fs::is_directory(st)) return bad("cannot write it: '" + dir.string() + "' is not a directory");
+  if (!fs::exists(st))
+    return bad("cannot write it: directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(st))
+    return bad("cannot write it: '" + dir.string() + "' is not a directory");
   // The writers create a temporary file in `dir` and rename it over `path`.
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     return bad("cannot write it: no permission to create files in '" + dir.string() + "'");
