@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The second CI step (run by tools/test.sh after the Release suite): the whole test suite
-# built with clang under AddressSanitizer + UndefinedBehaviorSanitizer, plus the libFuzzer
+# built with clang under AddressSanitizer + UndefinedBehaviorSanitizer, with the libFuzzer
 # targets of tests/fuzz, each fuzzing its seed corpus for BDFLAT_FUZZ_SECONDS (default 15).
 # Build in $BDFLAT_ASAN_BUILD_DIR (default build-asan/). Any sanitizer report fails the run.
 # Usage: tools/sanitize.sh [--fuzz-only] [ctest args]   (e.g. -L fuzz, -R io:)
@@ -29,7 +29,8 @@ if ((${#need[@]})); then
 fi
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-# Developer mode (forced on by CI=...) would also build the benchmarks: not needed here.
+# Developer mode (forced on by CI=...) would also build the benchmarks: not needed here, nor
+# the Python module (its test cannot run instrumented, see below).
 # -O1 with line tables only: the sanitizers' usual setting (readable stacks), and a faster
 # build than -O2 -g, which CI pays on every change.
 env -u CI cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -37,6 +38,7 @@ env -u CI cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
   -DBDFLAT_SANITIZE="address;undefined" -DBDFLAT_FUZZ=ON -DBDFLAT_BUILD_BENCH=OFF \
+  -DBDFLAT_BUILD_PYTHON=OFF \
   -DBDFLAT_FUZZ_SECONDS="${BDFLAT_FUZZ_SECONDS:-15}" >/dev/null
 if ((fuzz_only)); then
   cmake --build "$BUILD_DIR" -j "$JOBS" --target bdflat_fuzz_mesh bdflat_fuzz_side_files \
@@ -44,7 +46,7 @@ if ((fuzz_only)); then
   set -- -L fuzz "$@"
 else
   cmake --build "$BUILD_DIR" -j "$JOBS"
-  # Not here: the installed-package consumer and the Python module link the instrumented
+  # Not here: the installed-package consumer and the Python module would link the instrumented
   # static libraries into uninstrumented programs (no ASan runtime), and the repo checks
   # (format, layering, README examples) test files, not memory: the Release suite runs them.
   set -- -LE "consumer|python|repo" "$@"
