@@ -61,7 +61,7 @@ ipm::Solver& Loop::solver_for(const ipm::Settings& is) {
 
 // The solver in `slot`, created with `is` or given its stopping rules.
 ipm::Solver& Loop::solver_in(std::optional<ipm::Solver>& slot, const ipm::Settings& is) {
-  if (!slot) {
+  if (!slot || slot->settings().kkt_method != is.kkt_method) {
     slot.emplace(is);
   } else {
     (void)slot->set_stopping_rules(is);  // `is` derives from the validated s.ipm

@@ -74,7 +74,9 @@ struct Loop {
   // symbolic analysis of the first subproblem is reused by every later one.
   ipm::Solver& solver_for(const ipm::Settings& is);
 
-  // The solver in `slot`, created with `is` or given its stopping rules.
+  // The solver in `slot`, created with `is` or given its stopping rules. Made anew when `is`
+  // asks for another KKT path than the slot's solver uses (set_stopping_rules keeps the path):
+  // the fallback slot serves both directions of a switch.
   static ipm::Solver& solver_in(std::optional<ipm::Solver>& slot, const ipm::Settings& is);
 
   // The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
