@@ -14,6 +14,7 @@
 
 #include "kernels/blas_info.h"
 #include "kernels/blas_symbols.h"
+#include "kernels/memory_info.h"
 #include "kernels/thread_pool.h"
 
 namespace bdflat::kernels {
@@ -33,7 +34,7 @@ void warm_gemm() {
 }
 
 void reserve_once() {
-  const int threads = std::max(1, max_threads());
+  const int threads = blas_safe_threads(std::max(1, max_threads()));
   // Room for one buffer per thread and one more (measured with OpenBLAS 0.3.21: +131 MiB for
   // the first call, +72 MiB for two more threads' calls incl. their stacks and malloc arenas),
   // reserved without access (PROT_NONE counts against RLIMIT_AS like the real buffers) and
@@ -67,6 +68,13 @@ void reserve_once() {
 }
 
 }  // namespace
+
+int32_t blas_safe_threads(int32_t requested) {
+  // Read once: max_threads() asks at every parallel region.
+  static const bool one_thread =
+      address_space_limit_bytes() >= 0 && loaded_blas().vendor == "OpenBLAS";
+  return one_thread ? std::min(requested, 1) : requested;
+}
 
 void reserve_blas_buffers() {
   static std::once_flag once;

@@ -6,7 +6,17 @@
 // thread of our kernels, best effort) take its buffer once, early; later calls reuse them.
 #pragma once
 
+#include <cstdint>
+
 namespace bdflat::kernels {
+
+// The threads our parallel regions may use (`requested`, > 0) so that BLAS cannot hang at an
+// address-space limit: 1 when RLIMIT_AS is set (ulimit -v, prlimit --as) and the BLAS is
+// OpenBLAS, since a second concurrent BLAS call can take a new buffer slot whose failed
+// allocation loops forever (seen at 2 threads under a limit: a hang instead of out of memory);
+// `requested` otherwise. The output does not depend on the thread count. max_threads()
+// (thread_pool.h) applies it, so every parallel region of the process follows it.
+[[nodiscard]] int32_t blas_safe_threads(int32_t requested);
 
 // Once per process (thread-safe; later calls return at once). First checks that the address
 // space has room for the buffers and throws std::bad_alloc if not, so that an address-space

@@ -10,6 +10,8 @@
 #include <mutex>
 #include <thread>
 
+#include "kernels/blas_buffers.h"
+
 namespace bdflat::kernels {
 namespace {
 
@@ -125,7 +127,9 @@ int32_t default_threads() {
   return threads;
 }
 
-int32_t max_threads() { return tl_thread_override > 0 ? tl_thread_override : default_threads(); }
+int32_t max_threads() {
+  return blas_safe_threads(tl_thread_override > 0 ? tl_thread_override : default_threads());
+}
 
 bool in_parallel_region() { return tl_in_team; }
 

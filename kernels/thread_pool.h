@@ -19,7 +19,8 @@ namespace bdflat::kernels {
 int32_t default_threads();
 
 // Threads a parallel region started on the calling thread may use: the innermost
-// ScopedNumThreads's count on this thread, else default_threads().
+// ScopedNumThreads's count on this thread, else default_threads(); 1 under an address-space
+// limit with OpenBLAS (blas_safe_threads, blas_buffers.h).
 int32_t max_threads();
 
 // True on a thread that is running part of a parallel region (the caller or a worker).

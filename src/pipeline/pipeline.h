@@ -87,6 +87,8 @@ struct Report {
   double worst_angle_error = 0;  // max over constrained vertices |K(e) − K0| (rad)
   int32_t num_constrained = 0;   // vertices with a curvature target
   int32_t num_cones = 0;         // constrained vertices whose target is not flat
+  int32_t threads_used = 1;      // threads of the run: Settings::num_threads (0: all CPUs),
+                                 // 1 under an address-space limit (kernels/blas_buffers.h)
   TightestBound tightest_bound;  // computed only when the bounds stopped the run
   StageTimings timings;
   Settings settings;  // the effective settings

@@ -192,6 +192,7 @@ nlohmann::json report_json(const Report& r) {
         {"stats_s", r.timings.stats_s},
         {"total_s", r.timings.total_s}}},
       {"memory", memory_json()},
+      {"threads_used", r.threads_used},
   };
   if (r.tightest_bound.computed || !r.tightest_bound.message.empty()) {
     const TightestBound& t = r.tightest_bound;

@@ -62,22 +62,31 @@ TEST_CASE("cli.param.out_of_memory_is_an_error_with_its_report") {
   const fs::path tiny = scratch("oom_tiny.obj"), big = scratch("oom_big.obj");
   write_torus(tiny, 8, 4);
   write_torus(big, 160, 80);  // 25,600 faces: ~200 MiB resident, ~170 MiB over the start
-  // One thread: the BLAS buffers taken at start are then exactly the ones the run uses
-  // (several threads' concurrent calls are covered best effort, kernels/blas_buffers.h).
-  const std::string common = " --threads 1 --max-iterations 1 --quiet";
+  // Two threads asked for: under a limit the run takes one (kernels::blas_safe_threads), so
+  // that no concurrent BLAS call can need a new buffer at the limit (with two, this test hung
+  // once in CI before that rule).
+  const std::string common = " --threads 2 --max-iterations 1 --quiet";
+  const auto limited = [](double mib) {
+    return "timeout -s KILL 120 prlimit --as=" +
+           std::to_string(static_cast<long long>(mib * 1048576.0)) + " ";
+  };
+  // The tiny run's address space under a roomy limit (4 GiB): the same start as the big run's.
   const fs::path tiny_report = scratch("oom_tiny.json");
-  REQUIRE(run(kExe + " param " + tiny.string() + " -o " + scratch("oom_tiny_uv.obj").string() +
-              " --report " + tiny_report.string() + common) != -1);
+  REQUIRE(run(limited(4096.0) + kExe + " param " + tiny.string() + " -o " +
+              scratch("oom_tiny_uv.obj").string() + " --report " + tiny_report.string() + common) !=
+          -1);
   const nlohmann::json t = read_json(tiny_report);
   REQUIRE(t["memory"]["peak_virtual_mib"].is_number());
-  const double limit_mib = t["memory"]["peak_virtual_mib"].get<double>() + 64.0;
+  CHECK(t["threads_used"] == 1);
+  CHECK(t["settings"]["threads"] == 2);
+  // 24 MiB over the start: the big run (~50 MiB more address space on one thread) cannot fit.
+  const double limit_mib = t["memory"]["peak_virtual_mib"].get<double>() + 24.0;
 
   const fs::path out = scratch("oom_out.obj"), report = scratch("oom_report.json");
   { std::ofstream(out) << "# a good earlier output\n"; }
-  const std::string cmd = "timeout -s KILL 120 prlimit --as=" +
-                          std::to_string(static_cast<long long>(limit_mib * 1048576.0)) + " " +
-                          kExe + " param " + big.string() + " -o " + out.string() + " --report " +
-                          report.string() + common + " 2> " + scratch("oom.stderr").string();
+  const std::string cmd = limited(limit_mib) + kExe + " param " + big.string() + " -o " +
+                          out.string() + " --report " + report.string() + common + " 2> " +
+                          scratch("oom.stderr").string();
   const int rc = std::system(cmd.c_str());
   REQUIRE(WIFEXITED(rc));
   CHECK(WEXITSTATUS(rc) == 1);  // 137: killed by the timeout (a hang), 134: abort
@@ -92,6 +101,18 @@ TEST_CASE("cli.param.out_of_memory_is_an_error_with_its_report") {
   CHECK(j["memory"]["address_space_limit_mib"].get<double>() == doctest::Approx(limit_mib));
   CHECK(slurp(out.string()) == "# a good earlier output\n");
   CHECK_FALSE(fs::exists(scratch("oom_out.not_flat.obj")));
+}
+
+// Without an address-space limit a run takes the threads asked for.
+TEST_CASE("cli.param.threads_used_without_a_memory_limit") {
+  const fs::path tiny = scratch("nolimit_tiny.obj"), report = scratch("nolimit.json");
+  write_torus(tiny, 8, 4);
+  REQUIRE(run(kExe + " param " + tiny.string() + " -o " + scratch("nolimit_uv.obj").string() +
+              " --report " + report.string() + " --threads 2 --quiet") == 0);
+  const nlohmann::json j = read_json(report);
+  CHECK(j["summary"]["status"] == "flat");
+  CHECK(j["threads_used"] == 2);
+  CHECK(j["memory"]["address_space_limit_mib"].is_null());
 }
 
 }  // namespace
