@@ -105,7 +105,13 @@ TEST_CASE("batch.row.from_report_and_from_crashes") {
         {"ipm_iterations", 41},
         {"stop_reason", "flat"},
         {"finisher", "cetm"},
-        {"final_curvature_error", 1e-13}}},
+        {"final_curvature_error", 1e-13},
+        {"solver_events",
+         {{"factor_retries", 4},
+          {"best_iterate_returns", 1},
+          {"exact_resolves", 0},
+          {"kkt_path_switches", 0},
+          {"unusable_subproblems", 2}}}}},
       {"distortion",
        {{"sqrt_tau", {{"max", 1.5}, {"mean", 1.1}}}, {"k", {{"max", 0.2}, {"mean", 0.05}}}}},
       {"flips", 0},
@@ -114,6 +120,7 @@ TEST_CASE("batch.row.from_report_and_from_crashes") {
       {"input",
        {{"vertices", 8}, {"faces", 12}, {"genus", 0}, {"boundary_loops", 0}, {"components", 1}}},
       {"timings", {{"total_s", 0.5}, {"scp_s", 0.4}}},
+      {"threads_used", 2},
       {"output", "/out/models/d/cube.obj"}};
   RunFacts f;
   f.exit.exited = true;
@@ -130,6 +137,11 @@ TEST_CASE("batch.row.from_report_and_from_crashes") {
   CHECK(r["mean_k"] == 0.05);
   CHECK(r["peak_memory_mb"] == 30.0);
   CHECK(r["cetm_s"].is_null());
+  CHECK(r["factor_retries"] == 4);
+  CHECK(r["best_iterate_returns"] == 1);
+  CHECK(r["unusable_subproblems"] == 2);
+  CHECK(r["tightest_max_sqrt_tau"].is_null());  // the bounds did not stop this run
+  CHECK(r["threads_used"] == 2);
   CHECK(r["settings_hash"] == settings_hash(m, o));
 
   RunFacts crash = f;

@@ -47,6 +47,12 @@ const std::vector<std::string>& row_columns() {
                                              "mean_k",
                                              "flips",
                                              "worst_angle_error",
+                                             "factor_retries",
+                                             "best_iterate_returns",
+                                             "exact_resolves",
+                                             "kkt_path_switches",
+                                             "unusable_subproblems",
+                                             "tightest_max_sqrt_tau",
                                              "total_s",
                                              "scp_s",
                                              "cetm_s",
@@ -59,6 +65,7 @@ const std::vector<std::string>& row_columns() {
                                              "exit_code",
                                              "signal",
                                              "threads",
+                                             "threads_used",
                                              "output",
                                              "report",
                                              "log",
@@ -117,6 +124,14 @@ json make_row(const ModelSpec& model,
     row["mean_k"] = at(r, {"distortion", "k", "mean"});
     row["flips"] = at(r, {"flips"});
     row["worst_angle_error"] = at(r, {"worst_angle_error"});
+    // The solver's fallbacks (scp.solver_events) and, when the bounds stopped the run, the
+    // tightest bound that can be met (its max sqrt(tau)).
+    for (const char* k : {"factor_retries", "best_iterate_returns", "exact_resolves",
+                          "kkt_path_switches", "unusable_subproblems"}) {
+      row[k] = at(r, {"scp", "solver_events", k});
+    }
+    row["tightest_max_sqrt_tau"] = at(r, {"tightest_bound", "max_sqrt_tau"});
+    row["threads_used"] = at(r, {"threads_used"});
     for (const char* k : {"total_s", "scp_s", "cetm_s", "ipm_s", "cut_s", "layout_s", "stats_s"}) {
       row[k] = at(r, {"timings", k});
     }

@@ -16,7 +16,8 @@ namespace bdflat::cli {
 
 // In table order: name, mesh, cones, variant, status, stop_reason, finisher, vertices,
 // faces, genus, boundary_loops, ..., peak_memory_mb, max/mean sqrt_tau and k, flips,
-// worst_angle_error, output, ... settings_hash, finished_at.
+// worst_angle_error, the solver fallbacks (factor_retries ... unusable_subproblems),
+// tightest_max_sqrt_tau, threads_used, output, ... settings_hash, finished_at.
 const std::vector<std::string>& row_columns();
 
 struct RunFacts {  // what the batch itself knows about the run
