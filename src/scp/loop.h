@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "ipm/solver.h"
 #include "kernels/timer.h"
@@ -17,6 +18,21 @@ namespace bdflat::scp::detail {
 std::string fmt(double x);  // "%.3g"
 
 struct Loop {
+  // The run's fixed context and its start e_0; every other member starts at its default below.
+  Loop(const Settings& settings,
+       variants::ProblemBuilder& problem_builder,
+       const ProgressCallback& progress_callback,
+       Summary& summary,
+       const kernels::Timer& run_timer,
+       Eigen::VectorXd start)
+      : s(settings),
+        builder(problem_builder),
+        progress(progress_callback),
+        sum(summary),
+        topo(*problem_builder.input().topology),
+        timer(run_timer),
+        e(std::move(start)) {}
+
   const Settings& s;
   variants::ProblemBuilder& builder;
   const ProgressCallback& progress;

@@ -80,31 +80,8 @@ Expected<Summary> minimize(variants::BuilderInput input,
   }
   kernels::Timer timer;
   Summary sum;
-  detail::Loop loop{settings,
-                    builder,
-                    progress,
-                    sum,
-                    topo,
-                    timer,
-                    warm ? settings.initial_metric : builder.input().e0,
-                    0.0,
-                    std::nullopt,
-                    Eigen::VectorXd(),
-                    0.0,
-                    false,
-                    std::nullopt,
-                    std::nullopt,
-                    std::nullopt,
-                    0.0,
-                    0.0,
-                    false,
-                    false,
-                    std::nullopt,
-                    std::nullopt,
-                    Eigen::VectorXd(),
-                    0,
-                    false,
-                    Finisher::kStart};
+  detail::Loop loop(settings, builder, progress, sum, timer,
+                    warm ? settings.initial_metric : builder.input().e0);
   loop.err = loop.error_of(loop.e);
   loop.find_anchor();
   if (!warm) loop.scale_start_into_bounds();
