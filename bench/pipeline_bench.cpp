@@ -61,7 +61,7 @@ void BM_Pipeline(benchmark::State& state, const std::string& model) {
     }
     scp_iters = r->scp.iterations;
     ipm_iters = 0;
-    for (const auto& h : r->scp.history) ipm_iters += h.cetm ? 0 : h.ipm_iterations;
+    for (const auto& h : r->scp.history) ipm_iters += h.is_cetm() ? 0 : h.ipm_iterations;
   }
   state.counters["scp_iters"] = static_cast<double>(scp_iters);
   state.counters["ipm_iters"] = static_cast<double>(ipm_iters);

@@ -40,9 +40,8 @@ const char* to_string(Outcome s) noexcept;  // "flat", "not_flat", "error"
 // One SCP iteration or CETM attempt, as the CLI prints it per line.
 struct Iteration {
   int32_t iteration = 0;       // 1-based SCP iteration (CETM records carry the next number)
-  bool cetm = false;           // a CETM finisher attempt [CLW16 §8.2]
-  bool endgame = false;        // a minimal-change (endgame) step
-  bool fallback = false;       // the CETM fallback returned at the end
+  std::string kind = "scp";    // the step: "scp" ([CLW16 §7.2] subproblem), "endgame"
+                               // (minimal-change), "cetm" (finisher [§8.2]), "cetm_fallback"
   double curvature_error = 0;  // ‖K − K0‖∞ after the step (radians)
   double energy = 0;           // E(e) of the variant after the step
   double lambda = 0;           // λ_l of the subproblem [CLW16 §7.2] (0 for CETM)

@@ -33,9 +33,7 @@ void raise_pending() {
 py::dict iteration_dict(const bdflat::Iteration& it) {
   py::dict d;
   d["iteration"] = it.iteration;
-  d["cetm"] = it.cetm;
-  d["endgame"] = it.endgame;
-  d["fallback"] = it.fallback;
+  d["kind"] = it.kind;
   d["curvature_error"] = it.curvature_error;
   d["energy"] = it.energy;
   d["lambda"] = it.lambda;

@@ -24,9 +24,7 @@ namespace {
 Iteration to_public(const scp::IterationRecord& r) {
   Iteration it;
   it.iteration = r.iteration;
-  it.cetm = r.cetm;
-  it.endgame = r.endgame;
-  it.fallback = r.fallback;
+  it.kind = scp::to_string(r.kind);
   it.curvature_error = r.curvature_error;
   it.energy = r.energy;
   it.lambda = r.lambda;

@@ -124,9 +124,7 @@ nlohmann::json report_json(const Report& r) {
   nlohmann::json it = nlohmann::json::array();
   for (const scp::IterationRecord& h : r.scp.history) {
     it.push_back({{"iteration", h.iteration},
-                  {"cetm", h.cetm},
-                  {"endgame", h.endgame},
-                  {"fallback", h.fallback},
+                  {"kind", scp::to_string(h.kind)},
                   {"stalled", h.stalled},
                   {"curvature_error", num(h.curvature_error)},
                   {"energy", num(h.energy)},

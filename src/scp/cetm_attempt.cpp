@@ -23,7 +23,7 @@ bool Loop::try_cetm() {
   auto res = cetm::solve(topo, e, theta, s.cetm);
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
-  rec.cetm = true;
+  rec.kind = Finisher::kCetm;
   bool accepted = false;
   if (res) {
     rec.ipm_iterations = res->iterations;
@@ -73,7 +73,7 @@ bool Loop::try_cetm() {
 bool Loop::try_finishers() {
   const IterationRecord* last = sum.history.empty() ? nullptr : &sum.history.back();
   const bool stalled =
-      last != nullptr && !last->cetm && last->step > 0.0 && last->step <= s.cetm_stall_step;
+      last != nullptr && !last->is_cetm() && last->step > 0.0 && last->step <= s.cetm_stall_step;
   if (s.use_cetm && (err < cetm_gate || (stalled && err < stall_gate)) &&
       sum.iterations >= s.cetm_min_iterations) {
     if (try_cetm()) return true;

@@ -35,8 +35,7 @@ void Loop::use_fallback_if_not_flat() {
   sum.message += "; returned the " + what;
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
-  rec.cetm = true;
-  rec.fallback = true;
+  rec.kind = Finisher::kCetmFallback;
   rec.curvature_error = err;
   rec.energy = sum.fallback_energy;
   rec.step = 1.0;

@@ -232,7 +232,7 @@ Expected<bool> Loop::step() {
   rec.iteration = ++sum.iterations;
   variants::ProblemBuilder& b = sub();
   rec.trust_radius = radius;
-  rec.endgame = endgame;
+  rec.kind = endgame ? Finisher::kEndgame : Finisher::kScp;
   const Eigen::VectorXd e_prev = e;
   const double err_prev = err;
   auto lin = b.linearize(e);

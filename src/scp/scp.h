@@ -183,10 +183,11 @@ struct Settings {
 };
 
 struct IterationRecord {
-  int32_t iteration = 0;        // 1-based SCP iteration (CETM records carry the next number)
-  bool cetm = false;            // true for the CETM finisher step
-  bool endgame = false;         // true for a minimal-change (endgame) subproblem
-  bool fallback = false;        // the CETM fallback returned at the end (Settings::cetm_fallback)
+  int32_t iteration = 0;  // 1-based SCP iteration (CETM records carry the next number)
+  // The step that made this record: kScp (a [CLW16] subproblem), kEndgame (a minimal-change
+  // subproblem), kCetm (a CETM finisher attempt) or kCetmFallback (the CETM fallback returned
+  // at the end, Settings::cetm_fallback).
+  Finisher kind = Finisher::kScp;
   bool stalled = false;         // this step completed a stall (Settings::endgame_stall_steps)
   double curvature_error = 0;   // ‖K − K0‖∞ after the step (radians)
   double energy = 0;            // E(e) of the variant after the step
@@ -200,6 +201,10 @@ struct IterationRecord {
   double trust_radius = 0;  // δ of the subproblem's box (0: no trust region)
   std::string ipm_status;   // ipm::to_string(status) or cetm::to_string(status)
   double seconds = 0;       // wall time of this iteration
+
+  [[nodiscard]] bool is_cetm() const {
+    return kind == Finisher::kCetm || kind == Finisher::kCetmFallback;
+  }
 };
 
 // The fallbacks a run needed, counted over all its subproblems (the report's

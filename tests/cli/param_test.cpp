@@ -160,7 +160,7 @@ TEST_CASE("cli.param.subproblem_accuracy_options") {
   auto exact = nlohmann::json::parse(slurp(rep));
   CHECK(exact["settings"]["subproblem_tol_max"].get<double>() == 1e-8);
   for (const auto& it : exact["iterations"]) {
-    if (!it["cetm"].get<bool>()) CHECK(it["ipm_tol"].get<double>() == 1e-8);
+    if (it["kind"] == "scp" || it["kind"] == "endgame") CHECK(it["ipm_tol"].get<double>() == 1e-8);
   }
   REQUIRE(run(base + "-o " + scratch("acc.obj").string() + " --report " + rep) == 0);
   auto loose = nlohmann::json::parse(slurp(rep));
@@ -245,7 +245,7 @@ TEST_CASE("cli.param.cetm_fallback_finisher_in_report") {
   CHECK(j["scp"]["cetm_fallback"]["energy_ratio"].get<double>() == doctest::Approx(fe / ie));
   CHECK(j["scp"]["final_energy"].get<double>() == doctest::Approx(fe));
   CHECK(j["worst_angle_error"].get<double>() <= 1e-10);
-  CHECK(j["iterations"].back()["fallback"] == true);
+  CHECK(j["iterations"].back()["kind"] == "cetm_fallback");
   CHECK(j["settings"]["cetm_fallback"] == true);
   CHECK(j["message"].get<std::string>().find("finisher cetm_fallback") != std::string::npos);
   CHECK(slurp(log).find("fallback     13") != std::string::npos);  // the progress line

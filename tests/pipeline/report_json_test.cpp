@@ -47,7 +47,8 @@ TEST_CASE("pipeline.report_json_echoes_scp_settings_and_iteration_model") {
   for (size_t k = 0; k < it.size(); ++k) {
     const auto& h = r->scp.history[k];
     CHECK(it[k].at("trust_radius") == h.trust_radius);
-    if (h.step > 0.0 && !h.cetm) CHECK(it[k].at("model_error") == h.model_error);
+    CHECK(it[k].at("kind") == scp::to_string(h.kind));
+    if (h.step > 0.0 && !h.is_cetm()) CHECK(it[k].at("model_error") == h.model_error);
     boxed = boxed || h.trust_radius > 0.0;
   }
   CHECK(boxed);  // the second SCP step ran with the box (trigger_step = 1)

@@ -91,7 +91,7 @@ TEST_CASE("scp.cetm_fallback_returns_a_flat_metric_inside_the_bounds") {
   double lowest = 1e300;
   int kept = 0;
   for (const auto& h : on->history) {
-    if (h.cetm && !h.fallback && h.ipm_status.find("energy grows") != std::string::npos) {
+    if (h.kind == scp::Finisher::kCetm && h.ipm_status.find("energy grows") != std::string::npos) {
       lowest = std::min(lowest, h.energy);
       ++kept;
     }
@@ -101,7 +101,7 @@ TEST_CASE("scp.cetm_fallback_returns_a_flat_metric_inside_the_bounds") {
   REQUIRE(kept >= 1);
   CHECK(on->fallback_energy == lowest);
   REQUIRE_FALSE(on->history.empty());
-  CHECK(on->history.back().fallback);
+  CHECK(on->history.back().kind == scp::Finisher::kCetmFallback);
   CHECK(on->history.back().curvature_error == on->final_curvature_error);
   CHECK(on->history.back().ipm_status.find("cetm_fallback") != std::string::npos);
 }
@@ -119,7 +119,7 @@ TEST_CASE("scp.cetm_fallback_is_not_used_when_the_run_ends_flat") {
   CHECK(r->fallback_iteration >= 1);              // kept, ...
   CHECK(r->finisher == scp::Finisher::kEndgame);  // ... but the endgame finished
   CHECK(std::isnan(r->iterate_energy));
-  CHECK_FALSE(r->history.back().fallback);
+  CHECK_FALSE(r->history.back().kind == scp::Finisher::kCetmFallback);
 }
 
 TEST_CASE("scp.endgame_stall_rule") {
@@ -148,11 +148,11 @@ TEST_CASE("scp.endgame_stall_rule") {
       if (r->history[k].stalled) stalled_at = static_cast<int>(k);
     }
     REQUIRE(stalled_at >= 0);
-    CHECK(r->history[stalled_at].endgame);
+    CHECK(r->history[stalled_at].kind == scp::Finisher::kEndgame);
     CHECK(r->history[stalled_at].ipm_status.find("stalled") != std::string::npos);
     REQUIRE(r->history.size() == static_cast<size_t>(stalled_at) + 3);
-    CHECK(r->history[stalled_at + 1].cetm);
-    CHECK(r->history[stalled_at + 2].fallback);
+    CHECK(r->history[stalled_at + 1].is_cetm());
+    CHECK(r->history[stalled_at + 2].kind == scp::Finisher::kCetmFallback);
   }
   SUBCASE("without a fallback: the [CLW16] subproblem, and its stall ends the run") {
     s.cetm_fallback = false;
@@ -169,9 +169,9 @@ TEST_CASE("scp.endgame_stall_rule") {
       if (r->history[k].stalled) stalls.push_back(k);
     }
     REQUIRE(stalls.size() == 2);
-    CHECK(r->history[stalls[0]].endgame);
-    CHECK(r->history[stalls[0] + 1].cetm);  // CETM tried once more from the stalled metric
-    CHECK_FALSE(r->history[stalls[1]].endgame);
+    CHECK(r->history[stalls[0]].kind == scp::Finisher::kEndgame);
+    CHECK(r->history[stalls[0] + 1].is_cetm());  // CETM tried once more from the stalled metric
+    CHECK_FALSE(r->history[stalls[1]].kind == scp::Finisher::kEndgame);
     CHECK(stalls[1] == r->history.size() - 1);
     CHECK(v4_check(d, r->e).violation <= 1e-6);
   }

@@ -30,7 +30,7 @@ TEST_CASE("scp.hard_curvature_flattens_closed_torus") {
   CHECK(sum->status == scp::Status::kFlat);
   CHECK(sum->iterations >= 1);
   for (const auto& rec : sum->history) {
-    if (rec.cetm) continue;
+    if (rec.is_cetm()) continue;
     CAPTURE(rec.iteration);
     CHECK(rec.ipm_status.find("solved") != std::string::npos);
   }

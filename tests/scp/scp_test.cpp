@@ -81,9 +81,9 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
       std::vector<double> levels;
       bool boxed = false, endgame = false;
       for (const auto& h : sum->history) boxed = boxed || h.trust_radius > 0.0;
-      for (const auto& h : sum->history) endgame = endgame || h.endgame;
+      for (const auto& h : sum->history) endgame = endgame || h.kind == scp::Finisher::kEndgame;
       for (const auto& h : sum->history) {
-        if (!h.cetm && std::find(levels.begin(), levels.end(), h.ipm_tol) == levels.end()) {
+        if (!h.is_cetm() && std::find(levels.begin(), levels.end(), h.ipm_tol) == levels.end()) {
           levels.push_back(h.ipm_tol);
         }
       }
@@ -241,7 +241,7 @@ TEST_CASE("scp.cetm_gate") {
   CHECK_FALSE(c->cetm_accepted);
   CHECK(c->cetm_attempts >= 1);
   REQUIRE_FALSE(c->history.empty());
-  CHECK(c->history.front().cetm);
+  CHECK(c->history.front().is_cetm());
   CHECK(c->history.front().ipm_status.find("rejected") != std::string::npos);
   CHECK(c->iterations >= 1);  // SCP ran after the rejection
 }
@@ -297,14 +297,14 @@ TEST_CASE("scp.inexact_subproblems") {
     CHECK(b->status == scp::Status::kFlat);
     double prev_err = b->initial_curvature_error;
     for (const auto& h : b->history) {
-      if (h.cetm) continue;
+      if (h.is_cetm()) continue;
       const double want = std::clamp(1e-2 * prev_err, 1e-8, 1e-3);
       CHECK(h.ipm_tol >= want * (1 - 1e-12));
       CHECK(h.ipm_tol <= 1e-3);
       CHECK(h.ipm_tol < 10.0 * want * (1 + 1e-12));
       prev_err = h.curvature_error;
     }
-    for (const auto& h : a->history) CHECK((h.cetm || h.ipm_tol == 1e-8));
+    for (const auto& h : a->history) CHECK((h.is_cetm() || h.ipm_tol == 1e-8));
     CHECK(b->history.front().ipm_tol == 1e-3);
     CHECK(b->ipm_iterations < a->ipm_iterations);
     for (const auto& e : b->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
@@ -361,7 +361,7 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   CHECK(sum->status == scp::Status::kFlat);
   bool capped = false;
   for (const auto& h : sum->history) {
-    if (h.cetm) continue;
+    if (h.is_cetm()) continue;
     CHECK(h.ipm_iterations <= 6);
     capped = capped || h.ipm_status == "max_iterations";
   }

@@ -107,7 +107,7 @@ TEST_CASE("scp.endgame_converges_quadratically_inside_the_bounds") {
     std::vector<double> errs;  // the error before and after each endgame step
     for (size_t k = 0; k < sum->history.size(); ++k) {
       const auto& h = sum->history[k];
-      if (!h.endgame) continue;
+      if (h.kind != scp::Finisher::kEndgame) continue;
       if (errs.empty()) errs.push_back(sum->history[k - 1].curvature_error);
       CHECK(h.step == 1.0);  // the minimal change needs no backtracking
       errs.push_back(h.curvature_error);

@@ -273,10 +273,10 @@ void print_legend() {
 }
 
 void print_row(const scp::IterationRecord& r, double flat_tol) {
-  if (r.fallback) {
+  if (r.kind == scp::Finisher::kCetmFallback) {
     std::fprintf(stderr, "fallback   %4d  error %.3e deg  energy %.6g  %s  %.2fs\n", r.iteration,
                  r.curvature_error * kDeg, r.energy, r.ipm_status.c_str(), r.seconds);
-  } else if (r.cetm) {
+  } else if (r.kind == scp::Finisher::kCetm) {
     std::fprintf(stderr, "cetm       %4d  error %.3e deg  energy %.6g  newton %d: %s  %.2fs\n",
                  r.iteration, r.curvature_error * kDeg, r.energy, r.ipm_iterations,
                  cetm_words(r, flat_tol).c_str(), r.seconds);
@@ -284,9 +284,9 @@ void print_row(const scp::IterationRecord& r, double flat_tol) {
     std::fprintf(stderr,
                  "%s %4d  error %.3e deg  energy %.6g  weight %.3g  step %.4g  ipm %d %s (tol "
                  "%.0e)  %.2fs\n",
-                 r.endgame ? "min-change" : "scp       ", r.iteration, r.curvature_error * kDeg,
-                 r.energy, r.lambda, r.step, r.ipm_iterations, r.ipm_status.c_str(), r.ipm_tol,
-                 r.seconds);
+                 r.kind == scp::Finisher::kEndgame ? "min-change" : "scp       ", r.iteration,
+                 r.curvature_error * kDeg, r.energy, r.lambda, r.step, r.ipm_iterations,
+                 r.ipm_status.c_str(), r.ipm_tol, r.seconds);
   }
 }
 
