@@ -32,7 +32,7 @@ Iteration to_public(const scp::IterationRecord& r) {
   it.halvings = r.halvings;
   it.ipm_iterations = r.ipm_iterations;
   it.ipm_tol = r.ipm_tol;
-  it.ipm_status = r.ipm_status;
+  it.ipm_status = r.status_text();
   it.seconds = r.seconds;
   return it;
 }

@@ -136,7 +136,7 @@ nlohmann::json report_json(const Report& r) {
                   {"pulled_to_bounds", h.pulled_to_bounds},
                   {"model_error", num(h.model_error)},
                   {"trust_radius", h.trust_radius},
-                  {"ipm_status", h.ipm_status},
+                  {"ipm_status", h.status_text()},
                   {"seconds", h.seconds}});
   }
   const layout::LayoutReport& lr = r.layout.report;

@@ -27,7 +27,7 @@ bool Loop::try_cetm() {
   bool accepted = false;
   if (res) {
     rec.ipm_iterations = res->iterations;
-    rec.ipm_status = cetm::to_string(res->status);
+    rec.cetm_status = res->status;
     if (curvature::check_metric(topo, res->e)) {
       // A uniform scale keeps the metric flat and K unchanged [§7.1]: use the one closest
       // to 1 that brings σa, σb inside their bounds (e.g. V4's σb ≥ 1), if any.
@@ -46,21 +46,21 @@ bool Loop::try_cetm() {
         last_step = Finisher::kCetm;
         if (s.record_iterates) sum.iterates.push_back(e);
       } else if (!in_bounds) {
-        rec.ipm_status += " (leaves the bounds: rejected)";
+        rec.notes.emplace_back("leaves the bounds: rejected");
       } else if (!tame) {
-        rec.ipm_status += " (energy grows " + fmt(rec.energy / energy_l) + "x: rejected";
+        std::string note = "energy grows " + fmt(rec.energy / energy_l) + "x: rejected";
         if (s.cetm_fallback && err_c <= s.flat_tol_abs) {
           keep_fallback(res->e, rec.energy, rec.iteration);
-          rec.ipm_status += sum.fallback_iteration == rec.iteration
-                                ? ", kept as fallback"
-                                : ", fallback of iteration " +
-                                      std::to_string(sum.fallback_iteration) + " kept (lower E)";
+          note += sum.fallback_iteration == rec.iteration
+                      ? ", kept as fallback"
+                      : ", fallback of iteration " + std::to_string(sum.fallback_iteration) +
+                            " kept (lower E)";
         }
-        rec.ipm_status += ")";
+        rec.notes.push_back(std::move(note));
       }
     }
   } else {
-    rec.ipm_status = "error: " + res.error().message;
+    rec.cetm_error = res.error().message;
   }
   rec.step = accepted ? 1.0 : 0.0;
   rec.seconds = t.seconds();

@@ -39,7 +39,7 @@ void Loop::use_fallback_if_not_flat() {
   rec.curvature_error = err;
   rec.energy = sum.fallback_energy;
   rec.step = 1.0;
-  rec.ipm_status = "cetm_fallback: " + what;
+  rec.notes.push_back(what);
   emit(std::move(rec));
   if (s.record_iterates) sum.iterates.push_back(e);
 }

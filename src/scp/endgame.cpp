@@ -35,7 +35,7 @@ void Loop::maybe_start_endgame() {
 void Loop::stop_endgame(IterationRecord& rec) {
   endgame = false;
   endgame_off = true;
-  rec.ipm_status += " (endgame step failed: [CLW16] subproblem for the rest of the run)";
+  rec.notes.emplace_back("endgame step failed: [CLW16] subproblem for the rest of the run");
 }
 
 // A step is slow if err > (1 − f)·err_prev; k slow steps in a row are a stall.
@@ -45,9 +45,9 @@ void Loop::count_slow_step(double err_prev, IterationRecord& rec) {
   slow_steps = slow ? slow_steps + 1 : 0;
   if (slow_steps < s.endgame_stall_steps) return;
   rec.stalled = true;
-  rec.ipm_status += " (stalled: " + std::to_string(slow_steps) +
-                    " steps in a row each lowered the error by < " +
-                    fmt(100.0 * s.endgame_stall_fraction) + "%)";
+  rec.notes.push_back("stalled: " + std::to_string(slow_steps) +
+                      " steps in a row each lowered the error by < " +
+                      fmt(100.0 * s.endgame_stall_fraction) + "%");
 }
 
 bool Loop::on_stall() {

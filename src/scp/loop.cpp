@@ -208,7 +208,7 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
   sum.events.factor_retries += res->factor_retries;
   sum.events.best_iterate_returns += res->best_iterate_returned ? 1 : 0;
   rec.ipm_iterations += res->iterations;
-  rec.ipm_status = ipm::to_string(res->status);
+  rec.ipm_status = res->status;
   rec.ipm_tol = is.tol_gap_rel;
   rec.pulled_to_bounds = 0.0;
   use = usable(*res, is);
@@ -267,7 +267,7 @@ Expected<bool> Loop::step() {
         !st) {
       return st.error();
     }
-    rec.ipm_status += std::string(" (fallback KKT ") + ipm::to_string(fs.kkt_method) + ")";
+    rec.notes.push_back(std::string("fallback KKT ") + ipm::to_string(fs.kkt_method));
     ++sum.events.kkt_path_switches;
   }
   if (!use) ++sum.events.unusable_subproblems;
@@ -283,7 +283,7 @@ Expected<bool> Loop::step() {
   // the run and SCP goes on with the [CLW16] subproblem (pegaso stopped at SCP step 9).
   const bool drop_box =
       !use && radius > 0.0 && s.trust_drop_on_failure && res->status != ipm::Status::kMaxTime;
-  if (drop_box) rec.ipm_status += " (trust region dropped for the run)";
+  if (drop_box) rec.notes.emplace_back("trust region dropped for the run");
   rec.curvature_error = err;
   rec.energy = builder.energy(e);
   rec.seconds = t.seconds();

@@ -199,12 +199,20 @@ struct IterationRecord {
   double pulled_to_bounds = 0;  // e* was outside the bounds: 1 − θ of the pull toward c·e0
   double model_error = 0;   // the linear model's ‖r_l − J_l(e* − e_l)‖∞ at the used e*
   double trust_radius = 0;  // δ of the subproblem's box (0: no trust region)
-  std::string ipm_status;   // ipm::to_string(status) or cetm::to_string(status)
-  double seconds = 0;       // wall time of this iteration
+  ipm::Status ipm_status = ipm::Status::kSolved;        // the subproblem's (kScp, kEndgame)
+  cetm::Status cetm_status = cetm::Status::kConverged;  // Newton's (kCetm)
+  std::string cetm_error;  // kCetm: why CETM could not run (empty: it ran, see cetm_status)
+  // What else happened, in words for the log: "fallback KKT ldl", "energy grows 3.2x:
+  // rejected, kept as fallback", "stalled: ...", the fallback's account (kCetmFallback).
+  std::vector<std::string> notes;
+  double seconds = 0;  // wall time of this iteration
 
   [[nodiscard]] bool is_cetm() const {
     return kind == Finisher::kCetm || kind == Finisher::kCetmFallback;
   }
+  // The status in words, as the log and the report's ipm_status show it: "solved (fallback KKT
+  // ldl)", "max_iterations (energy grows 15.3x: rejected)", "error: ...", "cetm_fallback: ...".
+  [[nodiscard]] std::string status_text() const;
 };
 
 // The fallbacks a run needed, counted over all its subproblems (the report's

@@ -91,7 +91,8 @@ TEST_CASE("scp.cetm_fallback_returns_a_flat_metric_inside_the_bounds") {
   double lowest = 1e300;
   int kept = 0;
   for (const auto& h : on->history) {
-    if (h.kind == scp::Finisher::kCetm && h.ipm_status.find("energy grows") != std::string::npos) {
+    if (h.kind == scp::Finisher::kCetm &&
+        h.status_text().find("energy grows") != std::string::npos) {
       lowest = std::min(lowest, h.energy);
       ++kept;
     }
@@ -103,7 +104,7 @@ TEST_CASE("scp.cetm_fallback_returns_a_flat_metric_inside_the_bounds") {
   REQUIRE_FALSE(on->history.empty());
   CHECK(on->history.back().kind == scp::Finisher::kCetmFallback);
   CHECK(on->history.back().curvature_error == on->final_curvature_error);
-  CHECK(on->history.back().ipm_status.find("cetm_fallback") != std::string::npos);
+  CHECK(on->history.back().status_text().find("cetm_fallback") != std::string::npos);
 }
 
 TEST_CASE("scp.cetm_fallback_is_not_used_when_the_run_ends_flat") {
@@ -149,7 +150,7 @@ TEST_CASE("scp.endgame_stall_rule") {
     }
     REQUIRE(stalled_at >= 0);
     CHECK(r->history[stalled_at].kind == scp::Finisher::kEndgame);
-    CHECK(r->history[stalled_at].ipm_status.find("stalled") != std::string::npos);
+    CHECK(r->history[stalled_at].status_text().find("stalled") != std::string::npos);
     REQUIRE(r->history.size() == static_cast<size_t>(stalled_at) + 3);
     CHECK(r->history[stalled_at + 1].is_cetm());
     CHECK(r->history[stalled_at + 2].kind == scp::Finisher::kCetmFallback);

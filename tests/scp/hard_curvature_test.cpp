@@ -32,6 +32,6 @@ TEST_CASE("scp.hard_curvature_flattens_closed_torus") {
   for (const auto& rec : sum->history) {
     if (rec.is_cetm()) continue;
     CAPTURE(rec.iteration);
-    CHECK(rec.ipm_status.find("solved") != std::string::npos);
+    CHECK((rec.ipm_status == ipm::Status::kSolved || rec.ipm_status == ipm::Status::kAlmostSolved));
   }
 }

@@ -242,7 +242,7 @@ TEST_CASE("scp.cetm_gate") {
   CHECK(c->cetm_attempts >= 1);
   REQUIRE_FALSE(c->history.empty());
   CHECK(c->history.front().is_cetm());
-  CHECK(c->history.front().ipm_status.find("rejected") != std::string::npos);
+  CHECK(c->history.front().status_text().find("rejected") != std::string::npos);
   CHECK(c->iterations >= 1);  // SCP ran after the rejection
 }
 
@@ -363,7 +363,7 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   for (const auto& h : sum->history) {
     if (h.is_cetm()) continue;
     CHECK(h.ipm_iterations <= 6);
-    capped = capped || h.ipm_status == "max_iterations";
+    capped = capped || h.ipm_status == ipm::Status::kMaxIterations;
   }
   CHECK(capped);
 }
@@ -387,7 +387,7 @@ TEST_CASE("scp.kkt_fallback_on_ipm_failure") {
   CHECK(on->status == scp::Status::kFlat);
   bool fell_back = false;
   for (const auto& h : on->history) {
-    fell_back = fell_back || h.ipm_status.find("(fallback KKT ldl)") != std::string::npos;
+    fell_back = fell_back || h.status_text().find("(fallback KKT ldl)") != std::string::npos;
   }
   CHECK(fell_back);
 }
@@ -410,7 +410,7 @@ TEST_CASE("scp.time_limit_reaches_inside_the_socp") {
   CHECK(sum->status == scp::Status::kNotFlat);
   CHECK(sum->reason == scp::StopReason::kTimeLimit);
   REQUIRE(sum->history.size() <= 1);
-  if (!sum->history.empty()) CHECK(sum->history.front().ipm_status == "max_time");
+  if (!sum->history.empty()) CHECK(sum->history.front().ipm_status == ipm::Status::kMaxTime);
 }
 
 TEST_CASE("scp.should_stop_ends_the_run_not_flat") {
@@ -599,7 +599,8 @@ TEST_CASE("scp.failed_box_subproblem_drops_the_trust_region") {
   CHECK(on->status == scp::Status::kFlat);
   size_t dropped = on->history.size();
   for (size_t k = 0; k < on->history.size(); ++k) {
-    if (on->history[k].ipm_status.find("(trust region dropped") != std::string::npos) dropped = k;
+    if (on->history[k].status_text().find("(trust region dropped") != std::string::npos)
+      dropped = k;
   }
   REQUIRE(dropped < on->history.size());
   CHECK(on->history[dropped].trust_radius > 0.0);

@@ -249,14 +249,14 @@ ArgSpec param_spec() {
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 // The CETM row's outcome in words: what the Newton finisher reached and what became of it
-// (cetm_attempt.cpp appends "(<reason>: rejected...)" to the Newton status).
+// (cetm_attempt.cpp notes "<reason>: rejected..." when it rejects a metric).
 std::string cetm_words(const scp::IterationRecord& r, double flat_tol) {
   if (r.step > 0) return "flat, accepted";
-  if (r.ipm_status.rfind("error: ", 0) == 0) return "failed: " + r.ipm_status.substr(7);
-  const size_t open = r.ipm_status.find(" (");
-  if (open == std::string::npos) return "no valid flat metric (Newton: " + r.ipm_status + ")";
-  std::string reason = r.ipm_status.substr(open + 2);
-  if (!reason.empty() && reason.back() == ')') reason.pop_back();
+  if (!r.cetm_error.empty()) return "failed: " + r.cetm_error;
+  if (r.notes.empty()) {
+    return std::string("no valid flat metric (Newton: ") + cetm::to_string(r.cetm_status) + ")";
+  }
+  std::string reason = r.notes.front();
   if (auto at = reason.find(": rejected"); at != std::string::npos) reason.erase(at, 10);
   return std::string(r.curvature_error <= flat_tol ? "flat" : "not flat") +
          " but rejected: " + reason;
@@ -275,7 +275,7 @@ void print_legend() {
 void print_row(const scp::IterationRecord& r, double flat_tol) {
   if (r.kind == scp::Finisher::kCetmFallback) {
     std::fprintf(stderr, "fallback   %4d  error %.3e deg  energy %.6g  %s  %.2fs\n", r.iteration,
-                 r.curvature_error * kDeg, r.energy, r.ipm_status.c_str(), r.seconds);
+                 r.curvature_error * kDeg, r.energy, r.status_text().c_str(), r.seconds);
   } else if (r.kind == scp::Finisher::kCetm) {
     std::fprintf(stderr, "cetm       %4d  error %.3e deg  energy %.6g  newton %d: %s  %.2fs\n",
                  r.iteration, r.curvature_error * kDeg, r.energy, r.ipm_iterations,
@@ -286,7 +286,7 @@ void print_row(const scp::IterationRecord& r, double flat_tol) {
                  "%.0e)  %.2fs\n",
                  r.kind == scp::Finisher::kEndgame ? "min-change" : "scp       ", r.iteration,
                  r.curvature_error * kDeg, r.energy, r.lambda, r.step, r.ipm_iterations,
-                 r.ipm_status.c_str(), r.ipm_tol, r.seconds);
+                 r.status_text().c_str(), r.ipm_tol, r.seconds);
   }
 }
 
