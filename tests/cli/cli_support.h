@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -58,6 +60,28 @@ inline int run(const std::string& cmd, std::string* out) {
   ss << f.rdbuf();
   *out = ss.str();
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// An n x m torus (2nm triangles, genus 1: flat without cones).
+inline void write_torus(const std::filesystem::path& path, int n, int m) {
+  std::ofstream f(path);
+  const double pi = std::acos(-1.0), R = 1.0, r = 0.35;
+  char line[128];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * pi * i / n, v = 2 * pi * j / m;
+      std::snprintf(line, sizeof line, "v %.9f %.9f %.9f\n", (R + r * std::cos(v)) * std::cos(u),
+                    (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+      f << line;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      const int a = i * m + j + 1, b = ((i + 1) % n) * m + j + 1,
+                c = ((i + 1) % n) * m + (j + 1) % m + 1, d = i * m + (j + 1) % m + 1;
+      f << "f " << a << ' ' << b << ' ' << c << "\nf " << a << ' ' << c << ' ' << d << '\n';
+    }
+  }
 }
 
 // verify_uv.py wants `index angle` lines: converts a Th_hat (one angle per vertex) into a

@@ -122,12 +122,56 @@ TEST_CASE("cli.interrupt.second_signal_exits_at_once") {
   ::kill(c.pid, SIGTERM);
   ::kill(c.pid, SIGTERM);
   const int code = wait_exit(c.pid, 60);
-  CHECK(code == 128 + SIGTERM);
+  // 143 from the handler. Or killed by the second SIGTERM itself: on a loaded machine this
+  // process can be descheduled between the two kill() calls while the child stops on the first
+  // one, writes its outputs and restores the default handler (seen once in ~10 loaded runs);
+  // the outputs are complete then (atomic writes), which the loop below checks either way.
+  CHECK((code == 128 + SIGTERM || code == 1000 + SIGTERM));
   for (const auto& e : fs::directory_iterator(scratch_dir())) {
     const std::string name = e.path().filename().string();
     INFO(name);
     CHECK(name.find(".tmp") == std::string::npos);  // nothing half-written is left
   }
+}
+
+// SIGTERM during `bdflat socp`: the IPM stops at its next iteration (should_stop), prints the
+// best iterate with the message saying so, and exits 128 + SIGTERM. The problem is the first
+// SCP subproblem of a 25.6K-face torus (about 2 s and 12 IPM iterations unstopped).
+TEST_CASE("cli.interrupt.socp_stops_at_the_next_ipm_iteration") {
+  const fs::path mesh = scratch("socp_torus.obj");
+  write_torus(mesh, 160, 80);
+  const std::string prefix = scratch("socp_sub").string();
+  REQUIRE(run(kExe + " param " + mesh.string() + " -o " + scratch("socp_uv.obj").string() +
+              " --max-iterations 1 --quiet --dump-socp " + prefix) != -1);
+  const std::string cbf = prefix + "1.cbf";
+  REQUIRE(fs::exists(cbf));
+  const std::string log = scratch("socp_int.log").string();
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (std::freopen(log.c_str(), "w", stdout) == nullptr) _exit(99);
+    if (::dup2(::fileno(stdout), 2) < 0) _exit(99);
+    // stdbuf -oL: the rows reach the file as they are printed (stdbuf execs bdflat: same pid).
+    std::vector<std::string> args = {"stdbuf", "-oL",       kExe,        "socp",
+                                     cbf,      "--verbose", "--threads", "1"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execvp("stdbuf", argv.data());
+    _exit(98);
+  }
+  bool started = false;  // the first IPM iteration row ("  0  ...") is printed
+  for (int i = 0; i < 3000 && !started; ++i) {  // up to 60 s (sanitizer builds are slower)
+    started = slurp(log).find("\n  0 ") != std::string::npos;
+    if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  REQUIRE(started);
+  ::kill(pid, SIGTERM);
+  CHECK(wait_exit(pid, 60) == 128 + SIGTERM);
+  const std::string out = slurp(log);
+  INFO(out);
+  CHECK(out.find("stopped by should_stop") != std::string::npos);
+  CHECK(out.find("message     solved") == std::string::npos);
 }
 
 }  // namespace

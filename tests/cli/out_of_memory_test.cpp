@@ -2,8 +2,9 @@
 // --as) that the start fits in but the solve does not, the run ends with the error status in
 // its report and a message saying "out of memory", exit code 1 (not an abort, not a hang in
 // OpenBLAS: kernels/blas_buffers.h), and no output file, an existing one left untouched.
-// The limit is placed 64 MiB above the peak virtual size of a tiny run with the same
-// settings, measured here, so it adapts to the machine's thread stacks and BLAS buffers.
+// The limit is placed 24 MiB above the peak virtual size of a tiny run with the same
+// settings under a roomy limit, measured here, so it adapts to the machine's thread stacks and
+// BLAS buffers.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -19,28 +20,6 @@ namespace bdflat::cli_test {
 namespace {
 
 namespace fs = std::filesystem;
-
-// An n x m torus (2nm triangles, genus 1: flat without cones).
-void write_torus(const fs::path& path, int n, int m) {
-  std::ofstream f(path);
-  const double pi = std::acos(-1.0), R = 1.0, r = 0.35;
-  char line[128];
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < m; ++j) {
-      const double u = 2 * pi * i / n, v = 2 * pi * j / m;
-      std::snprintf(line, sizeof line, "v %.9f %.9f %.9f\n", (R + r * std::cos(v)) * std::cos(u),
-                    (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
-      f << line;
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < m; ++j) {
-      const int a = i * m + j + 1, b = ((i + 1) % n) * m + j + 1,
-                c = ((i + 1) % n) * m + (j + 1) % m + 1, d = i * m + (j + 1) % m + 1;
-      f << "f " << a << ' ' << b << ' ' << c << "\nf " << a << ' ' << c << ' ' << d << '\n';
-    }
-  }
-}
 
 nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(slurp(p.string())); }
 
