@@ -39,18 +39,21 @@ const char* to_string(Outcome s) noexcept;  // "flat", "not_flat", "error"
 
 // One SCP iteration or CETM attempt, as the CLI prints it per line.
 struct Iteration {
-  int32_t iteration = 0;       // 1-based SCP iteration (CETM records carry the next number)
-  std::string kind = "scp";    // the step: "scp" ([CLW16 §7.2] subproblem), "endgame"
-                               // (minimal-change), "cetm" (finisher [§8.2]), "cetm_fallback"
-  double curvature_error = 0;  // ‖K − K0‖∞ after the step (radians)
-  double energy = 0;           // E(e) of the variant after the step
-  double lambda = 0;           // λ_l of the subproblem [CLW16 §7.2] (0 for CETM)
-  double step = 0;             // accepted step s (1, 1/2, ...; 0 if rejected)
-  int32_t halvings = 0;        // backtracking halvings
-  int32_t ipm_iterations = 0;  // IPM iterations (CETM: Newton iterations)
-  double ipm_tol = 0;          // tolerance of the subproblem (0 for CETM)
-  std::string ipm_status;      // "solved", "almost_solved", ... or the CETM status
-  double seconds = 0;          // wall time of this iteration
+  int32_t iteration = 0;            // 1-based SCP iteration (CETM records carry the next number)
+  std::string kind = "scp";         // the step: "scp" ([CLW16 §7.2] subproblem), "endgame"
+                                    // (minimal-change), "cetm" (finisher [§8.2]), "cetm_fallback"
+  bool tightest_bound_run = false;  // a row of the V1 run without bounds made after the bounds
+                                    // stopped the run, to name the tightest bound (progress
+                                    // callback only; not in Result::history)
+  double curvature_error = 0;       // ‖K − K0‖∞ after the step (radians)
+  double energy = 0;                // E(e) of the variant after the step
+  double lambda = 0;                // λ_l of the subproblem [CLW16 §7.2] (0 for CETM)
+  double step = 0;                  // accepted step s (1, 1/2, ...; 0 if rejected)
+  int32_t halvings = 0;             // backtracking halvings
+  int32_t ipm_iterations = 0;       // IPM iterations (CETM: Newton iterations)
+  double ipm_tol = 0;               // tolerance of the subproblem (0 for CETM)
+  std::string ipm_status;           // "solved", "almost_solved", ... or the CETM status
+  double seconds = 0;               // wall time of this iteration
 };
 
 // Called after every iteration, from the solving thread; return false to stop the run (it

@@ -34,6 +34,7 @@ py::dict iteration_dict(const bdflat::Iteration& it) {
   py::dict d;
   d["iteration"] = it.iteration;
   d["kind"] = it.kind;
+  d["tightest_bound_run"] = it.tightest_bound_run;
   d["curvature_error"] = it.curvature_error;
   d["energy"] = it.energy;
   d["lambda"] = it.lambda;

@@ -25,6 +25,7 @@ Iteration to_public(const scp::IterationRecord& r) {
   Iteration it;
   it.iteration = r.iteration;
   it.kind = scp::to_string(r.kind);
+  it.tightest_bound_run = r.tightest_bound_run;
   it.curvature_error = r.curvature_error;
   it.energy = r.energy;
   it.lambda = r.lambda;

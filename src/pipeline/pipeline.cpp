@@ -150,8 +150,8 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
     if (!sum) return sum.error();
     r.scp = std::move(*sum);
     if (wants_tightest_bound(settings, in_v1.bounds, r.scp)) {
-      r.tightest_bound =
-          tightest_bound(std::move(in_v1), r.settings, settings.scp.time_limit_s - total.seconds());
+      r.tightest_bound = tightest_bound(progress, std::move(in_v1), r.settings,
+                                        settings.scp.time_limit_s - total.seconds());
     }
   }
   r.timings.cetm_s = r.scp.cetm_seconds;

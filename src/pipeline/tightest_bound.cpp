@@ -18,7 +18,10 @@ bool wants_tightest_bound(const Settings& s,
   return false;
 }
 
-TightestBound tightest_bound(variants::BuilderInput in, const Settings& s, double time_left_s) {
+TightestBound tightest_bound(const scp::ProgressCallback& progress,
+                             variants::BuilderInput in,
+                             const Settings& s,
+                             double time_left_s) {
   TightestBound t;
   if (!(time_left_s > 0.0)) {
     t.message = "no time left for the V1 run that names the tightest bound";
@@ -34,7 +37,16 @@ TightestBound tightest_bound(variants::BuilderInput in, const Settings& s, doubl
   v1.builder.variant = variants::Variant::kV1;
   v1.initial_metric = Eigen::VectorXd();
   v1.time_limit_s = time_left_s;
-  auto sum = scp::minimize(std::move(in), v1);
+  // Its rows go to the run's progress, marked (IterationRecord::tightest_bound_run).
+  scp::ProgressCallback marked;
+  if (progress) {
+    marked = [&progress](const scp::IterationRecord& r) {
+      scp::IterationRecord m = r;
+      m.tightest_bound_run = true;
+      progress(m);
+    };
+  }
+  auto sum = scp::minimize(std::move(in), v1, marked);
   if (!sum) {
     t.message = "the V1 run could not start: " + sum.error().message;
     return t;

@@ -35,7 +35,8 @@ struct TightestBound {
 
 // Runs V1 without bounds from `in` (its bounds are replaced) within `time_left_s` seconds,
 // with the run's stop hook; the result's numbers are relative to in.e0.
-[[nodiscard]] TightestBound tightest_bound(variants::BuilderInput in,
+[[nodiscard]] TightestBound tightest_bound(const scp::ProgressCallback& progress,
+                                           variants::BuilderInput in,
                                            const Settings& s,
                                            double time_left_s);
 

@@ -188,6 +188,9 @@ struct IterationRecord {
   // subproblem), kCetm (a CETM finisher attempt) or kCetmFallback (the CETM fallback returned
   // at the end, Settings::cetm_fallback).
   Finisher kind = Finisher::kScp;
+  // A row of the V1 run without bounds that a run stopped by its bounds makes to name the
+  // tightest bound that can be met (pipeline/tightest_bound.h), not of the run itself.
+  bool tightest_bound_run = false;
   bool stalled = false;         // this step completed a stall (Settings::endgame_stall_steps)
   double curvature_error = 0;   // ‖K − K0‖∞ after the step (radians)
   double energy = 0;            // E(e) of the variant after the step

@@ -177,3 +177,31 @@ TEST_CASE("api.progress_false_and_should_stop_end_not_flat") {
     CHECK(r.scp_iterations == 0);
   }
 }
+
+// Bounds that stop the run: the V1 run that names the tightest bound reports its rows to the
+// progress callback, marked, after the run's own rows; Result::history has the run's only.
+TEST_CASE("api.tightest_bound_rows_are_marked") {
+  const auto m = load("cube.obj");
+  auto theta = bdflat::read_cones(kData + "/cube_Th_hat", m.V, m.F);
+  REQUIRE(theta);
+  bdflat::Options o;
+  o.max_sigma = 1.01;
+  o.min_sigma = 0.99;
+  int own = 0, marked = 0;
+  bool order = true;
+  o.progress = [&](const bdflat::Iteration& it) {
+    if (it.tightest_bound_run) {
+      ++marked;
+    } else {
+      order = order && marked == 0;  // no row of the run after the V1 run's
+      ++own;
+    }
+    return true;
+  };
+  const bdflat::Result r = bdflat::parametrize(m.V, m.F, *theta, o);
+  CHECK(r.status == bdflat::Outcome::kNotFlat);
+  CHECK(marked > 0);
+  CHECK(order);
+  CHECK(static_cast<size_t>(own) == r.history.size());
+  for (const bdflat::Iteration& it : r.history) CHECK_FALSE(it.tightest_bound_run);
+}

@@ -276,4 +276,12 @@ TEST_CASE("cli.newcomer.unmeetable_bounds_say_so") {
   CHECK(r.code == 1);
   CHECK(has(r.err, "halvings did not lower the curvature error"));
   CHECK(has(r.err, "the distortion bounds are likely too tight for these cones"));
+  // Without --quiet the V1 run that names the tightest bound shows its rows under a header.
+  const Run v =
+      run_bdflat("param " + kData + "/cube.obj --cones " + kData +
+                 "/cube_Th_hat --max-sigma 1.01 --min-sigma 0.99 -o " + scratch_file("tight2.obj"));
+  CHECK(v.code == 1);
+  const size_t header = v.err.find("tightest bound: the bounds stopped the run");
+  REQUIRE(header != std::string::npos);
+  CHECK(v.err.find("\ncetm ", header) != std::string::npos);  // its rows, up to its finisher
 }

@@ -394,8 +394,16 @@ class ParamRun {
       print_legend();
     }
     const double flat_tol = s_.scp.flat_tol_abs;
-    auto progress = [this, flat_tol](const scp::IterationRecord& r) {
-      if (!quiet_) print_row(r, flat_tol);
+    auto progress = [this, flat_tol, second_run = false](const scp::IterationRecord& r) mutable {
+      if (quiet_) return;
+      if (r.tightest_bound_run && !second_run) {
+        second_run = true;
+        std::fputs(
+            "tightest bound: the bounds stopped the run; the same cones under V1 without "
+            "bounds, to name the bound that can be met:\n",
+            stderr);
+      }
+      print_row(r, flat_tol);
     };
     // Ctrl-C / SIGTERM: stop at the next IPM iteration or SCP step and keep what was reached.
     const InterruptScope signals;
