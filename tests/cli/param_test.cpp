@@ -268,3 +268,33 @@ TEST_CASE("cli.param.cetm_fallback_finisher_in_report") {
   CHECK(run(kExe + " param " + kData + "/cube.obj -o " + off + " --endgame-stall-fraction 1") == 2);
   CHECK(run(kExe + " param " + kData + "/cube.obj -o " + off + " --endgame-stall-steps -1") == 2);
 }
+
+// A quad mesh (a 4 x 4 grid of quads, a disk): an error naming the first polygon's line by
+// default; --triangulate fans each quad into 2 triangles, warns, and the flat output has them.
+TEST_CASE("cli.param.triangulate_fans_polygons") {
+  const fs::path mesh = scratch("quads.obj");
+  {
+    std::ofstream f(mesh);
+    for (int j = 0; j <= 4; ++j) {
+      for (int i = 0; i <= 4; ++i) f << "v " << i << ' ' << j << ' ' << 0.1 * ((i * j) % 3) << '\n';
+    }
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < 4; ++i) {
+        const int a = j * 5 + i + 1;
+        f << "f " << a << ' ' << a + 1 << ' ' << a + 6 << ' ' << a + 5 << '\n';
+      }
+    }
+  }
+  const std::string out = scratch("quads_uv.obj").string();
+  std::string log;
+  CHECK(run(kExe + " param " + mesh.string() + " -o " + out + " --quiet", &log) == 1);
+  CHECK(log.find("quads.obj:26: polygon face with 4 vertices") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+  REQUIRE(run(kExe + " param " + mesh.string() + " -o " + out + " --quiet --triangulate", &log) ==
+          0);
+  CHECK(log.find("16 polygon faces (up to 4 vertices) were fan-triangulated") != std::string::npos);
+  std::ifstream in(out);
+  int faces = 0;
+  for (std::string line; std::getline(in, line);) faces += line.rfind("f ", 0) == 0 ? 1 : 0;
+  CHECK(faces == 32);
+}

@@ -29,6 +29,7 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--stall-steps", true},
                                              {"--stall-fraction", true},
                                              {"--uv-normalize", false},
+                                             {"--triangulate", false},
                                              {"--auto-cones", false},
                                              {"--cone-sigma", true},
                                              {"--max-cones", true},

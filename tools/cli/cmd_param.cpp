@@ -44,6 +44,8 @@ constexpr const char* kUsage =
     "                        sparse  --cones-tolerance X: how the file is read (--help-all)\n"
     "  --auto-cones          place cones automatically (added to --cones): --cone-sigma X,\n"
     "                        --max-cones N, --cone-quantum Q (--help-all)\n"
+    "  --triangulate         fan-triangulate polygon faces (v0 v_k v_k+1, with a warning); the\n"
+    "                        output has those triangles (default: a polygon is an error)\n"
     "Outputs\n"
     "  -o OUT.obj            UVs (mesh units), written only when flat, else OUT.not_flat.obj\n"
     "  --uv-normalize        fit the UVs into [0,1]^2 instead, aspect ratio kept\n"
@@ -211,6 +213,7 @@ ArgSpec param_spec() {
                 "--trust-region",
                 "--no-cetm-fallback",
                 "--uv-normalize",
+                "--triangulate",
                 "--curvature-equality"};
   spec.options = {"--variant",
                   "--reference",
@@ -335,8 +338,11 @@ class ParamRun {
     if (std::string e = unwritable_output(a_, {"-o", "--report", "--save-metric"}); !e.empty()) {
       return input_error(e);
     }
-    auto loaded = io::load_mesh(inputs_.mesh_path);
+    io::ReadOptions read_options;
+    read_options.triangulate_polygons = a_.has("--triangulate");
+    auto loaded = io::load_mesh(inputs_.mesh_path, read_options);
     if (!loaded) return input_error(loaded.error().message);
+    for (const auto& w : loaded->mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const mesh::Topology& topo = loaded->topology;
     std::vector<double> theta;
     if (!inputs_.cones_path.empty()) {
