@@ -289,6 +289,7 @@ TEST_CASE("cli.param.triangulate_fans_polygons") {
   std::string log;
   CHECK(run(kExe + " param " + mesh.string() + " -o " + out + " --quiet", &log) == 1);
   CHECK(log.find("quads.obj:26: polygon face with 4 vertices") != std::string::npos);
+  CHECK(log.find("--triangulate fans polygons") != std::string::npos);  // the way out
   CHECK_FALSE(fs::exists(out));
   REQUIRE(run(kExe + " param " + mesh.string() + " -o " + out + " --quiet --triangulate", &log) ==
           0);

@@ -44,8 +44,7 @@ constexpr const char* kUsage =
     "                        sparse  --cones-tolerance X: how the file is read (--help-all)\n"
     "  --auto-cones          place cones automatically (added to --cones): --cone-sigma X,\n"
     "                        --max-cones N, --cone-quantum Q (--help-all)\n"
-    "  --triangulate         fan-triangulate polygon faces (v0 v_k v_k+1, with a warning); the\n"
-    "                        output has those triangles (default: a polygon is an error)\n"
+
     "Outputs\n"
     "  -o OUT.obj            UVs (mesh units), written only when flat, else OUT.not_flat.obj\n"
     "  --uv-normalize        fit the UVs into [0,1]^2 instead, aspect ratio kept\n"
@@ -74,6 +73,8 @@ constexpr const char* kExpertUsage =
     "  --initial-metric FILE start from a --save-metric file of the same mesh (inside the\n"
     "                        bounds) instead of the input's lengths\n"
     "  --reference UV.obj    v5: the reference map (its vt); default: MESH's own vt\n"
+    "  --triangulate         fan-triangulate polygon faces (v0 v_k v_k+1, with a warning); the\n"
+    "                        output has those triangles (default: a polygon is an error)\n"
     "  --curvature-equality  linearized curvature as an equality (Eq. 12), not the soft term\n"
     "                        (old name --hard-curvature)\n"
     "  --no-cetm             no CETM (conformal) finisher [§8.2]\n"
@@ -341,7 +342,11 @@ class ParamRun {
     io::ReadOptions read_options;
     read_options.triangulate_polygons = a_.has("--triangulate");
     auto loaded = io::load_mesh(inputs_.mesh_path, read_options);
-    if (!loaded) return input_error(loaded.error().message);
+    if (!loaded) {
+      const std::string& m = loaded.error().message;
+      const bool polygon = m.find(": polygon face with ") != std::string::npos;
+      return input_error(polygon ? m + " (--triangulate fans polygons into triangles)" : m);
+    }
     for (const auto& w : loaded->mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const mesh::Topology& topo = loaded->topology;
     std::vector<double> theta;
