@@ -34,7 +34,7 @@ void warm_gemm() {
 }
 
 void reserve_once() {
-  const int threads = blas_safe_threads(std::max(1, max_threads()));
+  const int threads = std::max(1, max_threads());  // blas_safe_threads applied
   // Room for one buffer per thread and one more (measured with OpenBLAS 0.3.21: +131 MiB for
   // the first call, +72 MiB for two more threads' calls incl. their stacks and malloc arenas),
   // reserved without access (PROT_NONE counts against RLIMIT_AS like the real buffers) and

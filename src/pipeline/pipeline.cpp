@@ -8,7 +8,6 @@
 #include <string>
 
 #include "curvature/curvature.h"
-#include "kernels/blas_buffers.h"
 #include "kernels/parallel_for.h"
 #include "kernels/thread_pool.h"
 #include "kernels/timer.h"
@@ -113,11 +112,9 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
                       "targets: " + std::to_string(theta_hat.size()) + " values for " +
                           std::to_string(topo.num_vertices) + " vertices");
   }
-  const int32_t requested =
-      settings.num_threads > 0 ? settings.num_threads : kernels::default_threads();
+  kernels::ScopedNumThreads threads(settings.num_threads);
   Report r;
-  r.threads_used = kernels::blas_safe_threads(requested);  // 1 under an address-space limit
-  kernels::ScopedNumThreads threads(r.threads_used);
+  r.threads_used = kernels::max_threads();  // 1 under an address-space limit (blas_buffers.h)
   r.settings = settings;
   r.settings.scp.ipm.num_threads = settings.num_threads;
   variants::BuilderInput in;

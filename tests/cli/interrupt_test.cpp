@@ -124,8 +124,8 @@ TEST_CASE("cli.interrupt.second_signal_exits_at_once") {
   const int code = wait_exit(c.pid, 60);
   // 143 from the handler. Or killed by the second SIGTERM itself: on a loaded machine this
   // process can be descheduled between the two kill() calls while the child stops on the first
-  // one, writes its outputs and restores the default handler (seen once in ~10 loaded runs);
-  // the outputs are complete then (atomic writes), which the loop below checks either way.
+  // one, writes its outputs and restores the default handler (seen once, in a full-suite run at
+  // -j2); the outputs are complete then (atomic writes), which the loop below checks either way.
   CHECK((code == 128 + SIGTERM || code == 1000 + SIGTERM));
   for (const auto& e : fs::directory_iterator(scratch_dir())) {
     const std::string name = e.path().filename().string();
