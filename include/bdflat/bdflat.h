@@ -153,7 +153,11 @@ struct Result {
   int32_t flips = 0;                              // flipped or degenerate UV triangles
   double worst_angle_error = 0;  // max |K(e) − K0| over constrained vertices (radians)
   int32_t num_constrained = 0;   // vertices with a curvature target
-  int32_t num_cones = 0;         // constrained vertices whose target is not flat
+  int32_t num_cones = 0;         // cones of the map: constrained vertices whose target is not
+                                 // flat, plus free interior vertices whose angle is not 2π
+  // Per vertex the angle sum the map has at its cones: theta_hat with every free interior
+  // vertex (NaN in theta_hat) given the final metric's angle sum; boundary free stays NaN.
+  Eigen::VectorXd final_targets;
   int32_t scp_iterations = 0;
   int32_t ipm_iterations = 0;  // over all SCP steps
   std::string stop_reason;     // "flat", "max_iterations", "time_limit", "stopped", ...
@@ -164,7 +168,10 @@ struct Result {
 };
 
 // theta_hat: per vertex the target angle sum in radians, NaN = free; empty = every interior
-// vertex flat (2π), boundary free, as `bdflat param` without --cones. V: #V×3, F: #F×3
+// vertex flat (2π), boundary free, as `bdflat param` without --cones. A free interior vertex
+// is a cone whose angle the optimization chooses (Result::final_targets; Gauss-Bonnet is
+// then checked only on components without free vertices): `bdflat param --auto-cones` frees
+// the placed cones this way. V: #V×3, F: #F×3
 // 0-based, counter-clockwise. Thread-safe for distinct calls (no global state besides
 // the pool of worker threads: a parallel loop that finds it in use by another call runs
 // serially, with the same result).

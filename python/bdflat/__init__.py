@@ -42,6 +42,7 @@ class Result:
     worst_angle_error: float
     num_constrained: int
     num_cones: int
+    final_targets: np.ndarray  # theta with free interior vertices at their final angles
     scp_iterations: int
     ipm_iterations: int
     stop_reason: str
@@ -75,8 +76,10 @@ def parametrize(V, F, theta=None, variant="v1", max_sigma=None, min_sigma=None, 
                 threads=0, time_limit=None, max_iterations=None,
                 progress: Optional[Callable[[dict], Any]] = None) -> Result:
     """Bounded-distortion parametrization of (V, F) with per-vertex target angles `theta`
-    (radians, NaN = free; None = interior flat, boundary free). `progress(record)` is called
-    after every iteration with the GIL held; returning False stops the run (not_flat).
+    (radians, NaN = free; None = interior flat, boundary free; a free interior vertex is a
+    cone whose angle the optimization chooses, given in `final_targets`). `progress(record)`
+    is called after every iteration with the GIL held; returning False stops the run
+    (not_flat).
     Ctrl-C raises KeyboardInterrupt at the next iteration. Bad input raises ValueError with
     the CLI's message; a run that fails later returns status "error"."""
     theta = np.zeros(0) if theta is None else np.asarray(theta, dtype=float)

@@ -76,6 +76,7 @@ py::dict result_dict(const bdflat::Result& r) {
   d["worst_angle_error"] = r.worst_angle_error;
   d["num_constrained"] = r.num_constrained;
   d["num_cones"] = r.num_cones;
+  d["final_targets"] = r.final_targets;
   d["scp_iterations"] = r.scp_iterations;
   d["ipm_iterations"] = r.ipm_iterations;
   d["stop_reason"] = r.stop_reason;

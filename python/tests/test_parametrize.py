@@ -31,6 +31,19 @@ def test_result_is_byte_identical_to_the_cli(tmp_path, cli):
     assert r.sqrt_tau.shape == (len(F),) and r.k.shape == (len(F),)
     assert r.sqrt_tau.max() == pytest.approx(r.distortion["sqrt_tau"]["max"], rel=1e-12)
     assert r.flips == 0 and r.num_cones == 8
+    assert np.array_equal(r.final_targets, theta)  # no free vertex: the targets as given
+
+
+def test_free_corners_get_their_angles_from_the_optimization():
+    V, F, theta = cube()
+    corners = np.abs(theta - 2 * np.pi) > 1e-9
+    free = theta.copy()
+    free[corners] = np.nan
+    r = bdflat.parametrize(V, F, free)
+    assert r.status == "flat", r.message
+    assert r.num_cones == 8
+    assert np.sum(2 * np.pi - r.final_targets[corners]) == pytest.approx(4 * np.pi, rel=1e-9)
+    assert np.array_equal(r.final_targets[~corners], theta[~corners])
 
 
 def cli_error(cli, tmp_path, mesh):

@@ -76,7 +76,6 @@ void per_face_distortion(const mesh::Topology& topo,
 void fill(const pipeline::Report& rep,
           const mesh::Mesh& m,
           const mesh::Topology& topo,
-          const std::vector<double>& theta,
           Result* out) {
   out->status = to_public(rep.status);
   out->message = rep.message;
@@ -96,6 +95,8 @@ void fill(const pipeline::Report& rep,
   out->worst_angle_error = rep.worst_angle_error;
   out->num_constrained = rep.num_constrained;
   out->num_cones = rep.num_cones;
+  out->final_targets = Eigen::Map<const Eigen::VectorXd>(
+      rep.final_targets.data(), static_cast<Eigen::Index>(rep.final_targets.size()));
   out->scp_iterations = rep.scp.iterations;
   out->ipm_iterations = rep.scp.ipm_iterations;
   out->stop_reason = scp::to_string(rep.scp.reason);
@@ -103,7 +104,7 @@ void fill(const pipeline::Report& rep,
   for (const auto& r : rep.scp.history) out->history.push_back(to_public(r));
   const auto& t = rep.timings;
   out->timings = {t.scp_s, t.cetm_s, t.cut_s, t.layout_s, t.stats_s, t.total_s};
-  out->report_json = pipeline::report_json(rep, topo, theta, pipeline::RunInputs{}).dump(2);
+  out->report_json = pipeline::report_json(rep, topo, pipeline::RunInputs{}).dump(2);
 }
 
 Result error_result(std::string message, bool bad_input = true) {
@@ -156,7 +157,7 @@ Result run(const Eigen::MatrixXd& V,
                                                  rep.error().code != ErrorCode::kInternal);
   }
   Result out;
-  fill(*rep, *m, *topo, theta, &out);
+  fill(*rep, *m, *topo, &out);
   return out;
 }
 

@@ -311,21 +311,21 @@ std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topo,
                                            const std::vector<double>& theta_hat) {
   const auto nc = static_cast<size_t>(topo.num_components);
   std::vector<Sum> sums(nc);
-  std::vector<uint8_t> free_bdry(nc, 0);
+  std::vector<uint8_t> has_free(nc, 0);
   const std::vector<Index> comp = mesh::vertex_components(topo);
   for (size_t v = 0; v < comp.size(); ++v) {
     if (comp[v] == mesh::kInvalid) continue;
     const auto c = static_cast<size_t>(comp[v]);
     if (std::isnan(theta_hat[v])) {
-      if (topo.vertex_on_boundary[v] != 0) free_bdry[c] = 1;
-      continue;  // a free interior vertex never happens for read_cones output
+      has_free[c] = 1;  // its angle absorbs the rest of the total curvature
+      continue;
     }
     sums[c].add(flat_angle(topo, v) - theta_hat[v]);  // K_hat(v) [CLW16 Eq. 4]
   }
   std::vector<double> res(nc);
   for (size_t c = 0; c < nc; ++c) {
     sums[c].add(-2.0 * M_PI * topo.component_euler[c]);
-    res[c] = free_bdry[c] != 0 ? kNaN : sums[c].value();
+    res[c] = has_free[c] != 0 ? kNaN : sums[c].value();
   }
   return res;
 }

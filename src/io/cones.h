@@ -91,8 +91,8 @@ Expected<ConeTargets> check_targets(std::vector<double> theta_hat,
                                     const mesh::Topology& topology,
                                     const ConeReadOptions& options = ConeReadOptions{});
 // Gauss-Bonnet residuals of per-vertex targets (NaN = free) on `topology`: per
-// component sum_int (2pi - theta) + sum_bdry (pi - theta) - 2pi chi, NaN if a boundary
-// vertex of the component is free. Unreferenced vertices are ignored.
+// component sum_int (2pi - theta) + sum_bdry (pi - theta) - 2pi chi, NaN if a vertex of the
+// component is free (its angle takes up the rest). Unreferenced vertices are ignored.
 std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topology,
                                            const std::vector<double>& theta_hat);
 

@@ -56,6 +56,31 @@ void curvature_targets(const mesh::Topology& topo,
   }
 }
 
+// Report::final_targets: a free interior vertex (no curvature row: its angle was optimized
+// with the rest of the metric) takes the angle sum of the final metric e, and becomes a cone
+// of the cut when that angle is not a full turn.
+void free_cone_angles(const mesh::Topology& topo,
+                      const std::vector<double>& theta,
+                      const Eigen::VectorXd& e,
+                      Report* r,
+                      std::vector<uint8_t>* is_cone) {
+  r->final_targets = theta;
+  r->num_free_cones = 0;
+  Eigen::VectorXd sums;
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    const auto vs = static_cast<size_t>(v);
+    if (!std::isnan(theta[vs]) || topo.vertex_on_boundary[vs] != 0 || !topo.vertex_referenced[vs])
+      continue;
+    if (sums.size() == 0) sums = curvature::angle_sums(topo, e);
+    r->final_targets[vs] = sums[v];
+    (*is_cone)[vs] = std::abs(sums[v] - 2.0 * std::numbers::pi) > 1e-9
+                         ? layout::full_turn_flag(sums[v])
+                         : uint8_t{0};
+    r->num_free_cones += (*is_cone)[vs] != 0 ? 1 : 0;
+  }
+  r->num_cones += r->num_free_cones;
+}
+
 bdflat::Status reference_input(const mesh::Mesh& mesh,
                                const mesh::Topology& topo,
                                const Settings& s,
@@ -153,6 +178,7 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
   }
   r.timings.cetm_s = r.scp.cetm_seconds;
   r.worst_angle_error = r.scp.final_curvature_error;
+  free_cone_angles(topo, theta_hat, r.scp.e, &r, &is_cone);
   {  // Stage 2: cut graph through the cones.
     kernels::ScopedTimer t(&r.timings.cut_s);
     auto cut = layout::compute_cut_graph(topo, is_cone, settings.cut);

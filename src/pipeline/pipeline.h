@@ -86,7 +86,13 @@ struct Report {
   int32_t flips = 0;             // flipped + degenerate UV triangles
   double worst_angle_error = 0;  // max over constrained vertices |K(e) − K0| (rad)
   int32_t num_constrained = 0;   // vertices with a curvature target
-  int32_t num_cones = 0;         // constrained vertices whose target is not flat
+  int32_t num_cones = 0;         // cones of the map: constrained vertices whose target is
+                                 // not flat, plus the free cones (num_free_cones)
+  // The targets with every free interior vertex given the angle sum of the final metric:
+  // such a vertex is a cone whose angle the optimization chose (cut and layout go through
+  // it); free boundary vertices stay NaN. These are the cones the UV map has.
+  std::vector<double> final_targets;
+  int32_t num_free_cones = 0;    // free interior vertices whose final angle is not 2π
   int32_t threads_used = 1;      // threads of the run: Settings::num_threads (0: all CPUs),
                                  // 1 under an address-space limit (kernels/blas_buffers.h)
   TightestBound tightest_bound;  // computed only when the bounds stopped the run

@@ -217,10 +217,8 @@ nlohmann::json report_json(const Report& r) {
   return j;
 }
 
-nlohmann::json report_json(const Report& r,
-                           const mesh::Topology& topo,
-                           const std::vector<double>& theta_hat,
-                           const RunInputs& inputs) {
+nlohmann::json report_json(const Report& r, const mesh::Topology& topo, const RunInputs& inputs) {
+  const std::vector<double>& theta_hat = r.final_targets;
   nlohmann::json j = report_json(r);
   j["input"] = input_json(inputs);
   j["input"].update({{"vertices", topo.num_vertices},

@@ -30,12 +30,12 @@ struct RunInputs {
 };
 
 // report_json(r) plus "input" (paths, cone convention and warnings, topology counts),
-// "output" and "targets": the targets actually used, the non-2pi ones only, as
+// "output" and "targets": the cones of the map (Report::final_targets: the targets used,
+// free interior vertices at their final angles), the non-2pi ones only, as
 // {"vertex": v, "angle": radians} objects (tools/run_dataset.sh turns them into the
 // `index angle` lines of verify_uv.py --cones).
 [[nodiscard]] nlohmann::json report_json(const Report& r,
                                          const mesh::Topology& topo,
-                                         const std::vector<double>& theta_hat,
                                          const RunInputs& inputs);
 
 // The report of a run that stopped on its input before any work (unreadable or invalid cones,

@@ -97,6 +97,40 @@ TEST_CASE("api.parametrize_cube_with_cones") {
   }
 }
 
+// Free interior vertices (NaN) are cones whose angles the optimization chooses: the cube's
+// 8 corners left free come out flat, with angles that satisfy Gauss-Bonnet (4pi in total
+// curvature), a layout through them, and no more distortion than the prescribed 3pi/2.
+TEST_CASE("api.free_interior_vertices_are_optimized_cones") {
+  const auto m = load("cube.obj");
+  auto given = bdflat::read_cones(kData + "/cube_Th_hat", m.V, m.F);
+  REQUIRE(given);
+  Eigen::VectorXd theta = *given;
+  std::vector<Eigen::Index> corners;
+  for (Eigen::Index v = 0; v < theta.size(); ++v) {
+    if (std::abs(theta[v] - 2 * M_PI) > 1e-9) {
+      corners.push_back(v);
+      theta[v] = NAN;
+    }
+  }
+  REQUIRE(corners.size() == 8);
+  const bdflat::Result fixed = bdflat::parametrize(m.V, m.F, *given);
+  const bdflat::Result r = bdflat::parametrize(m.V, m.F, theta);
+  INFO(r.message);
+  REQUIRE(r.status == bdflat::Outcome::kFlat);
+  REQUIRE(r.final_targets.size() == theta.size());
+  double curvature = 0;
+  for (Eigen::Index v : corners) curvature += 2 * M_PI - r.final_targets[v];
+  CHECK(curvature == doctest::Approx(4 * M_PI).epsilon(1e-9));
+  for (Eigen::Index v = 0; v < theta.size(); ++v) {
+    if (!std::isnan(theta[v])) CHECK(r.final_targets[v] == theta[v]);
+  }
+  CHECK(r.num_cones == 8);
+  CHECK(r.flips == 0);
+  CHECK(r.distortion.sqrt_tau.max <= fixed.distortion.sqrt_tau.max * (1 + 1e-6));
+  // The report lists the final angles as the targets.
+  CHECK(r.report_json.find("\"targets\"") != std::string::npos);
+}
+
 TEST_CASE("api.empty_theta_is_flat_interior_free_boundary") {
   const auto disk = load("grid_disk.obj");
   const bdflat::Result r = bdflat::parametrize(disk.V, disk.F);

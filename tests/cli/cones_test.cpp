@@ -1,8 +1,9 @@
 // `bdflat cones` and `bdflat param --auto-cones` end to end: a closed mesh without cones
 // becomes flat and passes /work/shared/tools/verify_uv.py (skipped with a message when
-// absent) with the placed cones; the sparse file of `bdflat cones` read back by
-// `param --cones` gives the identical output; the report names the cones and the stop
-// reason; bad options are usage errors.
+// absent) with the placed cones (--cone-angles placed) or with the optimized angles the
+// report gives (the default); the sparse file of `bdflat cones` read back by `param --cones`
+// gives the identical output to --cone-angles placed; the report names the cones and the
+// stop reason; bad options are usage errors.
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -42,13 +43,16 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   CHECK(cj["stop_reason"] == "target_reached");
   CHECK(cj["gauss_bonnet_residual"].get<double>() < 1e-12);
 
+  // --cone-angles placed: the placement's angles are the targets.
   const std::string a = scratch_file("auto.obj"), arep = scratch_file("auto.json");
-  REQUIRE(run(kExe + " param " + mesh + " --auto-cones -o " + a + " --report " + arep +
-              " --quiet") == 0);
+  REQUIRE(run(kExe + " param " + mesh + " --auto-cones --cone-angles placed -o " + a +
+              " --report " + arep + " --quiet") == 0);
   auto j = nlohmann::json::parse(slurp(arep));
   CHECK(j["status"] == "flat");
   CHECK(j["flips"] == 0);
   CHECK(j["cone_placement"]["cones"] == cj["cones"]);
+  CHECK(j["cone_placement"]["final_angles"] == cj["cones"]);
+  CHECK(j["cone_placement"]["angles"] == "placed");
   CHECK(j["targets"].size() == cj["cones"].size());
   CHECK(j["cone_placement"]["seconds"].get<double>() >= 0);
 
@@ -58,12 +62,43 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   CHECK(!slurp(a).empty());
   CHECK(slurp(a) == slurp(b));
 
+  // The default, --cone-angles optimized: the same cone vertices with free angles, chosen by
+  // V1 with the metric. The report's targets are the map's angles; they keep Gauss-Bonnet
+  // (a sphere: total curvature 4pi) and the distortion is no higher than with the placed ones.
+  const std::string o = scratch_file("opt.obj"), orep = scratch_file("opt.json");
+  REQUIRE(run(kExe + " param " + mesh + " --auto-cones -o " + o + " --report " + orep +
+              " --quiet") == 0);
+  auto oj = nlohmann::json::parse(slurp(orep));
+  CHECK(oj["status"] == "flat");
+  CHECK(oj["cone_placement"]["angles"] == "optimized");
+  CHECK(oj["cone_placement"]["cones"] == cj["cones"]);
+  const auto& fin = oj["cone_placement"]["final_angles"];
+  REQUIRE(fin.size() == cj["cones"].size());
+  double curvature = 0;
+  for (size_t i = 0; i < fin.size(); ++i) {
+    CHECK(fin[i][0] == cj["cones"][i][0]);
+    curvature += 2 * M_PI - fin[i][1].get<double>();
+  }
+  CHECK(curvature == doctest::Approx(4 * M_PI).epsilon(1e-9));
+  CHECK(oj["targets"].size() == fin.size());
+  CHECK(oj["summary"]["max_sqrt_tau"].get<double>() <=
+        j["summary"]["max_sqrt_tau"].get<double>() * (1 + 1e-6));
+
   if (!have_verifier()) {
     MESSAGE("verify_uv.py not found at " << kVerify << ": independent check skipped");
     return;
   }
   CHECK(run("python3 " + kVerify + " " + mesh + " " + a + " --angle-tol 1e-8 --cones " + cones) ==
         0);
+  // The optimized map against its own final angles (the report's targets).
+  const std::string fc = scratch_file("final.cones");
+  {
+    std::ofstream f(fc);
+    f.precision(17);
+    for (const auto& t : oj["targets"])
+      f << t["vertex"].get<long>() << " " << t["angle"].get<double>() << "\n";
+  }
+  CHECK(run("python3 " + kVerify + " " + mesh + " " + o + " --angle-tol 1e-8 --cones " + fc) == 0);
 }
 
 TEST_CASE("cli.cones.quantum_and_max_cones") {
@@ -99,5 +134,9 @@ TEST_CASE("cli.cones.usage_errors") {
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --max-cones -1") == 2);
   CHECK(run(kExe + " cones " + mesh) == 2);
   CHECK(run(kExe + " param " + mesh + " -o " + out + " --auto-cones --cone-sigma x") == 2);
+  CHECK(run(kExe + " param " + mesh + " -o " + out + " --auto-cones --cone-angles free") == 2);
+  CHECK(run(kExe + " param " + mesh + " -o " + out +
+            " --auto-cones --cone-quantum pi/2 --cone-angles optimized") == 2);
+  CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-angles placed") == 2);
   CHECK(run(kExe + " cones --help") == 0);
 }

@@ -67,7 +67,7 @@ TEST_CASE("pipeline.report_json_summary_targets_and_error_report") {
   REQUIRE(r->status == pipeline::Status::kFlat);
   pipeline::RunInputs in{"cube.obj", "cube_Th_hat", "out.obj"};
   in.cones_convention = io::describe_convention(*cones);
-  const nlohmann::json j = pipeline::report_json(*r, m->topology, cones->theta_hat, in);
+  const nlohmann::json j = pipeline::report_json(*r, m->topology, in);
   const nlohmann::json& sum = j.at("summary");
   CHECK(sum.at("status") == "flat");
   CHECK(sum.at("stop_reason") == j.at("scp").at("stop_reason"));

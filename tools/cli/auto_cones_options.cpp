@@ -19,10 +19,18 @@ const char* const kAutoConeUsage =
     "  --cone-quantum Q      cone angles multiples of Q (radians or pi/k, e.g. pi/2),\n"
     "                        Gauss-Bonnet kept exact\n";
 
+const char* const kConeAngleUsage =
+    "  --cone-angles A       optimized (default): the placed cones' angles are free, chosen\n"
+    "                        by the variant's optimization with the metric (the report's\n"
+    "                        targets give them); placed: fixed at the placement's angles\n"
+    "                        (always so with --cone-quantum)\n";
+
 void add_auto_cone_options(ArgSpec* spec) {
   spec->flags.insert("--auto-cones");
   spec->options.insert({"--cone-sigma", "--max-cones", "--cone-quantum"});
 }
+
+void add_cone_angle_option(ArgSpec* spec) { spec->options.insert("--cone-angles"); }
 
 std::optional<double> parse_angle(const std::string& text) {
   const double pi = std::acos(-1.0);
@@ -59,6 +67,17 @@ std::string read_auto_cone_options(const Args& args, AutoConeOptions* out) {
     if (!x) return "--cone-quantum: '" + *q + "' is not an angle (radians or e.g. pi/2)";
     out->settings.quantum = *x;
   }
+  if (auto a = args.get("--cone-angles")) {
+    if (*a != "optimized" && *a != "placed") {
+      return "--cone-angles must be optimized or placed (got '" + *a + "')";
+    }
+    out->optimize_angles = *a == "optimized";
+    if (out->optimize_angles && out->settings.quantum != 0) {
+      return "--cone-angles optimized cannot keep --cone-quantum angles (they stay placed)";
+    }
+  } else if (out->settings.quantum != 0) {
+    out->optimize_angles = false;
+  }
   if (auto v = out->settings.validate(); !v) {
     return "cone placement: " + v.error().message + " (--cone-sigma, --max-cones, --cone-quantum)";
   }
@@ -87,6 +106,7 @@ Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
         {"max_cones", settings.max_cones},
         {"quantum", settings.quantum}}},
       {"num_cones", r->cones.size()},
+      {"angles", "placed"},
       {"cones", std::move(cones)},
       {"stop_reason", cone_placement::to_string(r->stop)},
       {"message", r->message},
@@ -101,6 +121,15 @@ Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
   };
   out.theta_hat = std::move(r->theta_hat);
   return out;
+}
+
+void free_placed_cone_angles(const AutoConeOptions& opt,
+                             const nlohmann::json& report,
+                             std::vector<double>* theta) {
+  if (!opt.optimize_angles) return;
+  for (const nlohmann::json& c : report.at("cones")) {
+    (*theta)[c.at(0).get<size_t>()] = std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 }  // namespace bdflat::cli

@@ -19,13 +19,22 @@ namespace bdflat::cli {
 struct AutoConeOptions {
   bool enabled = false;  // --auto-cones (bdflat cones: always)
   cone_placement::Settings settings;
+  // param --cone-angles optimized|placed: the placed cones' angles are left free in the
+  // parametrization, so the variant's optimization chooses them with the metric (the
+  // default), or fixed at the placement's conformal angles (always so with a quantum).
+  bool optimize_angles = true;
 };
 
-// Help lines for the four options (for the subcommands' usage text).
+// Help lines for the four options (for the subcommands' usage text), and param's
+// --cone-angles.
 extern const char* const kAutoConeUsage;
+extern const char* const kConeAngleUsage;
 
 // Adds --auto-cones (flag) and --cone-sigma, --max-cones, --cone-quantum (values) to spec.
 void add_auto_cone_options(ArgSpec* spec);
+
+// Adds param's --cone-angles (value).
+void add_cone_angle_option(ArgSpec* spec);
 
 // Fills *out; returns "" or the usage error. --cone-quantum takes a number (radians) or
 // [a*]pi[/b], e.g. pi/2.
@@ -45,5 +54,11 @@ Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
                                            const mesh::Topology& topo,
                                            const std::vector<double>& given_theta,
                                            const cone_placement::Settings& settings);
+
+// With out.optimize_angles: the targets of the placed cones (report "cones") become free
+// (NaN), so the parametrization chooses their angles; they stay cones of the map.
+void free_placed_cone_angles(const AutoConeOptions& opt,
+                             const nlohmann::json& report,
+                             std::vector<double>* theta);
 
 }  // namespace bdflat::cli

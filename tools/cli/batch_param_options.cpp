@@ -33,7 +33,8 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--auto-cones", false},
                                              {"--cone-sigma", true},
                                              {"--max-cones", true},
-                                             {"--cone-quantum", true}};
+                                             {"--cone-quantum", true},
+                                             {"--cone-angles", true}};
   return opts;
 }
 

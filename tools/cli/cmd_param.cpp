@@ -247,6 +247,7 @@ ArgSpec param_spec() {
                   {"--endgame-stall-fraction", "--stall-fraction"}};
   add_cone_options(&spec);
   add_auto_cone_options(&spec);  // --auto-cones --cone-sigma --max-cones --cone-quantum
+  add_cone_angle_option(&spec);
   return spec;
 }
 
@@ -351,10 +352,10 @@ class ParamRun {
     const mesh::Topology& topo = loaded->topology;
     std::vector<double> theta;
     if (!inputs_.cones_path.empty()) {
-      io::ConeReadOptions read_options = cone_options;
+      io::ConeReadOptions cone_read = cone_options;
       // The placed cones complete Gauss-Bonnet; the given ones alone need not satisfy it.
-      if (auto_cones_.enabled) read_options.gauss_bonnet_tolerance = INFINITY;
-      auto c = io::read_cones(inputs_.cones_path, topo, read_options);
+      if (auto_cones_.enabled) cone_read.gauss_bonnet_tolerance = INFINITY;
+      auto c = io::read_cones(inputs_.cones_path, topo, cone_read);
       if (!c) return input_error(c.error().message);
       inputs_.cones_convention = io::describe_convention(*c);
       inputs_.cone_warnings = c->warnings;
@@ -373,6 +374,8 @@ class ParamRun {
       if (!placed) return input_error(placed.error().message);
       theta = std::move(placed->theta_hat);
       cone_report_ = std::move(placed->report);
+      free_placed_cone_angles(auto_cones_, cone_report_, &theta);
+      if (auto_cones_.optimize_angles) cone_report_["angles"] = "optimized";
       if (!quiet_) {
         std::fprintf(stderr, "auto-cones: %zu cones placed (%s)\n",
                      cone_report_.value("cones", nlohmann::json::array()).size(),
@@ -421,7 +424,7 @@ class ParamRun {
     s_.scp.should_stop = [] { return interrupted(); };
     auto rep = pipeline::parametrize(loaded->mesh, topo, theta, s_, progress);
     if (!rep) return input_error(option_words(rep.error().message));
-    return finish(*loaded, theta, *rep);
+    return finish(*loaded, *rep);
   }
 
   // A failure before any result: the one-line message, and the report says "error".
@@ -432,7 +435,7 @@ class ParamRun {
     return fail(msg);
   }
 
-  int finish(const io::LoadedMesh& m, const std::vector<double>& theta, pipeline::Report& rep) {
+  int finish(const io::LoadedMesh& m, pipeline::Report& rep) {
     const mesh::Topology& topo = m.topology;
     const OutputScope writing;  // a second signal now waits for the outputs to be complete
     if (auto path = a_.get("--save-metric")) {
@@ -448,9 +451,18 @@ class ParamRun {
                                rep.cut.cut_mesh.face_cut_vertices);
     if (!st) return fail(st.error().message);
     if (auto path = a_.get("--report")) {
-      nlohmann::json j = pipeline::report_json(rep, topo, theta, inputs_);
+      nlohmann::json j = pipeline::report_json(rep, topo, inputs_);
       j["uv"] = {{"units", normalize ? "unit_square" : "mesh"}, {"scale", uv_scale}};
-      if (auto_cones_.enabled) j["cone_placement"] = cone_report_;
+      if (auto_cones_.enabled) {
+        // Each placed cone's angle in the map (= the placed one unless optimized).
+        nlohmann::json final_angles = nlohmann::json::array();
+        for (const nlohmann::json& c : cone_report_.at("cones")) {
+          const auto v = c.at(0).get<size_t>();
+          final_angles.push_back({v, rep.final_targets[v]});
+        }
+        j["cone_placement"] = cone_report_;
+        j["cone_placement"]["final_angles"] = std::move(final_angles);
+      }
       if (interrupted()) {  // the hook's "stopped", named after what stopped it
         j["scp"]["stop_reason"] = "interrupted";
         j["summary"]["stop_reason"] = "interrupted";
@@ -489,8 +501,8 @@ int run_param(const std::vector<std::string>& argv) {
   std::string err;
   if (!parse_args(argv, param_spec(), &a, &err)) return usage_error(err);
   if (a.has("--help-all")) {
-    std::printf("%sHow the cone file is read\n%sAutomatic cones\n%s%s", kUsage, kConeOptionsHelp,
-                kAutoConeUsage, kExpertUsage);
+    std::printf("%sHow the cone file is read\n%sAutomatic cones\n%s%s%s", kUsage, kConeOptionsHelp,
+                kAutoConeUsage, kConeAngleUsage, kExpertUsage);
     return 0;
   }
   if (a.has("--help") || a.has("-h")) {
