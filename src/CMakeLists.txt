@@ -30,7 +30,7 @@ bdflat_core_module(layout bdflat::core_mesh bdflat::core_metric)
 bdflat_core_module(cone_placement bdflat::core_cetm bdflat::core_io bdflat::kernels)
 bdflat_core_module(variants bdflat::core_curvature bdflat::ipm)
 bdflat_core_module(scp bdflat::core_variants bdflat::core_cetm bdflat::core_layout)
-bdflat_core_module(pipeline bdflat::core_scp bdflat::core_io)
+bdflat_core_module(pipeline bdflat::core_scp bdflat::core_io bdflat::core_cone_placement)
 # The public C++ API (include/bdflat/bdflat.h) over pipeline and io: target bdflat::bdflat.
 bdflat_core_module(api bdflat::core_pipeline bdflat::core_io)
 target_include_directories(bdflat_core_api PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)

@@ -88,6 +88,19 @@ struct ScpOptions {
                                                  // Result::edges' numbering); empty: e0
 };
 
+// Automatic cone placement before the run, as `bdflat param --auto-cones` (README "Automatic
+// cones"): cones at the extremes of the conformal scale factor (greedy, added to the cones
+// of theta_hat) until the conformal map's scale range e^((max u − min u)/2) <= cone_sigma or
+// max_cones are placed; then the variant runs with the placed cones' angles free (the
+// optimization chooses them, optimize_angles) or fixed at the placement's angles.
+struct AutoConeOptions {
+  bool enabled = false;
+  double cone_sigma = 2.0;      // placement target (> 1)
+  int32_t max_cones = 64;       // at most this many placed cones (>= 0)
+  double quantum = 0;           // 0: exact angles; 2π/k: multiples of it (then fixed)
+  bool optimize_angles = true;  // false: the placement's angles; must be false with a quantum
+};
+
 struct Options {
   Variant variant = Variant::kV1;
   // Global bounds (unset = none beyond the variant's): σa <= max_sigma, σb >= min_sigma,
@@ -106,8 +119,9 @@ struct Options {
   // Optional cancel hook, asked before each SCP iteration and once per IPM iteration (e.g. to
   // poll for Ctrl-C); true stops the run as a false from progress does.
   std::function<bool()> should_stop;
-  ScpOptions scp;     // advanced SCP settings
-  ipm::Settings ipm;  // advanced IPM settings of every subproblem (bdflat/ipm.h)
+  AutoConeOptions auto_cones;  // cone placement first (off by default)
+  ScpOptions scp;              // advanced SCP settings
+  ipm::Settings ipm;           // advanced IPM settings of every subproblem (bdflat/ipm.h)
 
   // Ok, or the first bad field named (the CLI's wording for the flags it shares).
   [[nodiscard]] ::bdflat::Status validate() const;
@@ -158,6 +172,14 @@ struct Result {
   // Per vertex the angle sum the map has at its cones: theta_hat with every free interior
   // vertex (NaN in theta_hat) given the final metric's angle sum; boundary free stays NaN.
   Eigen::VectorXd final_targets;
+  // Options::auto_cones: the placed cones, each with the placement's angle and the map's.
+  struct PlacedCone {
+    int32_t vertex = -1;
+    double placed_angle = 0;
+    double final_angle = 0;
+  };
+  std::vector<PlacedCone> placed_cones;
+  std::string cone_placement_stop;  // "target_reached", "max_cones", "no_candidates"
   int32_t scp_iterations = 0;
   int32_t ipm_iterations = 0;  // over all SCP steps
   std::string stop_reason;     // "flat", "max_iterations", "time_limit", "stopped", ...

@@ -43,6 +43,7 @@ class Result:
     num_constrained: int
     num_cones: int
     final_targets: np.ndarray  # theta with free interior vertices at their final angles
+    placed_cones: list  # auto_cones: (vertex, placed angle, final angle) per placed cone
     scp_iterations: int
     ipm_iterations: int
     stop_reason: str
@@ -74,17 +75,26 @@ def write_uv_obj(path, V, F, uv, fuv):
 
 def parametrize(V, F, theta=None, variant="v1", max_sigma=None, min_sigma=None, max_k=None,
                 threads=0, time_limit=None, max_iterations=None,
-                progress: Optional[Callable[[dict], Any]] = None) -> Result:
+                progress: Optional[Callable[[dict], Any]] = None, auto_cones=False,
+                cone_sigma=2.0, max_cones=64, cone_quantum=None,
+                cone_angles=None) -> Result:
     """Bounded-distortion parametrization of (V, F) with per-vertex target angles `theta`
     (radians, NaN = free; None = interior flat, boundary free; a free interior vertex is a
     cone whose angle the optimization chooses, given in `final_targets`). `progress(record)`
     is called after every iteration with the GIL held; returning False stops the run
     (not_flat).
     Ctrl-C raises KeyboardInterrupt at the next iteration. Bad input raises ValueError with
-    the CLI's message; a run that fails later returns status "error"."""
+    the CLI's message; a run that fails later returns status "error".
+    `auto_cones=True` places cones first, as `bdflat param --auto-cones --cone-sigma
+    --max-cones --cone-quantum --cone-angles` (cone_angles "optimized", the default without a
+    quantum, or "placed"); `placed_cones` lists them."""
     theta = np.zeros(0) if theta is None else np.asarray(theta, dtype=float)
+    quantum = 0.0 if cone_quantum is None else float(cone_quantum)
+    if cone_angles is None:
+        cone_angles = "placed" if quantum != 0 else "optimized"
     d = _bdflat.parametrize(np.asarray(V, dtype=float), np.asarray(F, dtype=np.int32), theta,
                             variant, max_sigma, min_sigma, max_k, threads, time_limit,
-                            max_iterations, progress)
+                            max_iterations, progress, auto_cones, cone_sigma, max_cones,
+                            quantum, cone_angles)
     d["report"] = json.loads(d.pop("report_json"))
     return Result(**d)

@@ -77,6 +77,11 @@ py::dict result_dict(const bdflat::Result& r) {
   d["num_constrained"] = r.num_constrained;
   d["num_cones"] = r.num_cones;
   d["final_targets"] = r.final_targets;
+  py::list placed;
+  for (const auto& c : r.placed_cones) {
+    placed.append(py::make_tuple(c.vertex, c.placed_angle, c.final_angle));
+  }
+  d["placed_cones"] = placed;
   d["scp_iterations"] = r.scp_iterations;
   d["ipm_iterations"] = r.ipm_iterations;
   d["stop_reason"] = r.stop_reason;
@@ -115,8 +120,22 @@ py::dict parametrize(const Eigen::MatrixXd& V,
                      int threads,
                      std::optional<double> time_limit,
                      std::optional<int> max_iterations,
-                     const std::optional<py::function>& progress) {
+                     const std::optional<py::function>& progress,
+                     bool auto_cones,
+                     double cone_sigma,
+                     int max_cones,
+                     double cone_quantum,
+                     const std::string& cone_angles) {
   bdflat::Options o;
+  o.auto_cones.enabled = auto_cones;
+  o.auto_cones.cone_sigma = cone_sigma;
+  o.auto_cones.max_cones = max_cones;
+  o.auto_cones.quantum = cone_quantum;
+  if (cone_angles != "optimized" && cone_angles != "placed") {
+    throw py::value_error("cone_angles must be 'optimized' or 'placed' (got '" + cone_angles +
+                          "')");
+  }
+  o.auto_cones.optimize_angles = cone_angles == "optimized";
   o.variant = variant_of(variant);
   o.max_sigma = max_sigma;
   o.min_sigma = min_sigma;
@@ -208,7 +227,9 @@ PYBIND11_MODULE(_bdflat, m) {
   m.attr("__version__") = bdflat::version();
   m.def("parametrize", &parametrize, py::arg("V"), py::arg("F"), py::arg("theta"),
         py::arg("variant"), py::arg("max_sigma"), py::arg("min_sigma"), py::arg("max_k"),
-        py::arg("threads"), py::arg("time_limit"), py::arg("max_iterations"), py::arg("progress"));
+        py::arg("threads"), py::arg("time_limit"), py::arg("max_iterations"), py::arg("progress"),
+        py::arg("auto_cones"), py::arg("cone_sigma"), py::arg("max_cones"), py::arg("cone_quantum"),
+        py::arg("cone_angles"));
   m.def("read_mesh", &read_mesh, py::arg("path"));
   m.def("read_cones", &read_cones, py::arg("path"), py::arg("V"), py::arg("F"),
         py::arg("one_based"), py::arg("curvature"), py::arg("renormalize"));

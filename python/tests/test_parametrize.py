@@ -46,6 +46,24 @@ def test_free_corners_get_their_angles_from_the_optimization():
     assert np.array_equal(r.final_targets[~corners], theta[~corners])
 
 
+def test_auto_cones_match_the_cli(tmp_path, cli):
+    mesh = DATA / "cube_grid.obj"
+    cli_out = tmp_path / "cli.obj"
+    subprocess.run([cli, "param", str(mesh), "--auto-cones", "-o", str(cli_out), "--quiet"],
+                   check=True)
+    V, F = bdflat.read_mesh(mesh)[:2]
+    r = bdflat.parametrize(V, F, auto_cones=True)
+    assert r.status == "flat", r.message
+    assert len(r.placed_cones) >= 3 and r.report["cone_placement"]["angles"] == "optimized"
+    total = sum(2 * np.pi - final for _, _, final in r.placed_cones)
+    assert total == pytest.approx(4 * np.pi, rel=1e-9)
+    py_out = tmp_path / "py.obj"
+    bdflat.write_uv_obj(py_out, V, F, r.uv, r.fuv)
+    assert py_out.read_bytes() == cli_out.read_bytes()
+    with pytest.raises(ValueError, match="cone_angles"):
+        bdflat.parametrize(V, F, auto_cones=True, cone_angles="free")
+
+
 def cli_error(cli, tmp_path, mesh):
     p = subprocess.run([cli, "param", str(mesh), "-o", str(tmp_path / "x.obj"), "--quiet"],
                        capture_output=True, text=True)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bdflat/bdflat.h"
+#include "cone_placement/cone_placement.h"
 #include "kernels/expected.h"
 #include "mesh/mesh.h"
 #include "pipeline/pipeline.h"
@@ -18,6 +19,8 @@ namespace bdflat::detail {
 [[nodiscard]] bdflat::Status to_settings(const Options& o,
                                          int32_t num_faces,
                                          pipeline::Settings* s);
+
+[[nodiscard]] cone_placement::Settings to_placement_settings(const AutoConeOptions& a);
 
 // V (#V×3) and F (#F×3) into a Mesh; errors for wrong column counts only (indices, NaN,
 // manifoldness are build_topology's, with its messages).

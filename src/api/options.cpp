@@ -132,11 +132,27 @@ bdflat::Status Options::validate() const {
     return bad("reference_fuv must have 3 columns (got " + std::to_string(reference_fuv.cols()) +
                ")");
   }
+  if (auto st = detail::to_placement_settings(auto_cones).validate(); !st) {
+    return bad("auto_cones: " + st.error().message);
+  }
+  if (auto_cones.optimize_angles && auto_cones.quantum != 0) {
+    return bad(
+        "auto_cones: optimize_angles must be false with a quantum (quantized angles stay "
+        "placed)");
+  }
   pipeline::Settings s;
   return detail::to_settings(*this, -1, &s);
 }
 
 namespace detail {
+
+cone_placement::Settings to_placement_settings(const AutoConeOptions& a) {
+  cone_placement::Settings s;
+  s.cone_sigma = a.cone_sigma;
+  s.max_cones = a.max_cones;
+  s.quantum = a.quantum;
+  return s;
+}
 
 bdflat::Status to_settings(const Options& o, int32_t num_faces, pipeline::Settings* s) {
   s->scp.builder.variant = internal_variant(o.variant);

@@ -15,6 +15,7 @@
 #include "kernels/memory_info.h"
 #include "mesh/topology.h"
 #include "metric/triangle_metric.h"
+#include "pipeline/auto_cones.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/report_json.h"
 
@@ -76,6 +77,7 @@ void per_face_distortion(const mesh::Topology& topo,
 void fill(const pipeline::Report& rep,
           const mesh::Mesh& m,
           const mesh::Topology& topo,
+          const pipeline::AutoConeOutcome* placed,
           Result* out) {
   out->status = to_public(rep.status);
   out->message = rep.message;
@@ -104,7 +106,16 @@ void fill(const pipeline::Report& rep,
   for (const auto& r : rep.scp.history) out->history.push_back(to_public(r));
   const auto& t = rep.timings;
   out->timings = {t.scp_s, t.cetm_s, t.cut_s, t.layout_s, t.stats_s, t.total_s};
-  out->report_json = pipeline::report_json(rep, topo, pipeline::RunInputs{}).dump(2);
+  nlohmann::json j = pipeline::report_json(rep, topo, pipeline::RunInputs{});
+  if (placed != nullptr) {
+    j["cone_placement"] = pipeline::cone_report_with_final_angles(*placed, rep.final_targets);
+    out->cone_placement_stop = placed->report.value("stop_reason", std::string());
+    for (const cone_placement::Cone& c : placed->cones) {
+      out->placed_cones.push_back(
+          {c.vertex, c.angle, rep.final_targets[static_cast<size_t>(c.vertex)]});
+    }
+  }
+  out->report_json = j.dump(2);
 }
 
 Result error_result(std::string message, bool bad_input = true) {
@@ -130,16 +141,30 @@ Result run(const Eigen::MatrixXd& V,
     return error_result(st.error().message);
   }
   std::vector<double> theta;
+  const bool place = options.auto_cones.enabled;
   if (theta_hat.size() == 0) {
-    auto flat = io::flat_targets(*topo);
+    auto flat = place ? Expected<std::vector<double>>(io::flat_interior_targets(*topo))
+                      : io::flat_targets(*topo);
     if (!flat) return error_result(flat.error().message);
     theta = std::move(*flat);
   } else {
+    // The placed cones complete Gauss-Bonnet; the given ones alone need not satisfy it.
+    io::ConeReadOptions check;
+    if (place) check.gauss_bonnet_tolerance = INFINITY;
     auto checked = io::check_targets(
         std::vector<double>(theta_hat.data(), theta_hat.data() + theta_hat.size()), "theta_hat",
-        *topo);
+        *topo, check);
     if (!checked) return error_result(checked.error().message);
     theta = std::move(checked->theta_hat);
+  }
+  pipeline::AutoConeOutcome placed;
+  if (place) {
+    auto p = pipeline::place_auto_cones(*m, *topo, theta,
+                                        detail::to_placement_settings(options.auto_cones));
+    if (!p) return error_result(p.error().message);
+    placed = std::move(*p);
+    if (options.auto_cones.optimize_angles) pipeline::free_placed_cone_angles(&placed);
+    theta = placed.theta_hat;
   }
   bool stop = false;
   s.scp.should_stop = [&stop, &options] {
@@ -157,7 +182,7 @@ Result run(const Eigen::MatrixXd& V,
                                                  rep.error().code != ErrorCode::kInternal);
   }
   Result out;
-  fill(*rep, *m, *topo, &out);
+  fill(*rep, *m, *topo, place ? &placed : nullptr, &out);
   return out;
 }
 

@@ -131,6 +131,51 @@ TEST_CASE("api.free_interior_vertices_are_optimized_cones") {
   CHECK(r.report_json.find("\"targets\"") != std::string::npos);
 }
 
+// Options::auto_cones on a closed sphere without cones: flat, the placed cones reported with
+// the placement's and the map's angles (Gauss-Bonnet: 4pi in total); with fixed angles the
+// two agree; a quantum with optimized angles is a bad option.
+TEST_CASE("api.auto_cones") {
+  const auto m = load("cube_grid.obj");
+  bdflat::Options o;
+  o.auto_cones.enabled = true;
+  CHECK(bdflat::parametrize(m.V, m.F).status == bdflat::Outcome::kError);  // no cones: no map
+  const bdflat::Result r = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
+  INFO(r.message);
+  REQUIRE(r.status == bdflat::Outcome::kFlat);
+  REQUIRE(r.placed_cones.size() >= 3);
+  CHECK(r.cone_placement_stop == "target_reached");
+  double placed = 0, final_curvature = 0;
+  for (const auto& c : r.placed_cones) {
+    placed += 2 * M_PI - c.placed_angle;
+    final_curvature += 2 * M_PI - c.final_angle;
+    CHECK(r.final_targets[c.vertex] == c.final_angle);
+  }
+  CHECK(placed == doctest::Approx(4 * M_PI).epsilon(1e-12));
+  CHECK(final_curvature == doctest::Approx(4 * M_PI).epsilon(1e-9));
+  CHECK(r.report_json.find("\"final_angles\"") != std::string::npos);
+  CHECK(r.report_json.find("\"optimized\"") != std::string::npos);
+
+  o.auto_cones.optimize_angles = false;
+  const bdflat::Result f = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
+  REQUIRE(f.status == bdflat::Outcome::kFlat);
+  REQUIRE(f.placed_cones.size() == r.placed_cones.size());
+  for (size_t i = 0; i < f.placed_cones.size(); ++i) {
+    CHECK(f.placed_cones[i].vertex == r.placed_cones[i].vertex);
+    CHECK(f.placed_cones[i].final_angle == f.placed_cones[i].placed_angle);
+  }
+  CHECK(r.distortion.sqrt_tau.max <= f.distortion.sqrt_tau.max * (1 + 1e-6));
+
+  o.auto_cones.optimize_angles = true;
+  o.auto_cones.quantum = M_PI / 2;
+  const bdflat::Result q = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
+  CHECK(q.bad_input);
+  CHECK(q.message.find("optimize_angles") != std::string::npos);
+  o.auto_cones.quantum = 0;
+  o.auto_cones.cone_sigma = 0.5;
+  CHECK(bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o).message.find("cone_sigma") !=
+        std::string::npos);
+}
+
 TEST_CASE("api.empty_theta_is_flat_interior_free_boundary") {
   const auto disk = load("grid_disk.obj");
   const bdflat::Result r = bdflat::parametrize(disk.V, disk.F);

@@ -5,8 +5,6 @@
 #include <cstdlib>
 #include <limits>
 
-#include "curvature/curvature.h"
-
 namespace bdflat::cli {
 
 const char* const kAutoConeUsage =
@@ -82,54 +80,6 @@ std::string read_auto_cone_options(const Args& args, AutoConeOptions* out) {
     return "cone placement: " + v.error().message + " (--cone-sigma, --max-cones, --cone-quantum)";
   }
   return "";
-}
-
-Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
-                                           const mesh::Topology& topo,
-                                           const std::vector<double>& given_theta,
-                                           const cone_placement::Settings& settings) {
-  auto e0 = curvature::squared_lengths_from_positions(topo, mesh.positions);
-  if (!e0) return e0.error();
-  auto r = cone_placement::place_cones(topo, *e0, given_theta, settings);
-  if (!r) return r.error();
-  nlohmann::json cones = nlohmann::json::array();
-  for (const cone_placement::Cone& c : r->cones) cones.push_back({c.vertex, c.angle});
-  nlohmann::json history = nlohmann::json::array();
-  for (const cone_placement::HistoryEntry& h : r->history) {
-    history.push_back({{"cones", h.num_cones}, {"log_range", h.log_range}});
-  }
-  AutoConeOutcome out;
-  out.report = {
-      {"method", "greedy conformal scale factor"},
-      {"settings",
-       {{"cone_sigma", settings.cone_sigma},
-        {"max_cones", settings.max_cones},
-        {"quantum", settings.quantum}}},
-      {"num_cones", r->cones.size()},
-      {"angles", "placed"},
-      {"cones", std::move(cones)},
-      {"stop_reason", cone_placement::to_string(r->stop)},
-      {"message", r->message},
-      {"target_log_range", r->target_log_range},
-      {"log_range", r->log_range},
-      {"final_log_range", r->final_log_range},
-      {"conformal_sigma_estimate", std::exp(0.5 * r->final_log_range)},
-      {"gauss_bonnet_residual", r->gauss_bonnet_residual},
-      {"factorizations", r->num_factorizations},
-      {"history", std::move(history)},
-      {"seconds", r->seconds},
-  };
-  out.theta_hat = std::move(r->theta_hat);
-  return out;
-}
-
-void free_placed_cone_angles(const AutoConeOptions& opt,
-                             const nlohmann::json& report,
-                             std::vector<double>* theta) {
-  if (!opt.optimize_angles) return;
-  for (const nlohmann::json& c : report.at("cones")) {
-    (*theta)[c.at(0).get<size_t>()] = std::numeric_limits<double>::quiet_NaN();
-  }
 }
 
 }  // namespace bdflat::cli

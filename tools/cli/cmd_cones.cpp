@@ -15,6 +15,7 @@
 #include "io/cones.h"
 #include "io/read_mesh.h"
 #include "output_check.h"
+#include "pipeline/auto_cones.h"
 #include "usage.h"
 
 namespace bdflat::cli {
@@ -101,7 +102,7 @@ int run_cones(const std::vector<std::string>& argv) {
     if (!c) return fail(c.error().message);
     given = std::move(c->theta_hat);
   }
-  auto placed = place_auto_cones(loaded->mesh, topo, given, opt.settings);
+  auto placed = pipeline::place_auto_cones(loaded->mesh, topo, given, opt.settings);
   if (!placed) return fail(placed.error().message);
   const std::string out = *a.get("-o");
   if (auto w =

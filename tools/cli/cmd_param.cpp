@@ -26,6 +26,7 @@
 #include "kernels/memory_info.h"
 #include "layout/uv_normalize.h"
 #include "output_check.h"
+#include "pipeline/auto_cones.h"
 #include "pipeline/face_bounds_file.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/report_json.h"
@@ -370,16 +371,15 @@ class ParamRun {
       theta = std::move(*t);
     }
     if (auto_cones_.enabled) {
-      auto placed = place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings);
+      auto placed = pipeline::place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings);
       if (!placed) return input_error(placed.error().message);
-      theta = std::move(placed->theta_hat);
-      cone_report_ = std::move(placed->report);
-      free_placed_cone_angles(auto_cones_, cone_report_, &theta);
-      if (auto_cones_.optimize_angles) cone_report_["angles"] = "optimized";
+      placed_ = std::move(*placed);
+      if (auto_cones_.optimize_angles) pipeline::free_placed_cone_angles(&placed_);
+      theta = placed_.theta_hat;
       if (!quiet_) {
-        std::fprintf(stderr, "auto-cones: %zu cones placed (%s)\n",
-                     cone_report_.value("cones", nlohmann::json::array()).size(),
-                     cone_report_.value("stop_reason", std::string("?")).c_str());
+        std::fprintf(stderr, "auto-cones: %zu cones placed (%s), angles %s\n", placed_.cones.size(),
+                     placed_.report.value("stop_reason", std::string("?")).c_str(),
+                     placed_.report.value("angles", std::string("?")).c_str());
       }
     }
     if (auto path = a_.get("--bounds-per-face")) {
@@ -454,14 +454,7 @@ class ParamRun {
       nlohmann::json j = pipeline::report_json(rep, topo, inputs_);
       j["uv"] = {{"units", normalize ? "unit_square" : "mesh"}, {"scale", uv_scale}};
       if (auto_cones_.enabled) {
-        // Each placed cone's angle in the map (= the placed one unless optimized).
-        nlohmann::json final_angles = nlohmann::json::array();
-        for (const nlohmann::json& c : cone_report_.at("cones")) {
-          const auto v = c.at(0).get<size_t>();
-          final_angles.push_back({v, rep.final_targets[v]});
-        }
-        j["cone_placement"] = cone_report_;
-        j["cone_placement"]["final_angles"] = std::move(final_angles);
+        j["cone_placement"] = pipeline::cone_report_with_final_angles(placed_, rep.final_targets);
       }
       if (interrupted()) {  // the hook's "stopped", named after what stopped it
         j["scp"]["stop_reason"] = "interrupted";
@@ -492,7 +485,7 @@ class ParamRun {
   pipeline::Settings s_;
   pipeline::RunInputs inputs_;
   AutoConeOptions auto_cones_;
-  nlohmann::json cone_report_;  // --auto-cones: the placement's report object
+  pipeline::AutoConeOutcome placed_;  // --auto-cones: the placed cones and their report
   bool quiet_ = false;
 };
 
