@@ -95,10 +95,15 @@ struct ScpOptions {
 // optimization chooses them, optimize_angles) or fixed at the placement's angles.
 struct AutoConeOptions {
   bool enabled = false;
-  double cone_sigma = 2.0;      // placement target (> 1)
-  int32_t max_cones = 64;       // at most this many placed cones (>= 0)
-  double quantum = 0;           // 0: exact angles; 2π/k: multiples of it (then fixed)
-  bool optimize_angles = true;  // false: the placement's angles; must be false with a quantum
+  double cone_sigma = 2.0;  // placement target (> 1)
+  int32_t max_cones = 64;   // at most this many placed cones (>= 0)
+  double quantum = 0;       // 0: exact angles; 2π/k: multiples of it (then fixed)
+  // true: the placed cones' angles are free, chosen by the optimization; false: the
+  // placement's angles. Unset: true without a quantum, false with one (quantized angles
+  // cannot be optimized: true with a quantum is an error).
+  std::optional<bool> optimize_angles;
+
+  [[nodiscard]] bool optimizes_angles() const { return optimize_angles.value_or(quantum == 0); }
 };
 
 struct Options {

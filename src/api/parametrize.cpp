@@ -150,7 +150,7 @@ Result run(const Eigen::MatrixXd& V,
   } else {
     // The placed cones complete Gauss-Bonnet; the given ones alone need not satisfy it.
     io::ConeReadOptions check;
-    if (place) check.gauss_bonnet_tolerance = INFINITY;
+    check.check_gauss_bonnet = !place;
     auto checked = io::check_targets(
         std::vector<double>(theta_hat.data(), theta_hat.data() + theta_hat.size()), "theta_hat",
         *topo, check);
@@ -163,7 +163,7 @@ Result run(const Eigen::MatrixXd& V,
                                         detail::to_placement_settings(options.auto_cones));
     if (!p) return error_result(p.error().message);
     placed = std::move(*p);
-    if (options.auto_cones.optimize_angles) pipeline::free_placed_cone_angles(&placed);
+    if (options.auto_cones.optimizes_angles()) pipeline::free_placed_cone_angles(&placed);
     theta = placed.theta_hat;
   }
   bool stop = false;

@@ -4,9 +4,10 @@
 // such that the angle sum at every targeted vertex equals its target Θ_v. Newton's method
 // on the convex SSP08 energy F(u): ∇F_v = Θ_v − Σα_v, ∇²F = L (cotangent Laplacian,
 // w_ij = ½(cot α + cot β)), with a backtracking line search.
-// Free vertices (target NaN, e.g. a free boundary) keep u_v = 0: they are not unknowns, so
-// their angle sums are whatever the metric gives (the Dirichlet problem of SSP08 §3.1 with
-// zero boundary scale; the layout is still flat because only interior flatness matters).
+// Free vertices (target NaN: a free boundary, or an interior cone whose angle is left to the
+// optimization) keep u_v = 0: they are not unknowns, so their angle sums are whatever the
+// metric gives (the Dirichlet problem of SSP08 §3.1 with zero boundary scale; the layout is
+// still flat: a free interior vertex becomes a cone at that angle, pipeline.cpp).
 // In a component in which every vertex is targeted, L is singular (constants); the lowest
 // targeted vertex of such a component is pinned at u = 0 (gauge), which is exact when the
 // targets satisfy Gauss–Bonnet (checked: |Σ(flat − Θ) − 2πχ| <= 1e-9 (1 + #vertices), else a

@@ -242,11 +242,58 @@ Status renormalize(const mesh::Topology& topo,
   return ok();
 }
 
+// A closed component whose free vertices are all interior: their angles are fixed in total
+// by Gauss-Bonnet (Σ_free K = 2πχ − Σ_prescribed K̂), and must be positive, so the total
+// free angle 2π·n_free − Σ_free K must be > 0 (a sphere with one free vertex and every other
+// at 2π has none: that vertex would need angle 0 [CLW16 Eq. 4]).
+Status free_angles_have_room(const mesh::Topology& topo,
+                             const std::string& source,
+                             const std::vector<double>& theta) {
+  const auto nc = static_cast<size_t>(topo.num_components);
+  std::vector<Sum> k_prescribed(nc);
+  std::vector<int64_t> n_free(nc, 0);
+  std::vector<uint8_t> free_boundary(nc, 0);
+  const std::vector<Index> comp = mesh::vertex_components(topo);
+  for (size_t v = 0; v < comp.size(); ++v) {
+    if (comp[v] == mesh::kInvalid) continue;
+    const auto c = static_cast<size_t>(comp[v]);
+    if (!std::isnan(theta[v])) {
+      k_prescribed[c].add(flat_angle(topo, v) - theta[v]);
+    } else if (topo.vertex_on_boundary[v] != 0) {
+      free_boundary[c] = 1;
+    } else {
+      ++n_free[c];
+    }
+  }
+  for (size_t c = 0; c < nc; ++c) {
+    if (free_boundary[c] != 0 || n_free[c] == 0) continue;
+    const double k_free = 2.0 * M_PI * topo.component_euler[c] - k_prescribed[c].value();
+    const double room = 2.0 * M_PI * static_cast<double>(n_free[c]) - k_free;
+    if (!(room > 1e-9)) {
+      return make_error(ErrorCode::kInvalidCones,
+                        source + ": component " + std::to_string(c) + " has " +
+                            std::to_string(n_free[c]) +
+                            " free interior vertices whose angles Gauss-Bonnet fixes to sum to " +
+                            fmt("%.6g", room) +
+                            " (must be > 0): the prescribed angles are too "
+                            "large for this surface");
+    }
+  }
+  return ok();
+}
+
 Status finish_gauss_bonnet(const mesh::Topology& topo,
                            const ConeReadOptions& opt,
                            const std::string& source,
                            ConeTargets* out) {
   std::vector<double> res = gauss_bonnet_residuals(topo, out->theta_hat);
+  if (!opt.check_gauss_bonnet) {
+    out->gauss_bonnet_checked = false;
+    out->component_residual = std::move(res);
+    cone_stats(topo, out);
+    return ok();
+  }
+  if (auto s = free_angles_have_room(topo, source, out->theta_hat); !s) return s;
   if (opt.renormalize) {
     if (auto s = renormalize(topo, opt, source, &res, out); !s) return s;
   }
@@ -257,7 +304,7 @@ Status finish_gauss_bonnet(const mesh::Topology& topo,
       out->gauss_bonnet_checked = false;
       out->warnings.push_back(source + ": Gauss-Bonnet cannot be checked exactly on component " +
                               std::to_string(c) +
-                              ": some of its boundary vertices are free (not prescribed)");
+                              ": some of its vertices are free (not prescribed)");
       continue;
     }
     if (std::fabs(res[c]) > opt.gauss_bonnet_tolerance) {

@@ -29,6 +29,9 @@ struct ConeReadOptions {
   bool renormalize = false;              // spread a small Gauss-Bonnet residual over the cones
   double renormalize_limit = 1e-4;       // residuals above this (radians) are errors even so
   double gauss_bonnet_tolerance = 1e-6;  // max |residual| per component (radians)
+  // false: the targets are partial and need not satisfy Gauss-Bonnet (automatic cones added
+  // later complete them); the residuals are still reported.
+  bool check_gauss_bonnet = true;
 
   [[nodiscard]] Status validate() const;
 };

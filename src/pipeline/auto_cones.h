@@ -33,7 +33,7 @@ struct AutoConeOutcome {
 void free_placed_cone_angles(AutoConeOutcome* placed);
 
 // The report object with "final_angles": [vertex, angle] of each placed cone in the map.
-[[nodiscard]] nlohmann::json cone_report_with_final_angles(const AutoConeOutcome& placed,
-                                                           const std::vector<double>& final_targets);
+[[nodiscard]] nlohmann::json cone_report_with_final_angles(
+    const AutoConeOutcome& placed, const std::vector<double>& final_targets);
 
 }  // namespace bdflat::pipeline

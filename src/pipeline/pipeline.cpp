@@ -58,7 +58,10 @@ void curvature_targets(const mesh::Topology& topo,
 
 // Report::final_targets: a free interior vertex (no curvature row: its angle was optimized
 // with the rest of the metric) takes the angle sum of the final metric e, and becomes a cone
-// of the cut when that angle is not a full turn.
+// of the cut unless that angle is within 1e-9 of 2π (then its target is 2π, as the layout
+// checks measure it). Free cone angles are our extension, not [CLW16]'s (its cones are
+// prescribed, §7): the SCP simply has no curvature row there, which only enlarges the
+// feasible set of each subproblem.
 void free_cone_angles(const mesh::Topology& topo,
                       const std::vector<double>& theta,
                       const Eigen::VectorXd& e,
@@ -72,10 +75,9 @@ void free_cone_angles(const mesh::Topology& topo,
     if (!std::isnan(theta[vs]) || topo.vertex_on_boundary[vs] != 0 || !topo.vertex_referenced[vs])
       continue;
     if (sums.size() == 0) sums = curvature::angle_sums(topo, e);
-    r->final_targets[vs] = sums[v];
-    (*is_cone)[vs] = std::abs(sums[v] - 2.0 * std::numbers::pi) > 1e-9
-                         ? layout::full_turn_flag(sums[v])
-                         : uint8_t{0};
+    const bool flat = std::abs(sums[v] - 2.0 * std::numbers::pi) <= 1e-9;
+    r->final_targets[vs] = flat ? 2.0 * std::numbers::pi : sums[v];
+    (*is_cone)[vs] = flat ? uint8_t{0} : layout::full_turn_flag(sums[v]);
     r->num_free_cones += (*is_cone)[vs] != 0 ? 1 : 0;
   }
   r->num_cones += r->num_free_cones;

@@ -134,6 +134,25 @@ TEST_CASE("api.free_interior_vertices_are_optimized_cones") {
 // Options::auto_cones on a closed sphere without cones: flat, the placed cones reported with
 // the placement's and the map's angles (Gauss-Bonnet: 4pi in total); with fixed angles the
 // two agree; a quantum with optimized angles is a bad option.
+// A free interior vertex whose angle Gauss-Bonnet forces to 0 (every other vertex of the
+// sphere at 2π) is refused before the run; given cones plus automatic ones are completed.
+TEST_CASE("api.free_vertices_need_room_and_given_cones_are_completed") {
+  const auto m = load("cube.obj");
+  Eigen::VectorXd theta = Eigen::VectorXd::Constant(m.V.rows(), 2 * M_PI);
+  theta[0] = NAN;
+  const bdflat::Result r = bdflat::parametrize(m.V, m.F, theta);
+  CHECK(r.bad_input);
+  CHECK(r.message.find("free interior vertices") != std::string::npos);
+  theta[0] = 1.5 * M_PI;  // one corner given, the placement adds the rest
+  bdflat::Options o;
+  o.auto_cones.enabled = true;
+  const bdflat::Result a = bdflat::parametrize(m.V, m.F, theta, o);
+  INFO(a.message);
+  REQUIRE(a.status == bdflat::Outcome::kFlat);
+  CHECK(a.final_targets[0] == 1.5 * M_PI);
+  CHECK_FALSE(a.placed_cones.empty());
+}
+
 TEST_CASE("api.auto_cones") {
   const auto m = load("cube_grid.obj");
   bdflat::Options o;
@@ -170,8 +189,18 @@ TEST_CASE("api.auto_cones") {
   const bdflat::Result q = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
   CHECK(q.bad_input);
   CHECK(q.message.find("optimize_angles") != std::string::npos);
+  o.auto_cones.optimize_angles.reset();  // unset with a quantum: the quantized angles, fixed
+  const bdflat::Result qp = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
+  REQUIRE(qp.status == bdflat::Outcome::kFlat);
+  for (const auto& c : qp.placed_cones) {
+    CHECK(c.final_angle == c.placed_angle);
+    CHECK(std::remainder(c.placed_angle, M_PI / 2) == doctest::Approx(0).epsilon(1e-12));
+  }
   o.auto_cones.quantum = 0;
   o.auto_cones.cone_sigma = 0.5;
+  o.auto_cones.enabled = false;  // not checked while off
+  CHECK(o.validate());
+  o.auto_cones.enabled = true;
   CHECK(bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o).message.find("cone_sigma") !=
         std::string::npos);
 }

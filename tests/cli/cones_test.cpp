@@ -126,6 +126,35 @@ TEST_CASE("cli.cones.quantum_and_max_cones") {
   CHECK(!fs::exists(two));
 }
 
+// Given cones plus automatic ones: the given file alone breaks Gauss-Bonnet (one cube
+// corner), the placed cones complete it; the given cone keeps its angle exactly.
+TEST_CASE("cli.cones.given_cones_are_completed") {
+  const std::string mesh = kData + "/cube_grid.obj", given = scratch_file("one.cones");
+  {
+    std::ofstream f(given);
+    f.precision(17);
+    f << "0 " << 1.5 * M_PI << "\n";
+  }
+  const std::string out = scratch_file("given_auto.obj"), rep = scratch_file("given_auto.json");
+  REQUIRE(run(kExe + " param " + mesh + " --cones " + given + " --auto-cones -o " + out +
+              " --report " + rep + " --quiet") == 0);
+  auto j = nlohmann::json::parse(slurp(rep));
+  CHECK(j["status"] == "flat");
+  bool has_given = false;
+  double curvature = 0;
+  for (const auto& t : j["targets"]) {
+    curvature += 2 * M_PI - t["angle"].get<double>();
+    if (t["vertex"] == 0) has_given = t["angle"].get<double>() == 1.5 * M_PI;
+  }
+  CHECK(has_given);
+  CHECK(curvature == doctest::Approx(4 * M_PI).epsilon(1e-9));
+  for (const auto& c : j["cone_placement"]["cones"]) CHECK(c[0] != 0);
+  // bdflat cones with the same given file: the written file has the given cone too.
+  const std::string cones = scratch_file("given_auto.cones");
+  REQUIRE(run(kExe + " cones " + mesh + " --cones " + given + " -o " + cones) == 0);
+  CHECK(slurp(cones).find("\n0 4.7123889803846897\n") != std::string::npos);
+}
+
 TEST_CASE("cli.cones.usage_errors") {
   const std::string mesh = kData + "/cube_grid.obj", out = scratch_file("u.cones");
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-sigma 0.5") == 2);

@@ -97,7 +97,7 @@ int run_cones(const std::vector<std::string>& argv) {
     io::ConeReadOptions ro;
     ro.one_based = a.has("--cones-one-based");
     ro.values_are_curvature = a.has("--cones-curvature");
-    ro.gauss_bonnet_tolerance = INFINITY;  // the placed cones complete Gauss-Bonnet
+    ro.check_gauss_bonnet = false;  // the placed cones complete Gauss-Bonnet
     auto c = io::read_cones(*path, topo, ro);
     if (!c) return fail(c.error().message);
     given = std::move(c->theta_hat);

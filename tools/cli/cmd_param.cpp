@@ -355,7 +355,7 @@ class ParamRun {
     if (!inputs_.cones_path.empty()) {
       io::ConeReadOptions cone_read = cone_options;
       // The placed cones complete Gauss-Bonnet; the given ones alone need not satisfy it.
-      if (auto_cones_.enabled) cone_read.gauss_bonnet_tolerance = INFINITY;
+      cone_read.check_gauss_bonnet = !auto_cones_.enabled;
       auto c = io::read_cones(inputs_.cones_path, topo, cone_read);
       if (!c) return input_error(c.error().message);
       inputs_.cones_convention = io::describe_convention(*c);
