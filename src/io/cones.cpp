@@ -354,6 +354,22 @@ Status ConeReadOptions::validate() const {
   return ok();
 }
 
+std::string sparse_cone_text(const mesh::Topology& topo,
+                             const std::vector<double>& theta_hat,
+                             const std::vector<std::string>& header) {
+  std::string s;
+  for (const std::string& line : header) s += "# " + line + "\n";
+  s += "# <vertex 0-based> <angle radians>\n";
+  char buf[64];
+  for (size_t v = 0; v < theta_hat.size(); ++v) {
+    if (std::isnan(theta_hat[v])) continue;
+    if (topo.vertex_on_boundary[v] == 0 && theta_hat[v] == 2.0 * M_PI) continue;
+    std::snprintf(buf, sizeof buf, "%zu %.17g\n", v, theta_hat[v]);
+    s += buf;
+  }
+  return s;
+}
+
 std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topo,
                                            const std::vector<double>& theta_hat) {
   const auto nc = static_cast<size_t>(topo.num_components);

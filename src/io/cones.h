@@ -93,6 +93,14 @@ Expected<ConeTargets> check_targets(std::vector<double> theta_hat,
                                     const std::string& source,
                                     const mesh::Topology& topology,
                                     const ConeReadOptions& options = ConeReadOptions{});
+// The sparse cone file `bdflat cones` and `param --save-cones` write: `header` (lines, each
+// written as "# line"), "# <vertex 0-based> <angle radians>", then one "v angle" line (17
+// significant digits: doubles round-trip) per prescribed vertex except flat (2π) interior
+// ones. read_cones reads it back exactly.
+[[nodiscard]] std::string sparse_cone_text(const mesh::Topology& topology,
+                                           const std::vector<double>& theta_hat,
+                                           const std::vector<std::string>& header);
+
 // Gauss-Bonnet residuals of per-vertex targets (NaN = free) on `topology`: per
 // component sum_int (2pi - theta) + sum_bdry (pi - theta) - 2pi chi, NaN if a vertex of the
 // component is free (its angle takes up the rest). Unreferenced vertices are ignored.

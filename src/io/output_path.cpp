@@ -3,7 +3,9 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 namespace bdflat::io {
 
@@ -25,6 +27,21 @@ Status check_output_path(const std::string& path) {
   // The writers create a temporary file in `dir` and rename it over `path`.
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     return bad("cannot write it: no permission to create files in '" + dir.string() + "'");
+  }
+  return ok();
+}
+
+Status write_text_file(const std::string& path, const std::string& text, const std::string& what) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write the " + what);
+    f << text;
+    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write the " + what);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    (void)std::remove(tmp.c_str());
+    return make_error(ErrorCode::kIo, path + ": cannot rename the " + what + " into place");
   }
   return ok();
 }

@@ -15,4 +15,11 @@ namespace bdflat::io {
 // the writer itself.)
 [[nodiscard]] Status check_output_path(const std::string& path);
 
+// Writes `text` to PATH atomically: PATH.tmp, then a rename over PATH, so a reader never sees
+// a partial file and a failed write leaves an existing PATH untouched. `what` names the file
+// in the messages ("report", "cones", ...).
+[[nodiscard]] Status write_text_file(const std::string& path,
+                                     const std::string& text,
+                                     const std::string& what);
+
 }  // namespace bdflat::io

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "cli/cli_support.h"
 
@@ -31,6 +33,24 @@ using bdflat::cli_test::slurp;
 using bdflat::cli_test::scratch_file;
 
 bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
+
+// The (vertex, angle) lines of a sparse cone file ('#' comments skipped); a line that does not
+// parse fails the test.
+std::vector<std::pair<long, double>> sparse_lines(const std::string& text) {
+  std::vector<std::pair<long, double>> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    long v = -1;
+    double t = 0;
+    const bool parsed = static_cast<bool>(ls >> v >> t);
+    REQUIRE_MESSAGE(parsed, line);
+    out.emplace_back(v, t);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -66,8 +86,9 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   // V1 with the metric. The report's targets are the map's angles; they keep Gauss-Bonnet
   // (a sphere: total curvature 4pi) and the distortion is no higher than with the placed ones.
   const std::string o = scratch_file("opt.obj"), orep = scratch_file("opt.json");
+  const std::string fc = scratch_file("final.cones");
   REQUIRE(run(kExe + " param " + mesh + " --auto-cones -o " + o + " --report " + orep +
-              " --quiet") == 0);
+              " --save-cones " + fc + " --quiet") == 0);
   auto oj = nlohmann::json::parse(slurp(orep));
   CHECK(oj["status"] == "flat");
   CHECK(oj["cone_placement"]["angles"] == "optimized");
@@ -81,6 +102,13 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   }
   CHECK(curvature == doctest::Approx(4 * M_PI).epsilon(1e-9));
   CHECK(oj["targets"].size() == fin.size());
+  // --save-cones: the report's targets, exactly, in the sparse format.
+  const auto saved = sparse_lines(slurp(fc));
+  REQUIRE(saved.size() == oj["targets"].size());
+  for (size_t i = 0; i < saved.size(); ++i) {
+    CHECK(saved[i].first == oj["targets"][i]["vertex"].get<long>());
+    CHECK(saved[i].second == oj["targets"][i]["angle"].get<double>());
+  }
   CHECK(oj["summary"]["max_sqrt_tau"].get<double>() <=
         j["summary"]["max_sqrt_tau"].get<double>() * (1 + 1e-6));
 
@@ -90,14 +118,7 @@ TEST_CASE("cli.cones.auto_cones_flat_verified_and_file_round_trip") {
   }
   CHECK(run("python3 " + kVerify + " " + mesh + " " + a + " --angle-tol 1e-8 --cones " + cones) ==
         0);
-  // The optimized map against its own final angles (the report's targets).
-  const std::string fc = scratch_file("final.cones");
-  {
-    std::ofstream f(fc);
-    f.precision(17);
-    for (const auto& t : oj["targets"])
-      f << t["vertex"].get<long>() << " " << t["angle"].get<double>() << "\n";
-  }
+  // The optimized map against its own final angles (--save-cones).
   CHECK(run("python3 " + kVerify + " " + mesh + " " + o + " --angle-tol 1e-8 --cones " + fc) == 0);
 }
 
@@ -106,20 +127,9 @@ TEST_CASE("cli.cones.quantum_and_max_cones") {
   const std::string cones = scratch_file("q.cones");
   REQUIRE(run(kExe + " cones " + mesh + " -o " + cones + " --cone-quantum pi/2 --cone-sigma 1.2") ==
           0);
-  std::istringstream in(slurp(cones));
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    long v = 0;
-    double t = 0;
-    const bool parsed = static_cast<bool>(ls >> v >> t);
-    REQUIRE(parsed);
-    CHECK(t == doctest::Approx(1.5 * M_PI));  // the cube's corners
-    ++n;
-  }
-  CHECK(n == 8);
+  const auto lines = sparse_lines(slurp(cones));
+  for (const auto& [v, t] : lines) CHECK(t == doctest::Approx(1.5 * M_PI));  // the cube's corners
+  CHECK(lines.size() == 8);
   // A sphere cannot be flattened with 2 cones of positive angle >= pi/4: exit 1, and no file.
   const std::string two = scratch_file("two.cones");
   CHECK(run(kExe + " cones " + mesh + " -o " + two + " --max-cones 2") == 1);

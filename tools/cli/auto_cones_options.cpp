@@ -21,7 +21,9 @@ const char* const kConeAngleUsage =
     "  --cone-angles A       optimized (default): the placed cones' angles are free, chosen\n"
     "                        by the variant's optimization with the metric (the report's\n"
     "                        targets give them); placed: fixed at the placement's angles\n"
-    "                        (always so with --cone-quantum)\n";
+    "                        (always so with --cone-quantum)\n"
+    "  --save-cones FILE     the map's cones in the sparse format (optimized angles included),\n"
+    "                        for --cones in a later run; written also when not flat\n";
 
 void add_auto_cone_options(ArgSpec* spec) {
   spec->flags.insert("--auto-cones");

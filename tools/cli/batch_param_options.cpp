@@ -48,8 +48,9 @@ const std::vector<ParamOption>& per_model_param_options() {
 
 const std::vector<std::string>& batch_controlled_param_options() {
   static const std::vector<std::string> opts{
-      "-o",      "--report",      "--quiet",     "--threads", "--time-limit", "--variant",
-      "--cones", "--save-metric", "--dump-socp", "--help",    "-h",           "--help-all"};
+      "-o",        "--report", "--quiet",       "--threads",    "--time-limit",
+      "--variant", "--cones",  "--save-metric", "--save-cones", "--dump-socp",
+      "--help",    "-h",       "--help-all"};
   return opts;
 }
 

@@ -4,7 +4,6 @@
 // file and renamed into place. Exit codes: 0 written, 1 failed, 2 usage error.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "auto_cones_options.h"
 #include "command.h"
 #include "io/cones.h"
+#include "io/output_path.h"
 #include "io/read_mesh.h"
 #include "output_check.h"
 #include "pipeline/auto_cones.h"
@@ -36,39 +36,16 @@ int usage_error(const std::string& msg) { return cli::usage_error("cones", msg);
 
 int fail(const std::string& msg) { return failure("cones", msg); }
 
-Status write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write");
-    f << text;
-    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return make_error(ErrorCode::kIo, path + ": cannot rename into place");
-  }
-  return ok();
-}
-
-// The sparse file: a comment header, then every prescribed vertex except flat interior
-// ones, with 17 significant digits (doubles round-trip exactly).
+// The sparse file: the mesh, the placement's summary, then the targets (io/cones.h).
 std::string cone_file_text(const std::string& mesh_path,
                            const mesh::Topology& topo,
                            const std::vector<double>& theta,
                            const nlohmann::json& report) {
-  std::string s = "# bdflat cones: " + mesh_path + "\n# " +
-                  std::to_string(report["num_cones"].get<size_t>()) + " placed cones, stop " +
-                  report["stop_reason"].get<std::string>() + ": " +
-                  report["message"].get<std::string>() + "\n# <vertex 0-based> <angle radians>\n";
-  const double two_pi = 2 * std::acos(-1.0);
-  char buf[64];
-  for (size_t v = 0; v < theta.size(); ++v) {
-    if (std::isnan(theta[v])) continue;
-    if (topo.vertex_on_boundary[v] == 0 && theta[v] == two_pi) continue;
-    std::snprintf(buf, sizeof buf, "%zu %.17g\n", v, theta[v]);
-    s += buf;
-  }
-  return s;
+  return io::sparse_cone_text(
+      topo, theta,
+      {"bdflat cones: " + mesh_path,
+       std::to_string(report["num_cones"].get<size_t>()) + " placed cones, stop " +
+           report["stop_reason"].get<std::string>() + ": " + report["message"].get<std::string>()});
 }
 
 int run_cones(const std::vector<std::string>& argv) {
@@ -105,15 +82,17 @@ int run_cones(const std::vector<std::string>& argv) {
   auto placed = pipeline::place_auto_cones(loaded->mesh, topo, given, opt.settings);
   if (!placed) return fail(placed.error().message);
   const std::string out = *a.get("-o");
-  if (auto w =
-          write_text(out, cone_file_text(a.positional[0], topo, placed->theta_hat, placed->report));
+  if (auto w = io::write_text_file(
+          out, cone_file_text(a.positional[0], topo, placed->theta_hat, placed->report), "cones");
       !w) {
     return fail(w.error().message);
   }
   if (auto path = a.get("--report")) {
     nlohmann::json j = {{"mesh", a.positional[0]}, {"output", out}};
     j["cone_placement"] = placed->report;
-    if (auto w = write_text(*path, j.dump(2) + "\n"); !w) return fail(w.error().message);
+    if (auto w = io::write_text_file(*path, j.dump(2) + "\n", "report"); !w) {
+      return fail(w.error().message);
+    }
   }
   std::fprintf(stderr, "bdflat cones: %zu cones (%s: %s), %.3fs -> %s\n",
                placed->report["num_cones"].get<size_t>(),

@@ -8,7 +8,6 @@
 // SIGTERM (the run stops at its next safe point and writes what it reached, interrupt.h).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,6 +20,7 @@
 #include "interrupt.h"
 #include "io/cones.h"
 #include "io/metric_file.h"
+#include "io/output_path.h"
 #include "io/read_mesh.h"
 #include "io/uv_obj.h"
 #include "kernels/memory_info.h"
@@ -192,17 +192,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
 }
 
 Status write_json(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write report");
-    f << j.dump(2) << "\n";
-    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write report");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return make_error(ErrorCode::kIo, path + ": cannot rename the report into place");
-  }
-  return ok();
+  return io::write_text_file(path, j.dump(2) + "\n", "report");
 }
 
 ArgSpec param_spec() {
@@ -226,6 +216,7 @@ ArgSpec param_spec() {
                   "-o",
                   "--report",
                   "--save-metric",
+                  "--save-cones",
                   "--initial-metric",
                   "--threads",
                   "--max-iterations",
@@ -338,7 +329,8 @@ class ParamRun {
  private:
   int run_guarded(const io::ConeReadOptions& cone_options) {
     // Before the run: a result that cannot be saved is found out now, not after the solve.
-    if (std::string e = unwritable_output(a_, {"-o", "--report", "--save-metric"}); !e.empty()) {
+    if (std::string e = unwritable_output(a_, {"-o", "--report", "--save-metric", "--save-cones"});
+        !e.empty()) {
       return input_error(e);
     }
     io::ReadOptions read_options;
@@ -440,6 +432,13 @@ class ParamRun {
     const OutputScope writing;  // a second signal now waits for the outputs to be complete
     if (auto path = a_.get("--save-metric")) {
       if (auto w = io::write_metric(*path, topo, rep.scp.e); !w) return fail(w.error().message);
+    }
+    if (auto path = a_.get("--save-cones")) {  // the map's cones, optimized angles included
+      const std::string text = io::sparse_cone_text(
+          topo, rep.final_targets,
+          {"bdflat param: " + inputs_.mesh_path + " (" + scp::to_string(rep.status) + ")",
+           std::to_string(rep.num_cones) + " cones of the map"});
+      if (auto w = io::write_text_file(*path, text, "cones"); !w) return fail(w.error().message);
     }
     const bool flat = rep.status == pipeline::Status::kFlat;
     const std::string out = *a_.get("-o");
