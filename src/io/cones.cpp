@@ -102,8 +102,14 @@ Expected<ConeFormat> detect_format(const std::vector<Record>& recs,
                     "cannot recognize the cone file format: lines have 1 and 2 columns mixed");
 }
 
+// A number, or the word "free" (NaN: the vertex gets no target; an interior one becomes a
+// cone whose angle the parametrization chooses).
 Status parse_value(
     const Record& r, std::string_view tok, const std::string& source, Index v, double* out) {
+  if (tok == "free") {
+    *out = kNaN;
+    return ok();
+  }
   if (!detail::parse_double(tok, out)) {
     return cone_error(source, r.line,
                       "vertex " + std::to_string(v) + ": non-numeric value " + quote(tok));
@@ -493,6 +499,10 @@ Expected<ConeTargets> parse_cones(std::string_view text,
       continue;
     }
     double th = given[v];
+    if (std::isnan(th) && given_line[v] != 0) {  // listed as "free"
+      out.num_free += 1;
+      continue;
+    }
     if (std::isnan(th)) {
       if (topo.vertex_on_boundary[v] != 0) continue;  // free boundary vertex
       th = 2.0 * M_PI;                                // unlisted interior: flat

@@ -38,7 +38,8 @@ struct ConeReadOptions {
 
 struct ConeTargets {
   // Per vertex: target angle sum (radians). Quiet NaN where the vertex is free (a
-  // boundary vertex the file does not give, or an unreferenced vertex).
+  // boundary vertex the file does not give, a vertex it lists as "free", or an unreferenced
+  // vertex).
   std::vector<double> theta_hat;
   std::vector<uint8_t> prescribed;        // 1 where theta_hat is a constraint (== !isnan)
   ConeFormat format = ConeFormat::kAuto;  // the layout actually read
@@ -46,13 +47,14 @@ struct ConeTargets {
   bool values_are_curvature = false;      // the file's values were read as curvatures
   std::vector<size_t> source_line;        // per vertex: its line in the file (0 = not listed)
   mesh::Index num_prescribed = 0;
+  mesh::Index num_free = 0;  // vertices the file lists as "free" (no target)
   // Cones: prescribed vertices whose target differs from the flat value (2pi interior,
   // pi boundary) by more than 1e-9.
   mesh::Index num_cones = 0;
   double min_cone_angle = 0;  // over cones; NaN if there are none
   double max_cone_angle = 0;
-  // Per component sum(K_hat) - 2pi chi, after renormalization; NaN where some boundary
-  // vertex is free (Gauss-Bonnet cannot be checked exactly there).
+  // Per component sum(K_hat) - 2pi chi, after renormalization; NaN where some vertex is
+  // free (Gauss-Bonnet cannot be checked exactly there).
   std::vector<double> component_residual;
   bool gauss_bonnet_checked = false;  // true iff every component could be checked
   double gauss_bonnet_residual = 0;   // max |component_residual| over checked components

@@ -165,6 +165,36 @@ TEST_CASE("cli.cones.given_cones_are_completed") {
   CHECK(slurp(cones).find("\n0 4.7123889803846897\n") != std::string::npos);
 }
 
+// A cone file that lists the cube's 8 corners as "free": flat, the corners are cones at the
+// angles the run chose (--save-cones), Gauss-Bonnet 4pi, verify_uv accepts the map with them.
+TEST_CASE("cli.cones.free_vertices_in_a_cone_file") {
+  const std::string mesh = kData + "/cube.obj", free_file = scratch_file("free.cones");
+  {
+    std::ifstream th(kData + "/cube_Th_hat");
+    std::ofstream f(free_file);
+    double t = 0;
+    long v = 0;
+    while (th >> t) {
+      if (std::abs(t - 2 * M_PI) > 1e-9) f << v << " free\n";
+      ++v;
+    }
+  }
+  const std::string out = scratch_file("free.obj"), saved = scratch_file("free_saved.cones");
+  std::string log;
+  REQUIRE(run(kExe + " param " + mesh + " --cones " + free_file + " -o " + out + " --save-cones " +
+                  saved,
+              &log) == 0);
+  CHECK(log.find("8 free") != std::string::npos);
+  const auto cones = sparse_lines(slurp(saved));
+  REQUIRE(cones.size() == 8);
+  double curvature = 0;
+  for (const auto& c : cones) curvature += 2 * M_PI - c.second;
+  CHECK(curvature == doctest::Approx(4 * M_PI).epsilon(1e-9));
+  if (!have_verifier()) return;
+  CHECK(run("python3 " + kVerify + " " + mesh + " " + out + " --angle-tol 1e-8 --cones " + saved) ==
+        0);
+}
+
 TEST_CASE("cli.cones.usage_errors") {
   const std::string mesh = kData + "/cube_grid.obj", out = scratch_file("u.cones");
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-sigma 0.5") == 2);

@@ -97,6 +97,30 @@ TEST_CASE("io.cones.sparse_tetrahedron") {
   CHECK(d.num_cones == 3);
 }
 
+// "free" instead of a value: no target there (NaN, not prescribed), in both layouts;
+// Gauss-Bonnet is then unchecked for the component, but the free angles need room.
+TEST_CASE("io.cones.free_keyword") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  const std::string pi = num(M_PI);
+  const ConeTargets a = parse_ok("0 " + pi + "\n1 " + pi + "\n2 " + pi + "\n3 free\n", t);
+  CHECK(std::isnan(a.theta_hat[3]));
+  CHECK(a.prescribed[3] == 0);
+  CHECK(a.num_free == 1);
+  CHECK(a.num_prescribed == 3);
+  CHECK_FALSE(a.gauss_bonnet_checked);
+  // Th_hat layout too.
+  const ConeTargets b = parse_ok(pi + "\nfree\n" + pi + "\n" + pi + "\n", t);
+  CHECK(std::isnan(b.theta_hat[1]));
+  CHECK(b.num_free == 1);
+  // Two free corners with the other two at 3.5pi (curvature -1.5pi each): by Gauss-Bonnet
+  // the free ones carry curvature 4pi + 3pi = 7pi, more than their 2 * 2pi: an error.
+  const std::string big = num(3.5 * M_PI);
+  const std::string e = parse_err("0 " + big + "\n1 " + big + "\n2 free\n3 free\n", t);
+  CHECK(e.find("free interior vertices") != std::string::npos);
+  CHECK(parse_err("0 fre\n1 " + pi + "\n2 " + pi + "\n3 " + pi + "\n", t).find("non-numeric") !=
+        std::string::npos);
+}
+
 TEST_CASE("io.cones.boundary_free_and_prescribed") {
   const mesh::Topology t = topo_of("grid_disk.obj");  // 5x5 vertices, vertex 0 a corner
   // Sparse: boundary vertices not listed are free: Gauss-Bonnet not checkable.

@@ -111,6 +111,7 @@ nlohmann::json cones_json(const std::string& file,
   return {{"file", file},
           {"format", io::to_string(c.format)},
           {"prescribed", c.num_prescribed},
+          {"free", c.num_free},
           {"count", c.num_cones},
           {"min_angle", num_or_null(c.min_cone_angle)},
           {"max_angle", num_or_null(c.max_cone_angle)},
@@ -147,6 +148,10 @@ void print_text(const nlohmann::json& j) {
                 c["file"].get<std::string>().c_str(), c["convention"].get<std::string>().c_str());
     std::printf("prescribed vertices   %d\ncones                 %d\n", c["prescribed"].get<int>(),
                 c["count"].get<int>());
+    if (c["free"].get<int>() > 0) {
+      std::printf("free vertices         %d (listed 'free': angles chosen by param)\n",
+                  c["free"].get<int>());
+    }
     if (!c["min_angle"].is_null()) {
       std::printf("min cone angle        %.17g (%.6g pi)\nmax cone angle        %.17g (%.6g pi)\n",
                   c["min_angle"].get<double>(), c["min_angle"].get<double>() / M_PI,
@@ -159,7 +164,7 @@ void print_text(const nlohmann::json& j) {
     if (c["gauss_bonnet_checked"].get<bool>()) {
       std::printf("gauss-bonnet residual %.3e\n", c["gauss_bonnet_residual"].get<double>());
     } else {
-      std::printf("gauss-bonnet residual not checkable (free boundary vertices)\n");
+      std::printf("gauss-bonnet residual not checkable (free vertices)\n");
     }
     if (c["renormalized_by"].get<double>() > 0) {
       std::printf("renormalized by       %.3e\n", c["renormalized_by"].get<double>());

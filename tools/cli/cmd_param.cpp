@@ -290,8 +290,10 @@ void print_row(const scp::IterationRecord& r, double flat_tol) {
 // "cones: FILE: <convention>" and the first few cones with the file line each came from, so a
 // wrong index base or value kind shows before the run (issue 16: kitten cones one vertex off).
 void print_cones(const std::string& path, const io::ConeTargets& c, const mesh::Topology& topo) {
-  std::fprintf(stderr, "cones: %s: %s; %d prescribed vertices, %d cones\n", path.c_str(),
+  std::fprintf(stderr, "cones: %s: %s; %d prescribed vertices, %d cones", path.c_str(),
                io::describe_convention(c).c_str(), c.num_prescribed, c.num_cones);
+  if (c.num_free > 0) std::fprintf(stderr, ", %d free (angles chosen by the run)", c.num_free);
+  std::fputc('\n', stderr);
   const std::vector<mesh::Index> first = io::first_cones(c, topo, 5);
   for (mesh::Index v : first) {
     const auto sv = static_cast<size_t>(v);
