@@ -10,6 +10,8 @@ const char* to_string(ErrorCode code) noexcept {
       return "io";
     case ErrorCode::kParse:
       return "parse";
+    case ErrorCode::kPolygonFace:
+      return "polygon_face";
     case ErrorCode::kInvalidMesh:
       return "invalid_mesh";
     case ErrorCode::kInvalidCones:

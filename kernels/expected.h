@@ -14,6 +14,7 @@ enum class ErrorCode {
   kInvalidArgument,  // a setting or argument out of range
   kIo,               // file missing, unreadable, or unwritable
   kParse,            // malformed or truncated file
+  kPolygonFace,      // a face with more than 3 vertices (the readers can fan-triangulate)
   kInvalidMesh,      // non-manifold, non-orientable, degenerate, ...
   kInvalidCones,     // cone file malformed, missing vertices, Gauss-Bonnet violated
   kNumerical,        // factorization or solve failed (e.g. out of memory)

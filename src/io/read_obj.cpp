@@ -43,8 +43,8 @@ struct ObjParser {
   size_t max_polygon = 0;
   std::vector<int64_t> corner_v, corner_vt;  // scratch
 
-  Error err(size_t line, const std::string& what) const {
-    return error_at(ErrorCode::kParse, source, line, what);
+  Error err(size_t line, const std::string& what, ErrorCode code = ErrorCode::kParse) const {
+    return error_at(code, source, line, what);
   }
 
   // 1-based or negative OBJ index -> 0-based; false if 0 or not an integer.
@@ -88,8 +88,10 @@ struct ObjParser {
   Status face(const std::vector<std::string_view>& tok, size_t line) {
     const size_t n = tok.size() - 1;
     if (n > 3 && !triangulate) {
-      return err(line, "polygon face with " + std::to_string(n) +
-                           " vertices (only triangles are supported)");
+      return err(
+          line,
+          "polygon face with " + std::to_string(n) + " vertices (only triangles are supported)",
+          ErrorCode::kPolygonFace);
     }
     if (n < 3) return err(line, "face with " + std::to_string(n) + " vertices (need 3)");
     std::vector<int64_t>& v = corner_v;

@@ -64,8 +64,8 @@ class OffParser {
     }
     return false;
   }
-  Error err(const std::string& what) const {
-    return error_at(ErrorCode::kParse, source_, cursor_.line_number(), what);
+  Error err(const std::string& what, ErrorCode code = ErrorCode::kParse) const {
+    return error_at(code, source_, cursor_.line_number(), what);
   }
   Error eof(const std::string& what) const {
     return error_at(ErrorCode::kParse, source_, cursor_.line_number(),
@@ -115,8 +115,9 @@ class OffParser {
     if (!detail::parse_int(tok_[0], &n))
       return err("non-numeric face vertex count " + quote(tok_[0]));
     if (n > 3 && !triangulate_) {
-      return err("polygon face with " + std::to_string(n) +
-                 " vertices (only triangles are supported)");
+      return err(
+          "polygon face with " + std::to_string(n) + " vertices (only triangles are supported)",
+          ErrorCode::kPolygonFace);
     }
     if (n < 3) return err("face with " + std::to_string(n) + " vertices (need 3)");
     const auto nn = static_cast<size_t>(n);

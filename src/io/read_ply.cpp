@@ -154,8 +154,8 @@ class BodyReader {
   }
 
  private:
-  Error fail(const std::string& what) const {
-    return make_error(ErrorCode::kParse, src_.where(source_) + ": " + what);
+  Error fail(const std::string& what, ErrorCode code = ErrorCode::kParse) const {
+    return make_error(code, src_.where(source_) + ": " + what);
   }
   Status get(PlyType t, Value* v, const PlyElement& el, size_t i) {
     const std::string e = src_.read(t, v);
@@ -236,11 +236,14 @@ class BodyReader {
         }
         Value v;
         if (auto s = get(p.count_type, &v, el, i); !s) return s;
-        if (v.i < 3 || (v.i > 3 && !triangulate_)) {
-          return fail("face " + std::to_string(i) + ": " +
-                      (v.i > 3 ? "polygon face with " + std::to_string(v.i) +
-                                     " vertices (only triangles are supported)"
-                               : "face with " + std::to_string(v.i) + " vertices (need 3)"));
+        if (v.i > 3 && !triangulate_) {
+          return fail("face " + std::to_string(i) + ": polygon face with " + std::to_string(v.i) +
+                          " vertices (only triangles are supported)",
+                      ErrorCode::kPolygonFace);
+        }
+        if (v.i < 3) {
+          return fail("face " + std::to_string(i) + ": face with " + std::to_string(v.i) +
+                      " vertices (need 3)");
         }
         const auto n = static_cast<size_t>(v.i);
         corners_.resize(n);

@@ -267,8 +267,19 @@ TEST_CASE("io.read_mesh.triangulate_polygons") {
   auto ply = read_mesh(kData + "/bad/polygon_face.ply", opt);
   REQUIRE(ply.has_value());
   CHECK(ply->faces.size() == 2);
-  // The default stays strict.
-  CHECK_FALSE(read_mesh(kData + "/bad/polygon_face.ply").has_value());
+  // The default stays strict, with its own error code in every reader (the CLI names
+  // --triangulate from it).
+  auto code = [](const Expected<mesh::Mesh>& r) {
+    REQUIRE_FALSE(r.has_value());
+    return r.error().code;
+  };
+  CHECK(code(read_mesh(kData + "/bad/polygon_face.ply")) == ErrorCode::kPolygonFace);
+  CHECK(code(read_mesh(kData + "/bad/polygon_face.obj")) == ErrorCode::kPolygonFace);
+  CHECK(code(parse_off("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "mem.off")) ==
+        ErrorCode::kPolygonFace);
+  // A face with too few vertices is a parse error, not a polygon.
+  CHECK(code(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n2 0 1\n", "mem.off")) ==
+        ErrorCode::kParse);
 }
 
 TEST_CASE("io.read_mesh.halftunnel_quads") {

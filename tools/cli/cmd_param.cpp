@@ -340,7 +340,7 @@ class ParamRun {
     auto loaded = io::load_mesh(inputs_.mesh_path, read_options);
     if (!loaded) {
       const std::string& m = loaded.error().message;
-      const bool polygon = m.find(": polygon face with ") != std::string::npos;
+      const bool polygon = loaded.error().code == ErrorCode::kPolygonFace;
       return input_error(polygon ? m + " (--triangulate fans polygons into triangles)" : m);
     }
     for (const auto& w : loaded->mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
