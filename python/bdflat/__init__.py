@@ -90,8 +90,6 @@ def parametrize(V, F, theta=None, variant="v1", max_sigma=None, min_sigma=None, 
     quantum, or "placed"); `placed_cones` lists them."""
     theta = np.zeros(0) if theta is None else np.asarray(theta, dtype=float)
     quantum = 0.0 if cone_quantum is None else float(cone_quantum)
-    if cone_angles is None:
-        cone_angles = "placed" if quantum != 0 else "optimized"
     d = _bdflat.parametrize(np.asarray(V, dtype=float), np.asarray(F, dtype=np.int32), theta,
                             variant, max_sigma, min_sigma, max_k, threads, time_limit,
                             max_iterations, progress, auto_cones, cone_sigma, max_cones,

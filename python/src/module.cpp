@@ -125,17 +125,19 @@ py::dict parametrize(const Eigen::MatrixXd& V,
                      double cone_sigma,
                      int max_cones,
                      double cone_quantum,
-                     const std::string& cone_angles) {
+                     const std::optional<std::string>& cone_angles) {
   bdflat::Options o;
   o.auto_cones.enabled = auto_cones;
   o.auto_cones.cone_sigma = cone_sigma;
   o.auto_cones.max_cones = max_cones;
   o.auto_cones.quantum = cone_quantum;
-  if (cone_angles != "optimized" && cone_angles != "placed") {
-    throw py::value_error("cone_angles must be 'optimized' or 'placed' (got '" + cone_angles +
-                          "')");
+  if (cone_angles) {  // None: bdflat::AutoConeOptions' default (placed iff a quantum)
+    if (*cone_angles != "optimized" && *cone_angles != "placed") {
+      throw py::value_error("cone_angles must be 'optimized' or 'placed' (got '" + *cone_angles +
+                            "')");
+    }
+    o.auto_cones.optimize_angles = *cone_angles == "optimized";
   }
-  o.auto_cones.optimize_angles = cone_angles == "optimized";
   o.variant = variant_of(variant);
   o.max_sigma = max_sigma;
   o.min_sigma = min_sigma;

@@ -132,13 +132,15 @@ bdflat::Status Options::validate() const {
     return bad("reference_fuv must have 3 columns (got " + std::to_string(reference_fuv.cols()) +
                ")");
   }
-  if (auto st = detail::to_placement_settings(auto_cones).validate(); auto_cones.enabled && !st) {
-    return bad("auto_cones: " + st.error().message);
-  }
-  if (auto_cones.enabled && auto_cones.optimizes_angles() && auto_cones.quantum != 0) {
-    return bad(
-        "auto_cones: optimize_angles must be false with a quantum (quantized angles stay "
-        "placed)");
+  if (auto_cones.enabled) {
+    if (auto st = detail::to_placement_settings(auto_cones).validate(); !st) {
+      return bad("auto_cones: " + st.error().message);
+    }
+    if (auto_cones.optimizes_angles() && auto_cones.quantum != 0) {
+      return bad(
+          "auto_cones: optimize_angles must be false with a quantum (quantized angles stay "
+          "placed)");
+    }
   }
   pipeline::Settings s;
   return detail::to_settings(*this, -1, &s);

@@ -160,10 +160,10 @@ Result run(const Eigen::MatrixXd& V,
   pipeline::AutoConeOutcome placed;
   if (place) {
     auto p = pipeline::place_auto_cones(*m, *topo, theta,
-                                        detail::to_placement_settings(options.auto_cones));
+                                        detail::to_placement_settings(options.auto_cones),
+                                        options.auto_cones.optimizes_angles());
     if (!p) return error_result(p.error().message);
     placed = std::move(*p);
-    if (options.auto_cones.optimizes_angles()) pipeline::free_placed_cone_angles(&placed);
     theta = placed.theta_hat;
   }
   bool stop = false;

@@ -192,6 +192,36 @@ double flat_angle(const mesh::Topology& topo, size_t v) {
   return topo.vertex_on_boundary[v] != 0 ? M_PI : 2.0 * M_PI;
 }
 
+// Per component: Σ K̂ over the prescribed vertices − 2πχ (K̂ = flat − θ̂ [CLW16 Eq. 4]), and
+// the free (NaN) vertices it has, interior and on the boundary. Unreferenced vertices are
+// ignored.
+struct ComponentTally {
+  Sum residual_without_free;
+  int64_t free_interior = 0;
+  bool free_boundary = false;
+};
+
+std::vector<ComponentTally> component_tally(const mesh::Topology& topo,
+                                            const std::vector<double>& theta) {
+  std::vector<ComponentTally> t(static_cast<size_t>(topo.num_components));
+  const std::vector<Index> comp = mesh::vertex_components(topo);
+  for (size_t v = 0; v < comp.size(); ++v) {
+    if (comp[v] == mesh::kInvalid) continue;
+    ComponentTally& c = t[static_cast<size_t>(comp[v])];
+    if (!std::isnan(theta[v])) {
+      c.residual_without_free.add(flat_angle(topo, v) - theta[v]);
+    } else if (topo.vertex_on_boundary[v] != 0) {
+      c.free_boundary = true;
+    } else {
+      ++c.free_interior;
+    }
+  }
+  for (size_t c = 0; c < t.size(); ++c) {
+    t[c].residual_without_free.add(-2.0 * M_PI * topo.component_euler[c]);
+  }
+  return t;
+}
+
 void cone_stats(const mesh::Topology& topo, ConeTargets* out) {
   out->num_prescribed = out->num_cones = 0;
   out->min_cone_angle = out->max_cone_angle = kNaN;
@@ -255,30 +285,17 @@ Status renormalize(const mesh::Topology& topo,
 Status free_angles_have_room(const mesh::Topology& topo,
                              const std::string& source,
                              const std::vector<double>& theta) {
-  const auto nc = static_cast<size_t>(topo.num_components);
-  std::vector<Sum> k_prescribed(nc);
-  std::vector<int64_t> n_free(nc, 0);
-  std::vector<uint8_t> free_boundary(nc, 0);
-  const std::vector<Index> comp = mesh::vertex_components(topo);
-  for (size_t v = 0; v < comp.size(); ++v) {
-    if (comp[v] == mesh::kInvalid) continue;
-    const auto c = static_cast<size_t>(comp[v]);
-    if (!std::isnan(theta[v])) {
-      k_prescribed[c].add(flat_angle(topo, v) - theta[v]);
-    } else if (topo.vertex_on_boundary[v] != 0) {
-      free_boundary[c] = 1;
-    } else {
-      ++n_free[c];
-    }
-  }
-  for (size_t c = 0; c < nc; ++c) {
-    if (free_boundary[c] != 0 || n_free[c] == 0) continue;
-    const double k_free = 2.0 * M_PI * topo.component_euler[c] - k_prescribed[c].value();
-    const double room = 2.0 * M_PI * static_cast<double>(n_free[c]) - k_free;
+  const std::vector<ComponentTally> tally = component_tally(topo, theta);
+  for (size_t c = 0; c < tally.size(); ++c) {
+    const ComponentTally& t = tally[c];
+    if (t.free_boundary || t.free_interior == 0) continue;
+    // Σ_free K = 2πχ − Σ_prescribed K̂ = −residual.
+    const double room =
+        2.0 * M_PI * static_cast<double>(t.free_interior) + t.residual_without_free.value();
     if (!(room > 1e-9)) {
       return make_error(ErrorCode::kInvalidCones,
                         source + ": component " + std::to_string(c) + " has " +
-                            std::to_string(n_free[c]) +
+                            std::to_string(t.free_interior) +
                             " free interior vertices whose angles Gauss-Bonnet fixes to sum to " +
                             fmt("%.6g", room) +
                             " (must be > 0): the prescribed angles are too "
@@ -378,23 +395,10 @@ std::string sparse_cone_text(const mesh::Topology& topo,
 
 std::vector<double> gauss_bonnet_residuals(const mesh::Topology& topo,
                                            const std::vector<double>& theta_hat) {
-  const auto nc = static_cast<size_t>(topo.num_components);
-  std::vector<Sum> sums(nc);
-  std::vector<uint8_t> has_free(nc, 0);
-  const std::vector<Index> comp = mesh::vertex_components(topo);
-  for (size_t v = 0; v < comp.size(); ++v) {
-    if (comp[v] == mesh::kInvalid) continue;
-    const auto c = static_cast<size_t>(comp[v]);
-    if (std::isnan(theta_hat[v])) {
-      has_free[c] = 1;  // its angle absorbs the rest of the total curvature
-      continue;
-    }
-    sums[c].add(flat_angle(topo, v) - theta_hat[v]);  // K_hat(v) [CLW16 Eq. 4]
-  }
-  std::vector<double> res(nc);
-  for (size_t c = 0; c < nc; ++c) {
-    sums[c].add(-2.0 * M_PI * topo.component_euler[c]);
-    res[c] = has_free[c] != 0 ? kNaN : sums[c].value();
+  std::vector<double> res;
+  for (const ComponentTally& t : component_tally(topo, theta_hat)) {
+    const bool has_free = t.free_boundary || t.free_interior > 0;  // its angle takes the rest
+    res.push_back(has_free ? kNaN : t.residual_without_free.value());
   }
   return res;
 }

@@ -5,10 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <unordered_map>
 #include <vector>
 
+#include "io/output_path.h"
 #include "io/text_scan.h"
 
 namespace bdflat::io {
@@ -146,16 +146,7 @@ Status write_metric(const std::string& path, const mesh::Topology& topo, const E
                                                        " values for " +
                                                        std::to_string(topo.num_edges) + " edges");
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << format_metric(topo, e);
-    if (!f) return make_error(ErrorCode::kIo, tmp + ": cannot write the metric");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return make_error(ErrorCode::kIo, path + ": cannot rename the metric into place");
-  }
-  return ok();
+  return write_text_file(path, format_metric(topo, e), "metric");
 }
 
 Expected<Eigen::VectorXd> parse_metric(std::string_view text,

@@ -37,7 +37,11 @@ Status write_text_file(const std::string& path, const std::string& text, const s
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) return make_error(ErrorCode::kIo, path + ": cannot write the " + what);
     f << text;
-    if (!f) return make_error(ErrorCode::kIo, path + ": cannot write the " + what);
+    f.flush();
+    if (!f) {
+      (void)std::remove(tmp.c_str());
+      return make_error(ErrorCode::kIo, path + ": cannot write the " + what);
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     (void)std::remove(tmp.c_str());

@@ -11,7 +11,8 @@ namespace bdflat::pipeline {
 Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
                                            const mesh::Topology& topo,
                                            const std::vector<double>& given_theta,
-                                           const cone_placement::Settings& settings) {
+                                           const cone_placement::Settings& settings,
+                                           bool optimize_angles) {
   auto e0 = curvature::squared_lengths_from_positions(topo, mesh.positions);
   if (!e0) return e0.error();
   auto r = cone_placement::place_cones(topo, *e0, given_theta, settings);
@@ -30,7 +31,7 @@ Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
         {"max_cones", settings.max_cones},
         {"quantum", settings.quantum}}},
       {"num_cones", r->cones.size()},
-      {"angles", "placed"},
+      {"angles", optimize_angles ? "optimized" : "placed"},
       {"cones", std::move(cones)},
       {"stop_reason", cone_placement::to_string(r->stop)},
       {"message", r->message},
@@ -45,14 +46,12 @@ Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
   };
   out.theta_hat = std::move(r->theta_hat);
   out.cones = std::move(r->cones);
-  return out;
-}
-
-void free_placed_cone_angles(AutoConeOutcome* placed) {
-  for (const cone_placement::Cone& c : placed->cones) {
-    placed->theta_hat[static_cast<size_t>(c.vertex)] = std::numeric_limits<double>::quiet_NaN();
+  if (optimize_angles) {
+    for (const cone_placement::Cone& c : out.cones) {
+      out.theta_hat[static_cast<size_t>(c.vertex)] = std::numeric_limits<double>::quiet_NaN();
+    }
   }
-  placed->report["angles"] = "optimized";
+  return out;
 }
 
 nlohmann::json cone_report_with_final_angles(const AutoConeOutcome& placed,

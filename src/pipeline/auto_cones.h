@@ -21,16 +21,16 @@ struct AutoConeOutcome {
 };
 
 // given_theta: the given targets (NaN = free), or per-vertex defaults (interior 2π, boundary
-// free) when none were given. Errors: placement failures (cone_placement.h).
+// free) when none were given. optimize_angles: the placed cones' targets in theta_hat are
+// free (NaN), so the variant's optimization chooses their angles with the metric (they stay
+// cones of the map, at the angles Report::final_targets gives; report "angles": "optimized");
+// else they are the placement's angles ("placed"). Errors: placement failures
+// (cone_placement.h).
 [[nodiscard]] Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
                                                          const mesh::Topology& topo,
                                                          const std::vector<double>& given_theta,
-                                                         const cone_placement::Settings& settings);
-
-// Leaves the placed cones' angles to the parametrization: their targets become free (NaN), so
-// the variant's optimization chooses them with the metric; they stay cones of the map, at
-// the angles Report::final_targets gives. Marks the report ("angles": "optimized").
-void free_placed_cone_angles(AutoConeOutcome* placed);
+                                                         const cone_placement::Settings& settings,
+                                                         bool optimize_angles);
 
 // The report object with "final_angles": [vertex, angle] of each placed cone in the map.
 [[nodiscard]] nlohmann::json cone_report_with_final_angles(

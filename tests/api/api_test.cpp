@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -127,8 +128,14 @@ TEST_CASE("api.free_interior_vertices_are_optimized_cones") {
   CHECK(r.num_cones == 8);
   CHECK(r.flips == 0);
   CHECK(r.distortion.sqrt_tau.max <= fixed.distortion.sqrt_tau.max * (1 + 1e-6));
-  // The report lists the final angles as the targets.
-  CHECK(r.report_json.find("\"targets\"") != std::string::npos);
+  // The report lists the final angles as the targets: the 8 corners, nothing else.
+  const auto targets = nlohmann::json::parse(r.report_json).at("targets");
+  REQUIRE(targets.size() == corners.size());
+  for (const auto& t : targets) {
+    const auto v = t.at("vertex").get<Eigen::Index>();
+    CHECK(std::isnan(theta[v]));
+    CHECK(t.at("angle").get<double>() == r.final_targets[v]);
+  }
 }
 
 // Options::auto_cones on a closed sphere without cones: flat, the placed cones reported with

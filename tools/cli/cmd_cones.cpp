@@ -79,7 +79,8 @@ int run_cones(const std::vector<std::string>& argv) {
     if (!c) return fail(c.error().message);
     given = std::move(c->theta_hat);
   }
-  auto placed = pipeline::place_auto_cones(loaded->mesh, topo, given, opt.settings);
+  auto placed = pipeline::place_auto_cones(loaded->mesh, topo, given, opt.settings,
+                                           /*optimize_angles=*/false);  // the file has angles
   if (!placed) return fail(placed.error().message);
   const std::string out = *a.get("-o");
   if (auto w = io::write_text_file(

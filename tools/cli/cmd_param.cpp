@@ -365,10 +365,10 @@ class ParamRun {
       theta = std::move(*t);
     }
     if (auto_cones_.enabled) {
-      auto placed = pipeline::place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings);
+      auto placed = pipeline::place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings,
+                                               auto_cones_.optimize_angles);
       if (!placed) return input_error(placed.error().message);
       placed_ = std::move(*placed);
-      if (auto_cones_.optimize_angles) pipeline::free_placed_cone_angles(&placed_);
       theta = placed_.theta_hat;
       if (!quiet_) {
         std::fprintf(stderr, "auto-cones: %zu cones placed (%s), angles %s\n", placed_.cones.size(),
