@@ -72,6 +72,7 @@ nlohmann::json settings_json(const Settings& s) {
       {"curvature_term", c.builder.hard_curvature ? "hard" : "soft_inf_norm"},
       {"lambda_factor", c.builder.lambda_factor},
       {"energy_floor", c.builder.energy_floor},
+      {"proximal_weight", c.builder.proximal_weight},
       {"max_iterations", c.max_iterations},
       {"time_limit_s", num(c.time_limit_s)},
       {"flat_tol_abs", c.flat_tol_abs},

@@ -1,5 +1,6 @@
 // Sequential convex programming for bounded-distortion cone metrics [CLW16 §7, §8.2]:
-// linearize K at e_l, solve the SOCP of variants::ProblemBuilder, backtrack by halving the
+// linearize K at e_l, solve the SOCP of variants::ProblemBuilder (with a proximal term on the
+// relative edge change by default, BuilderSettings::proximal_weight), backtrack by halving the
 // step from e_l toward the SOCP solution e* until ‖K(e) − K0‖∞ decreases, repeat until flat;
 // once the error is below 1° hand over to the CETM Newton finisher [SSP08]. Subproblems are
 // solved inexactly while the error is large (Settings::subproblem_tol_*); once SCP stalls
@@ -173,11 +174,13 @@ struct Settings {
   // distortion, of the anchor c·e0 and of the CETM gate (cetm_threshold_rel). minimize()
   // rejects a start that is not a valid metric or lies outside the bounds (bound_tol_rel).
   Eigen::VectorXd initial_metric;
-  bool record_iterates = false;       // keep every accepted iterate in Summary::iterates (tests)
-  std::string dump_cbf_prefix;        // if set: subproblem l is written to <prefix><l>.cbf (replay)
-  variants::BuilderSettings builder;  // variant, soft/hard curvature, λ rule
-  ipm::Settings ipm;                  // interior-point solver settings for every subproblem
-  cetm::Settings cetm;                // finisher settings
+  bool record_iterates = false;  // keep every accepted iterate in Summary::iterates (tests)
+  std::string dump_cbf_prefix;   // if set: subproblem l is written to <prefix><l>.cbf (replay)
+  // Variant, soft/hard curvature, λ rule, and the proximal term: 3e-4 measured on the shipped
+  // models (bench/RESULTS.md, "Proximal term") against 0, the [CLW16] subproblem.
+  variants::BuilderSettings builder{.proximal_weight = 3e-4};
+  ipm::Settings ipm;    // interior-point solver settings for every subproblem
+  cetm::Settings cetm;  // finisher settings
 
   [[nodiscard]] bdflat::Status validate() const;
 };

@@ -167,6 +167,9 @@ void ProblemBuilder::add_objective() {
     problem_.objective_offset +=
         c * (ref.A * ref.A + 4.0 * ref.re * ref.re + 4.0 * ref.im * ref.im);
   }
+  if (settings_.proximal_weight > 0) {  // the pattern of the proximal term
+    for (int32_t e = 0; e < layout_.num_edges; ++e) ptrip.emplace_back(e, e, 0.0);
+  }
   problem_.P.resize(n, n);
   problem_.P.setFromTriplets(ptrip.begin(), ptrip.end());
   problem_.P.makeCompressed();

@@ -45,9 +45,14 @@ Status BuilderSettings::validate() const {
   if (!(energy_floor >= 0.0) || !std::isfinite(energy_floor)) {
     return make_error(ErrorCode::kInvalidArgument, "BuilderSettings.energy_floor must be >= 0");
   }
-  if (min_change && (trust_region || hard_curvature)) {
+  if (min_change && (trust_region || hard_curvature || proximal_weight > 0.0)) {
+    return make_error(
+        ErrorCode::kInvalidArgument,
+        "BuilderSettings.min_change excludes trust_region, hard_curvature and proximal_weight");
+  }
+  if (!(proximal_weight >= 0.0) || !std::isfinite(proximal_weight)) {
     return make_error(ErrorCode::kInvalidArgument,
-                      "BuilderSettings.min_change excludes trust_region and hard_curvature");
+                      "BuilderSettings.proximal_weight must be >= 0 and finite");
   }
   if (!(min_change_lambda > 0.0) || !std::isfinite(min_change_lambda) ||
       !(min_change_energy_weight >= 0.0) || !std::isfinite(min_change_energy_weight)) {
@@ -273,10 +278,40 @@ void ProblemBuilder::assemble() {
       change_slots_.push_back(detail::find_entry(problem_.G, change_first_row_ + r, L.d));
       change_slots_.push_back(detail::find_entry(problem_.G, change_first_row_ + r, L.s));
     }
+  }
+  if (L.d >= 0 || settings_.proximal_weight > 0) {
     q_energy_ = problem_.q;
     p_energy_ = Eigen::Map<const Eigen::VectorXd>(problem_.P.valuePtr(), problem_.P.nonZeros());
     offset_energy_ = problem_.objective_offset;
   }
+  prox_slots_.clear();
+  if (settings_.proximal_weight > 0) {
+    for (int32_t e = 0; e < topo.num_edges; ++e) {
+      prox_slots_.push_back(detail::find_entry(problem_.P, e, e));
+    }
+  }
+}
+
+// Proximal term (BuilderSettings::proximal_weight) at x_l:
+//   ½ ρ Σ_e ((x_e − x_l,e)/m_e)²,  m_e = max(x_l,e, kProximalFloor),
+//   ρ = proximal_weight·E(e_l) (no floor: V3–V5 energies near 0 would be swamped by it),
+// added to the energy's q, P and offset (w_e = ρ/m_e²): P_ee += w_e, q_e −= w_e x_l,e, and
+// offset += ½ w_e x_l,e².
+void ProblemBuilder::write_proximal_terms(double energy_l) {
+  const double rho = settings_.proximal_weight * std::max(energy_l, 0.0);
+  const double q_u = layout_.u >= 0 ? problem_.q[layout_.u] : 0.0;
+  problem_.q = q_energy_;
+  if (layout_.u >= 0) problem_.q[layout_.u] = q_u;
+  Eigen::Map<Eigen::VectorXd> pv(problem_.P.valuePtr(), problem_.P.nonZeros());
+  pv = p_energy_;
+  double offset = 0.0;
+  for (int32_t e = 0; e < layout_.num_edges; ++e) {
+    const double xl = x_l_[e], w = rho / std::pow(std::max(xl, kProximalFloor), 2);
+    pv[prox_slots_[static_cast<size_t>(e)]] += w;
+    problem_.q[e] -= w * xl;
+    offset += 0.5 * w * xl * xl;
+  }
+  problem_.objective_offset = offset_energy_ + offset;
 }
 
 void ProblemBuilder::map_jacobian() {
@@ -358,6 +393,7 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     }
     problem_.q[layout_.u] = lin.lambda;
   }
+  if (!prox_slots_.empty()) write_proximal_terms(lin.energy);
   return lin;
 }
 

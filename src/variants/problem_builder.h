@@ -1,5 +1,6 @@
 // ProblemBuilder: the SCP subproblem of [CLW16 §6.1, §7.1-§7.2, §8.1] as an ipm::Problem,
 //   min E(e) + λ_l ‖J_l e − r_l‖∞   (soft, §7.2)   or   min E(e) s.t. J_l e = r_l (Eq. 12/13)
+//   (+ the proximal term of BuilderSettings::proximal_weight, ours, if set)
 //   s.t. the variant's distortion cones and every user bound (Eq. 6-8, one Q³ per bound),
 // with r_l = K0 − K(e_l) (J_l e_l = 0, §7.1) and λ_l = 100·E(e_l)/‖r_l‖∞.
 // Units: the solver variables are x_e = e / scale, scale = mean(e0), so the data are O(1).
@@ -23,6 +24,11 @@
 
 namespace bdflat::variants {
 
+// Squared lengths below this fraction of the mean (x = e / mean(e0)) count as this in the
+// proximal term's denominators: penner-closed-myles/focal-octa's slivers (x down to 4e-11)
+// made P's diagonal span 1e21 and the IPM stopped with no descent at SCP step 4.
+inline constexpr double kProximalFloor = 1e-2;
+
 struct BuilderSettings {
   Variant variant = Variant::kV1;  // energy and default bounds [§8.1]
   bool hard_curvature = false;  // true: linearized equality J e = r (Eq. 12); false: soft ∞-norm
@@ -43,6 +49,13 @@ struct BuilderSettings {
   bool min_change = false;
   double min_change_lambda = 1e3;          // weight of the curvature residual (per radian)
   double min_change_energy_weight = 1e-2;  // weight of E/E_l (ties among minimal changes)
+  // Proximal term (not in [CLW16]; not with min_change): ½ρ Σ_e ((x_e − x_l,e)/m_e)² added to
+  // the objective, x = e / scale, m_e = max(x_l,e, kProximalFloor), ρ = proximal_weight·E(e_l):
+  // the step prefers, among points of nearly equal E + λ‖·‖∞, the one with the smallest
+  // relative change, where the linearized curvature [§7.1] is closest to the truth. ρ has no
+  // energy floor: with max(E_l, 1) the V5 energy (~1e-8 at its optimum) grew 100–10⁶×. 0: off
+  // (the [CLW16] subproblem).
+  double proximal_weight = 0;
 
   [[nodiscard]] Status validate() const;
 };
@@ -176,6 +189,8 @@ class ProblemBuilder {
   Eigen::VectorXd p_energy_;
   double offset_energy_ = 0.0;
   void write_change_rows(double energy_l);
+  std::vector<int32_t> prox_slots_;  // proximal term: per edge, its diagonal slot in P
+  void write_proximal_terms(double energy_l);
   Eigen::VectorXd x_l_;             // e_l / scale of the last linearize() (empty before)
   Eigen::VectorXd r_l_;             // r_l = K0 − K(e_l) per constrained vertex
   std::vector<int32_t> jac_plus_;   // per nonzero of J: value slot in G (or A), -1 if unused

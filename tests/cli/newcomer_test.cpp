@@ -102,6 +102,8 @@ TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
       {"param " + cube + " -o x.obj --cones-format th_hat", "--cones-format needs --cones FILE"},
       {"param " + cube + " -o x.obj --stall-fraction 1", "--stall-fraction must be in (0, 1)"},
       {"param " + cube + " -o x.obj --endgame-stall-steps -1", "--stall-steps must be >= 0"},
+      {"param " + cube + " -o x.obj --proximal-weight -1",
+       "--proximal-weight must be >= 0 and finite"},
       {"info " + cube + " --bogus",
        "bdflat info: unknown option --bogus (see 'bdflat info --help')"},
       {"socp", "bdflat socp: expected exactly one FILE.cbf (see 'bdflat socp --help')"},

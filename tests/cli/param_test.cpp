@@ -173,6 +173,26 @@ TEST_CASE("cli.param.subproblem_accuracy_options") {
   CHECK(run(base + "-o x.obj --subproblem-tol-factor nan") == 2);  // not finite
 }
 
+// --proximal-weight reaches the subproblem: the report echoes it, 0 is the [CLW16] subproblem
+// (a different SCP path on this torus, still flat), and a negative or NaN weight is a usage
+// error.
+TEST_CASE("cli.param.proximal_weight_option") {
+  const std::string base =
+      kExe + " param " + kData + "/torus2.obj --cones " + kData + "/torus2_Th_hat --quiet ";
+  const std::string rep = scratch("prox.json").string();
+  REQUIRE(run(base + "-o " + scratch("prox.obj").string() + " --report " + rep) == 0);
+  auto dflt = nlohmann::json::parse(slurp(rep));
+  CHECK(dflt["settings"]["proximal_weight"].get<double>() == 3e-4);
+  REQUIRE(run(base + "--proximal-weight 0 -o " + scratch("prox0.obj").string() + " --report " +
+              rep) == 0);
+  auto off = nlohmann::json::parse(slurp(rep));
+  CHECK(off["status"] == "flat");
+  CHECK(off["settings"]["proximal_weight"].get<double>() == 0.0);
+  CHECK(slurp(scratch("prox0.obj").string()) != slurp(scratch("prox.obj").string()));
+  CHECK(run(base + "-o x.obj --proximal-weight -1") == 2);  // message: newcomer_test
+  CHECK(run(base + "-o x.obj --proximal-weight nan") == 2);
+}
+
 // --save-metric writes the final metric also when not flat; --initial-metric resumes from it
 // (to flat, verified), and a metric of another mesh or a broken file is refused with its
 // file:line.

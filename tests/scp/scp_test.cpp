@@ -352,8 +352,10 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   // An IPM iteration cap per SCP step: capped results with a usable point are directions.
   // (The cap must stay below what the IPM needs on this disk at the loose tolerance: 7 since
   // the IPM runs without equilibration by default, 9 with the corrector before that.)
+  // The [CLW16] subproblem (no proximal term): with it the loose solve needs more than 6.
   Disk d;
   scp::Settings s;
+  s.builder.proximal_weight = 0.0;
   s.subproblem_max_iter = 6;
   auto sum = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(sum);

@@ -22,26 +22,9 @@ struct OneVertex : testing::BumpyDisk {
   OneVertex() : BumpyDisk(0.4) {}
   static constexpr mesh::Index kV = 12;  // the centre of the 5 x 5 grid
   variants::BuilderInput input(double dk) const {
-    auto in = testing::builder_input(topo, e0, Variant::kV3, {}, {1.0, 0.0, 0.0});
-    std::fill(in.constrained.begin(), in.constrained.end(), 0);
-    in.constrained[kV] = 1;
-    in.target_curvature[kV] = curvature::gaussian_curvature(topo, e0)[kV] + dk;
-    return in;
+    return testing::one_vertex_input(topo, e0, kV, dk);
   }
-  // ‖a‖₁ with a_e = e_e ∂K_v/∂e_e by central differences in log e.
-  double a_norm1() const {
-    double sum = 0;
-    const double h = 1e-6;
-    for (Eigen::Index k = 0; k < e0.size(); ++k) {
-      Eigen::VectorXd ep = e0, em = e0;
-      ep[k] *= 1 + h;
-      em[k] *= 1 - h;
-      const double d =
-          curvature::gaussian_curvature(topo, ep)[kV] - curvature::gaussian_curvature(topo, em)[kV];
-      sum += std::abs(d / (2 * h));
-    }
-    return sum;
-  }
+  double a_norm1() const { return testing::log_curvature_gradient(topo, e0, kV).lpNorm<1>(); }
 };
 
 }  // namespace
@@ -91,9 +74,7 @@ TEST_CASE("variants.min_change.optimum_matches_lp_duality") {
   auto b = variants::ProblemBuilder::create(
       d.input(r), {.variant = Variant::kV3, .min_change = true, .min_change_energy_weight = 0.0});
   REQUIRE(b);
-  REQUIRE(b->linearize(d.e0));
-  ipm::Solver solver(ipm::Settings{});
-  auto res = solver.solve(b->problem());
+  auto res = testing::solve_at(*b, d.e0);
   REQUIRE(res);
   REQUIRE(res->status == ipm::Status::kSolved);
   const double expect = r / d.a_norm1();

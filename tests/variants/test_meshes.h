@@ -3,11 +3,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "curvature/curvature.h"
+#include "ipm/solver.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
 #include "variants/problem_builder.h"
@@ -124,6 +126,44 @@ inline variants::BuilderInput builder_input(const mesh::Topology& topo,
   if (v == variants::Variant::kV5)
     in.reference.assign(static_cast<size_t>(topo.num_faces), reference);
   return in;
+}
+
+// Builder input (variant v's bounds) with one constrained vertex c, its target K(e0)_c + dk.
+inline variants::BuilderInput one_vertex_input(const mesh::Topology& topo,
+                                               const Eigen::VectorXd& e0,
+                                               mesh::Index c,
+                                               double dk,
+                                               variants::Variant v = variants::Variant::kV3) {
+  auto in = builder_input(topo, e0, v, {}, {1.0, 0.0, 0.0});
+  std::fill(in.constrained.begin(), in.constrained.end(), 0);
+  in.constrained[static_cast<size_t>(c)] = 1;
+  in.target_curvature[c] = curvature::gaussian_curvature(topo, e0)[c] + dk;
+  return in;
+}
+
+// a_e = e_e·∂K_v/∂e_e at e0 by central differences in log e (independent of the builder's
+// Jacobian).
+inline Eigen::VectorXd log_curvature_gradient(const mesh::Topology& topo,
+                                              const Eigen::VectorXd& e0,
+                                              mesh::Index v) {
+  Eigen::VectorXd a(e0.size());
+  const double h = 1e-6;
+  for (Eigen::Index k = 0; k < e0.size(); ++k) {
+    Eigen::VectorXd ep = e0, em = e0;
+    ep[k] *= 1 + h;
+    em[k] *= 1 - h;
+    a[k] =
+        (curvature::gaussian_curvature(topo, ep)[v] - curvature::gaussian_curvature(topo, em)[v]) /
+        (2 * h);
+  }
+  return a;
+}
+
+// The subproblem of b linearized at e_l, solved with the default IPM settings.
+inline Expected<ipm::Result> solve_at(variants::ProblemBuilder& b, const Eigen::VectorXd& e_l) {
+  if (auto lin = b.linearize(e_l); !lin) return lin.error();
+  ipm::Solver solver(ipm::Settings{});
+  return solver.solve(b.problem());
 }
 
 }  // namespace bdflat::testing

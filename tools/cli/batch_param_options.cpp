@@ -26,6 +26,7 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--cetm-below", true},
                                              {"--min-change-below", true},
                                              {"--min-change-curvature-weight", true},
+                                             {"--proximal-weight", true},
                                              {"--stall-steps", true},
                                              {"--stall-fraction", true},
                                              {"--uv-normalize", false},

@@ -88,6 +88,8 @@ constexpr const char* kExpertUsage =
     "  --min-change-curvature-weight X  weight of their curvature residual (default 1e3)\n"
     "  --stall-steps K       stop after K steps in a row that each lower the error by less\n"
     "                        than --stall-fraction F (defaults 3, 0.01; K = 0: off)\n"
+    "  --proximal-weight W   weight of the proximal term 1/2 W E(e_l) sum_e ((e - e_l)/e_l)^2\n"
+    "                        in each SCP subproblem (default 3e-4; 0: the [CLW16] subproblem)\n"
     "  --trust-region        a trust region on e/e_l once SCP steps get small\n"
     "  --subproblem-tol X    loosest IPM tolerance of an SCP step (default 1e-4; 1e-8: exact)\n"
     "  --subproblem-tol-factor F  step l uses clamp(F * error, 1e-8, X) (default 1e-4)\n"
@@ -121,6 +123,7 @@ std::string option_words(std::string msg) {
       {"scp.endgame_threshold", "--min-change-below"},
       {"scp.endgame_stall_steps", "--stall-steps"},
       {"scp.endgame_stall_fraction", "--stall-fraction"},
+      {"BuilderSettings.proximal_weight", "--proximal-weight"},
       {"num_threads", "--threads"},
       {"bounds: max sigma_a^2", "--max-sigma"},
       {"bounds: min sigma_b^2", "--min-sigma"},
@@ -177,6 +180,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
     s->scp.builder.min_change_lambda = *x;
   }
   if (auto x = a.get_double("--cetm-max-energy-growth", &err)) s->scp.cetm_max_energy_growth = *x;
+  if (auto x = a.get_double("--proximal-weight", &err)) s->scp.builder.proximal_weight = *x;
   if (auto n = a.get_int("--stall-steps", &err)) {
     s->scp.endgame_stall_steps = static_cast<int32_t>(*n);
   }
@@ -228,6 +232,7 @@ ArgSpec param_spec() {
                   "--cetm-below",
                   "--min-change-below",
                   "--min-change-curvature-weight",
+                  "--proximal-weight",
                   "--cetm-max-energy-growth",
                   "--stall-steps",
                   "--stall-fraction"};
