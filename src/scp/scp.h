@@ -83,12 +83,12 @@ struct Settings {
   double cetm_stall_step = 1.0 / 16;  // also try CETM below cetm_threshold once an accepted SCP
                                       // step is <= this (SCP stalls: bff-input/maze starts at
                                       // 6e-6 rad and SCP crawls at 3.8e-6 with λ ~ 3e7)
-  double cetm_max_energy_growth = 4.0;  // a flat CETM metric is accepted only if its energy
-                                        // <= this × E(e_l): on bff-input/cowhead (30K faces, a
-                                        // disk) CETM from 0.0096 rad gave max √τ 151 (E 8.3 ->
-                                        // 2.3e4: the ∞-norm gate lets ~1e4 vertices carry error);
-                                        // accepted CETM steps elsewhere changed E by <= 1%
-                                        // (V1 face, V2 spothead) or 1.7x (V4 spothead)
+  // A flat CETM metric is accepted only if its energy <= this × E(e_l). 4 until 2026-12-24
+  // (on bff-input/cowhead CETM from 0.0096 rad gave max √τ 151: E 8.3 -> 2.3e4, the ∞-norm
+  // gate lets ~1e4 vertices carry error); with the proximal term the accepted CETM steps of the
+  // shipped set grew E by up to 2.6x (pegaso: max √τ 4.01 -> 6.43), and 1.05 sends those back
+  // to SCP, which then ends lower (bench/RESULTS.md, "Proximal term").
+  double cetm_max_energy_growth = 1.05;
   // Flat fallback: a flat CETM metric inside the bounds that fails only the energy gate above
   // is kept (the lowest-energy one if several); if the run then ends not flat (iteration or
   // time limit, stall, solver failure) it is returned instead, status flat, finisher

@@ -214,6 +214,7 @@ TEST_CASE("scp.cetm_gate") {
   open.cetm_threshold = 10.0;
   open.cetm_threshold_rel = 10.0;
   open.cetm_min_iterations = 0;
+  open.cetm_max_energy_growth = 4.0;  // CETM from e0 has E = 1.65 E(e0) here: accepted
   auto a = scp::minimize(d.input(Variant::kV1), open);
   auto b = scp::minimize(d.input(Variant::kV1), {});
   REQUIRE(a);
@@ -230,8 +231,8 @@ TEST_CASE("scp.cetm_gate") {
   bad = {};
   bad.cetm_max_energy_growth = 0.0;
   CHECK(!bad.validate());
-  // The energy guard: CETM's flat metric from e0 has E = 1.65 E(e0) here (accepted at the
-  // default 4x); with a guard of 0.5 every CETM attempt is rejected and SCP goes on.
+  // The energy guard: CETM's flat metric from e0 has E = 1.65 E(e0) here (accepted at a
+  // gate of 4); with a guard of 0.5 every CETM attempt is rejected and SCP goes on.
   CHECK(a->final_energy > a->initial_energy);
   scp::Settings guarded = open;
   guarded.cetm_max_energy_growth = 0.5;

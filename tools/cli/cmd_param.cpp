@@ -81,7 +81,7 @@ constexpr const char* kExpertUsage =
     "  --no-cetm             no CETM (conformal) finisher [§8.2]\n"
     "  --cetm-below DEG      try CETM once the curvature error < DEG degrees (default 1)\n"
     "  --cetm-max-energy-growth X  keep a flat CETM metric only if its energy <= X times the\n"
-    "                        SCP iterate's (default 4)\n"
+    "                        SCP iterate's (default 1.05)\n"
     "  --no-cetm-fallback    never return a flat CETM metric rejected only for its energy\n"
     "  --min-change-below DEG  minimal-change SCP steps once the error < DEG degrees and CETM\n"
     "                        was rejected (default 1; 0: off)  (old --endgame-threshold)\n"
