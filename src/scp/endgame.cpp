@@ -31,11 +31,23 @@ void Loop::maybe_start_endgame() {
   endgame = true;
   slow_steps = 0;
   radius = 0.0;  // the endgame step is small by construction: no trust box on top
+  // The [CLW16] subproblem's solvers are idle while the endgame runs: free their factors
+  // (common-3d-test-models/igea, 269K faces: peak 4.26 GB with both kept). Returning to them
+  // after a failed or stalled endgame costs one more symbolic analysis.
+  solver.reset();
+  tr_solver.reset();
+  fallback_solver.reset();
+}
+
+void Loop::leave_endgame() {
+  endgame = false;
+  endgame_off = true;  // for the rest of the run: its solver and builder are freed
+  end_solver.reset();
+  end_builder.reset();
 }
 
 void Loop::stop_endgame(IterationRecord& rec) {
-  endgame = false;
-  endgame_off = true;
+  leave_endgame();
   rec.notes.emplace_back("endgame step failed: [CLW16] subproblem for the rest of the run");
 }
 
@@ -63,8 +75,7 @@ bool Loop::on_stall() {
     return false;
   }
   ++sum.endgame_stalls;
-  endgame = false;
-  endgame_off = true;
+  leave_endgame();
   // One more CETM attempt from the stalled metric (~1 s vs 15-25 s per endgame step on 30K
   // faces): accepted, or flat inside the bounds with a (maybe lower-energy) fallback.
   if (s.use_cetm) {

@@ -65,6 +65,8 @@ struct Loop {
   void maybe_start_endgame();
   // After an endgame step without an accepted point: back to the [CLW16] subproblem.
   void stop_endgame(IterationRecord& rec);
+  // Endgame off for the rest of the run; its solver and builder are freed.
+  void leave_endgame();
 
   // Endgame stall rule (Settings::endgame_stall_steps), after an accepted step from err_prev
   // (endgame.cpp): counts slow steps of the endgame (or of the [CLW16] steps after a stalled
