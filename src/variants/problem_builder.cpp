@@ -299,14 +299,12 @@ void ProblemBuilder::assemble() {
 // offset += ½ w_e x_l,e².
 void ProblemBuilder::write_proximal_terms(double energy_l) {
   const double rho = settings_.proximal_weight * std::max(energy_l, 0.0);
-  const double q_u = layout_.u >= 0 ? problem_.q[layout_.u] : 0.0;
-  problem_.q = q_energy_;
-  if (layout_.u >= 0) problem_.q[layout_.u] = q_u;
+  problem_.q = q_energy_;  // q_u (λ_l) is written after this by linearize()
   Eigen::Map<Eigen::VectorXd> pv(problem_.P.valuePtr(), problem_.P.nonZeros());
   pv = p_energy_;
   double offset = 0.0;
   for (int32_t e = 0; e < layout_.num_edges; ++e) {
-    const double xl = x_l_[e], w = rho / std::pow(std::max(xl, kProximalFloor), 2);
+    const double xl = x_l_[e], m = std::max(xl, kProximalFloor), w = rho / (m * m);
     pv[prox_slots_[static_cast<size_t>(e)]] += w;
     problem_.q[e] -= w * xl;
     offset += 0.5 * w * xl * xl;
@@ -363,6 +361,7 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
   x_l_ = x;
   r_l_ = r;
   write_trust_rows();
+  if (!prox_slots_.empty()) write_proximal_terms(lin.energy);  // before q_u = λ_l below
   const bool hard = problem_.A.rows() > 0;
   double* gv = problem_.G.valuePtr();
   double* av = problem_.A.valuePtr();
@@ -393,7 +392,6 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     }
     problem_.q[layout_.u] = lin.lambda;
   }
-  if (!prox_slots_.empty()) write_proximal_terms(lin.energy);
   return lin;
 }
 
