@@ -6,7 +6,7 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 bad=0
-core_modules="mesh|io|metric|curvature|variants|scp|cetm|layout|cone_placement|pipeline"
+core_modules="mesh|io|metric|curvature|variants|scp|cetm|flatten|layout|cone_placement|pipeline"
 
 check() {  # check <folder> <regex of forbidden include prefixes> <why>
   local hits
@@ -21,15 +21,16 @@ check() {  # check <folder> <regex of forbidden include prefixes> <why>
 check kernels "ipm|$core_modules" "kernels may include only Eigen, CHOLMOD, MUMPS, BLAS"
 check ipm "$core_modules" "ipm knows cones, not meshes"
 # Within src/: the dependency edges of src/CMakeLists.txt.
-check src/mesh "io|metric|curvature|variants|scp|cetm|layout|pipeline|cone_placement" "mesh -> kernels"
-check src/metric "mesh|io|curvature|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "metric -> kernels"
-check src/io "metric|curvature|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "io -> mesh"
-check src/curvature "io|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "curvature -> mesh, metric"
-check src/cetm "io|variants|scp|layout|pipeline|ipm|cone_placement" "cetm -> curvature, kernels"
-check src/layout "io|curvature|variants|scp|cetm|pipeline|ipm|cone_placement" "layout -> mesh, metric"
-check src/variants "io|scp|cetm|layout|pipeline|cone_placement" "variants -> curvature, ipm"
-check src/scp "io|cone_placement|pipeline" "scp -> variants, cetm, layout"
-check src/cone_placement "variants|scp|layout|pipeline|ipm" "cone_placement -> cetm, io"
+check src/mesh "io|metric|curvature|variants|scp|cetm|flatten|layout|pipeline|cone_placement" "mesh -> kernels"
+check src/metric "mesh|io|curvature|variants|scp|cetm|flatten|layout|pipeline|ipm|cone_placement" "metric -> kernels"
+check src/io "metric|curvature|variants|scp|cetm|flatten|layout|pipeline|ipm|cone_placement" "io -> mesh"
+check src/curvature "io|variants|scp|cetm|flatten|layout|pipeline|ipm|cone_placement" "curvature -> mesh, metric"
+check src/cetm "io|variants|scp|flatten|layout|pipeline|ipm|cone_placement" "cetm -> curvature, kernels"
+check src/flatten "io|variants|scp|cetm|layout|pipeline|ipm|cone_placement" "flatten -> curvature, kernels"
+check src/layout "io|curvature|variants|scp|cetm|flatten|pipeline|ipm|cone_placement" "layout -> mesh, metric"
+check src/variants "io|scp|cetm|flatten|layout|pipeline|cone_placement" "variants -> curvature, ipm"
+check src/scp "io|cone_placement|pipeline" "scp -> variants, cetm, flatten, layout"
+check src/cone_placement "variants|scp|flatten|layout|pipeline|ipm" "cone_placement -> cetm, io"
 # Public headers (installed): Eigen, std and other public headers only — the ipm/ and
 # kernels/ headers that tools/cmake/bdflat_install.cmake installs beside them.
 check include "$core_modules|api" "public headers include only public headers"

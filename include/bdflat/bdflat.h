@@ -41,7 +41,8 @@ const char* to_string(Outcome s) noexcept;  // "flat", "not_flat", "error"
 struct Iteration {
   int32_t iteration = 0;            // 1-based SCP iteration (CETM records carry the next number)
   std::string kind = "scp";         // the step: "scp" ([CLW16 §7.2] subproblem), "endgame"
-                                    // (minimal-change), "cetm" (finisher [§8.2]), "cetm_fallback"
+                                    // (minimal-change), "cetm" (finisher [§8.2]), "least_change"
+                                    // (Gauss-Newton finisher), "cetm_fallback"
   bool tightest_bound_run = false;  // a row of the V1 run without bounds made after the bounds
                                     // stopped the run, to name the tightest bound (progress
                                     // callback only; not in Result::history)
@@ -71,22 +72,24 @@ struct FaceBoundArrays {
 
 // The SCP settings a user may want to change; unset = the CLI's default (scp::Settings).
 struct ScpOptions {
-  std::optional<double> subproblem_tol_max;      // loosest IPM tolerance (1e-8 = exact)
-  std::optional<double> subproblem_tol_factor;   // tolerance per radian of curvature error
-  std::optional<int32_t> subproblem_max_iter;    // IPM iteration cap per SCP step (0: ipm's)
-  std::optional<bool> use_cetm;                  // CETM finisher [CLW16 §8.2]
-  std::optional<double> cetm_threshold;          // radians
-  std::optional<bool> cetm_fallback;             // keep a flat CETM metric rejected for E
-  std::optional<double> cetm_max_energy_growth;  // CETM accepted if E <= this × E(e_l)
-  std::optional<double> endgame_threshold;       // radians (0: no endgame)
-  std::optional<int32_t> endgame_stall_steps;    // 0: no stall rule
-  std::optional<double> endgame_stall_fraction;  // a step is slow below this decrease
-  std::optional<bool> trust_region;              // trust region once SCP stalls
-  std::optional<double> proximal_weight;         // proximal term of each subproblem (0: off)
-  std::optional<bool> hard_curvature;            // curvature rows as equalities
-  std::string dump_cbf_prefix;                   // if set: subproblem l -> <prefix><l>.cbf
-  Eigen::VectorXd initial_metric;                // warm start (squared lengths per edge of
-                                                 // Result::edges' numbering); empty: e0
+  std::optional<double> subproblem_tol_max;     // loosest IPM tolerance (1e-8 = exact)
+  std::optional<double> subproblem_tol_factor;  // tolerance per radian of curvature error
+  std::optional<int32_t> subproblem_max_iter;   // IPM iteration cap per SCP step (0: ipm's)
+  std::optional<bool> use_cetm;                 // CETM finisher [CLW16 §8.2]
+  std::optional<bool> use_least_change;         // least-change flattening before each SCP step
+  std::optional<double> least_change_max_energy_growth;  // accepted if E <= this × E(e_l)
+  std::optional<double> cetm_threshold;                  // radians
+  std::optional<bool> cetm_fallback;                     // keep a flat CETM metric rejected for E
+  std::optional<double> cetm_max_energy_growth;          // CETM accepted if E <= this × E(e_l)
+  std::optional<double> endgame_threshold;               // radians (0: no endgame)
+  std::optional<int32_t> endgame_stall_steps;            // 0: no stall rule
+  std::optional<double> endgame_stall_fraction;          // a step is slow below this decrease
+  std::optional<bool> trust_region;                      // trust region once SCP stalls
+  std::optional<double> proximal_weight;  // proximal term of each subproblem (0: off)
+  std::optional<bool> hard_curvature;     // curvature rows as equalities
+  std::string dump_cbf_prefix;            // if set: subproblem l -> <prefix><l>.cbf
+  Eigen::VectorXd initial_metric;         // warm start (squared lengths per edge of
+                                          // Result::edges' numbering); empty: e0
 };
 
 // Automatic cone placement before the run, as `bdflat param --auto-cones` (README "Automatic

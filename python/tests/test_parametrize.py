@@ -116,8 +116,9 @@ def test_progress_is_called_and_false_stops_not_flat():
     seen = []
     r = bdflat.parametrize(V, F, theta, progress=lambda rec: seen.append(rec))
     assert r.status == "flat" and len(seen) == len(r.history) and seen[0]["iteration"] == 1
-    kinds = [h["kind"] for h in r.history]  # the cube: SCP steps, then the CETM finisher
-    assert kinds[0] == "scp" and kinds[-1] == "cetm" and set(kinds) <= {"scp", "endgame", "cetm"}
+    kinds = [h["kind"] for h in r.history]  # the cube: SCP steps, then a finisher
+    assert kinds[0] == "scp" and kinds[-1] in {"cetm", "least_change"}
+    assert set(kinds) <= {"scp", "endgame", "cetm", "least_change"}
     r = bdflat.parametrize(V, F, theta, progress=lambda rec: False)
     assert r.status == "not_flat"
     assert r.stop_reason == "stopped" and len(r.history) == 1

@@ -67,6 +67,8 @@ void apply_scp(const ScpOptions& o, scp::Settings* s) {
   take(o.subproblem_tol_factor, &s->subproblem_tol_factor);
   take(o.subproblem_max_iter, &s->subproblem_max_iter);
   take(o.use_cetm, &s->use_cetm);
+  take(o.use_least_change, &s->use_least_change);
+  take(o.least_change_max_energy_growth, &s->least_change_max_energy_growth);
   take(o.cetm_threshold, &s->cetm_threshold);
   take(o.cetm_fallback, &s->cetm_fallback);
   take(o.cetm_max_energy_growth, &s->cetm_max_energy_growth);

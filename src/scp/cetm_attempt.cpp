@@ -37,26 +37,10 @@ bool Loop::try_cetm() {
       const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
       rec.curvature_error = err_c;
       rec.energy = builder.energy(res->e);
-      const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
-      const bool tame = rec.energy <= s.cetm_max_energy_growth * energy_l;
-      accepted = err_c <= s.flat_tol_abs && in_bounds && tame;
-      if (accepted) {
-        e = res->e;
-        err = err_c;
-        last_step = Finisher::kCetm;
-        if (s.record_iterates) sum.iterates.push_back(e);
-      } else if (!in_bounds) {
+      if (!in_bounds) {
         rec.notes.emplace_back("leaves the bounds: rejected");
-      } else if (!tame) {
-        std::string note = "energy grows " + fmt(rec.energy / energy_l) + "x: rejected";
-        if (s.cetm_fallback && err_c <= s.flat_tol_abs) {
-          keep_fallback(res->e, rec.energy, rec.iteration);
-          note += sum.fallback_iteration == rec.iteration
-                      ? ", kept as fallback"
-                      : ", fallback of iteration " + std::to_string(sum.fallback_iteration) +
-                            " kept (lower E)";
-        }
-        rec.notes.push_back(std::move(note));
+      } else {
+        accepted = judge_flat_candidate(res->e, err_c, s.cetm_max_energy_growth, rec);
       }
     }
   } else {
@@ -74,6 +58,10 @@ bool Loop::try_finishers() {
   const IterationRecord* last = sum.history.empty() ? nullptr : &sum.history.back();
   const bool stalled =
       last != nullptr && !last->is_cetm() && last->step > 0.0 && last->step <= s.cetm_stall_step;
+  if (s.use_least_change && err < least_change_gate && sum.iterations >= s.cetm_min_iterations) {
+    if (try_least_change()) return true;
+    least_change_gate = err;  // again once an SCP step has lowered the error
+  }
   if (s.use_cetm && (err < cetm_gate || (stalled && err < stall_gate)) &&
       sum.iterations >= s.cetm_min_iterations) {
     if (try_cetm()) return true;

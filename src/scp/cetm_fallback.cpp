@@ -1,9 +1,10 @@
-// The flat CETM fallback of the SCP loop (scp::Settings::cetm_fallback, detail::Loop):
-// a flat CETM metric [CLW16 §8.2] inside the bounds that failed only the energy gate is kept
-// and returned if the run ends not flat. For V4 (min max |η| with σb ≥ 1 [§6, §8.1]) any flat
-// metric inside the bounds is a valid answer, just not a low-energy one.
+// The flat fallback of the SCP loop (scp::Settings::cetm_fallback, detail::Loop): a flat CETM
+// [CLW16 §8.2] or least-change metric inside the bounds that failed only the energy gate is
+// kept (the lowest-energy one) and returned if the run ends not flat. For V4 (min max |η| with σb ≥
+// 1 [§6, §8.1]) any flat metric inside the bounds is a valid answer, just not a low-energy one.
 // Invariant: fallback_e (energy and iteration in sum.fallback_*) is flat (≤ flat_tol_abs) and
 // inside the bounds (bound_tol_rel).
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -11,9 +12,38 @@
 
 namespace bdflat::scp::detail {
 
-void Loop::keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration) {
+bool Loop::judge_flat_candidate(const Eigen::VectorXd& x,
+                                double err_x,
+                                double growth,
+                                IterationRecord& rec) {
+  if (!(err_x <= s.flat_tol_abs)) return false;
+  const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
+  if (rec.energy <= growth * energy_l) {
+    e = x;
+    err = err_x;
+    last_step = rec.kind;
+    if (s.record_iterates) sum.iterates.push_back(e);
+    return true;
+  }
+  std::string note = "energy grows " + fmt(rec.energy / energy_l) + "x: rejected";
+  if (s.cetm_fallback) {
+    keep_fallback(x, rec.energy, rec.iteration, rec.kind);
+    note += sum.fallback_iteration == rec.iteration
+                ? ", kept as fallback"
+                : ", fallback of iteration " + std::to_string(sum.fallback_iteration) +
+                      " kept (lower E)";
+  }
+  rec.notes.push_back(std::move(note));
+  return false;
+}
+
+void Loop::keep_fallback(const Eigen::VectorXd& x,
+                         double energy,
+                         int32_t iteration,
+                         Finisher from) {
   if (fallback_e.size() > 0 && !(energy < sum.fallback_energy)) return;
   fallback_e = x;
+  fallback_from = from;
   sum.fallback_energy = energy;
   sum.fallback_iteration = iteration;
 }
@@ -24,14 +54,16 @@ void Loop::use_fallback_if_not_flat() {
   sum.iterate_energy = energy_l;
   sum.iterate_curvature_error = err;
   const double ratio = sum.fallback_energy / energy_l;
+  const bool from_least_change = fallback_from == Finisher::kLeastChange;
   e = fallback_e;
   err = error_of(e);
   sum.status = Status::kFlat;
   sum.finisher = Finisher::kCetmFallback;
   const std::string what =
-      "CETM fallback of iteration " + std::to_string(sum.fallback_iteration) + " (flat " +
-      fmt(err) + " rad, E " + fmt(sum.fallback_energy) + " = " + fmt(ratio) + "x the E " +
-      fmt(energy_l) + " of the last SCP iterate at " + fmt(sum.iterate_curvature_error) + " rad)";
+      std::string(from_least_change ? "least-change" : "CETM") + " fallback of iteration " +
+      std::to_string(sum.fallback_iteration) + " (flat " + fmt(err) + " rad, E " +
+      fmt(sum.fallback_energy) + " = " + fmt(ratio) + "x the E " + fmt(energy_l) +
+      " of the last SCP iterate at " + fmt(sum.iterate_curvature_error) + " rad)";
   sum.message += "; returned the " + what;
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;

@@ -14,7 +14,9 @@ void Loop::maybe_start_endgame() {
   if (endgame || endgame_off || !(err < s.endgame_threshold)) return;
   // With CETM: only after it was rejected (an accepted CETM ends the run). Without: as soon
   // as the error is below the threshold (the endgame is then the finisher).
-  if (s.use_cetm && sum.cetm_attempts == 0) return;
+  if ((s.use_cetm || s.use_least_change) && sum.cetm_attempts + sum.least_change_attempts == 0) {
+    return;
+  }
   if (!end_builder) {
     variants::BuilderSettings bs = builder.settings();
     bs.trust_region = false;
@@ -78,8 +80,8 @@ bool Loop::on_stall() {
   leave_endgame();
   // One more CETM attempt from the stalled metric (~1 s vs 15-25 s per endgame step on 30K
   // faces): accepted, or flat inside the bounds with a (maybe lower-energy) fallback.
-  if (s.use_cetm) {
-    if (try_cetm()) return true;
+  if (s.use_cetm || s.use_least_change) {
+    if (try_flat_finishers()) return true;
     cetm_gate = stall_gate = err * s.cetm_retry_factor;  // as after any failed attempt
   }
   if (fallback_e.size() > 0) {

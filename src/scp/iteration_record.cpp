@@ -15,6 +15,9 @@ std::string IterationRecord::status_text() const {
   if (kind == Finisher::kCetm) {
     if (!cetm_error.empty()) return "error: " + cetm_error;
     t = cetm::to_string(cetm_status);
+  } else if (kind == Finisher::kLeastChange) {
+    if (!cetm_error.empty()) return "error: " + cetm_error;
+    t = flatten::to_string(flatten_status);
   } else {
     t = ipm::to_string(ipm_status);
   }

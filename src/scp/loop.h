@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -48,12 +49,16 @@ struct Loop {
   std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
   std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
   std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
-  double cetm_gate = 0.0;    // CETM below this error: min(1°, 5% of the initial) [§8.2]
-  double stall_gate = 0.0;   // ... or below this once SCP stalls (Settings::cetm_stall_step)
+  double cetm_gate = 0.0;   // CETM below this error: min(1°, 5% of the initial) [§8.2]
+  double stall_gate = 0.0;  // ... or below this once SCP stalls (Settings::cetm_stall_step)
+  // Least-change flattening below this error (Settings::use_least_change): +inf, then the
+  // error of the last failed attempt.
+  double least_change_gate = std::numeric_limits<double>::infinity();
   bool endgame = false;      // min-change subproblems are on (Settings::endgame_threshold)
   bool endgame_off = false;  // an endgame step failed: the [CLW16] subproblem for the rest
   std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem
   std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
+  Finisher fallback_from = Finisher::kCetm;             // the finisher that made fallback_e
   Eigen::VectorXd fallback_e;      // flat CETM metric rejected only for energy (empty: none);
                                    // its energy and iteration: sum.fallback_energy / _iteration
   int32_t slow_steps = 0;          // consecutive slow steps (Settings::endgame_stall_steps)
@@ -78,7 +83,16 @@ struct Loop {
 
   // Keeps a flat CETM metric x inside the bounds rejected only by the energy gate as the
   // fallback if it has the lowest energy so far (Settings::cetm_fallback).
-  void keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration);
+  // A finisher's candidate x inside the bounds with error err_x and energy rec.energy (rec.kind:
+  // kCetm or kLeastChange): accepted (e := x) if flat with E <= growth × E(e_l); a flat one
+  // rejected only for its energy may become the fallback (keep_fallback). Notes the outcome
+  // in rec; true if accepted (cetm_fallback.cpp).
+  bool judge_flat_candidate(const Eigen::VectorXd& x,
+                            double err_x,
+                            double growth,
+                            IterationRecord& rec);
+  // `from`: the finisher that made x (kCetm or kLeastChange), named in the run's message.
+  void keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration, Finisher from);
   // At the end of a run that is not flat: e := the fallback, status flat (Summary::finisher
   // kCetmFallback), with the replaced iterate's energy in the summary and a progress record.
   void use_fallback_if_not_flat();
@@ -132,6 +146,10 @@ struct Loop {
 
   // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
   bool try_cetm();
+  // One least-change flattening from e_l (least_change_attempt.cpp); true if accepted.
+  bool try_least_change();
+  // Least-change flattening (if on), then CETM; true if either was accepted.
+  bool try_flat_finishers();
 
   // Infeasibility certificates are not points; any other outcome returns the best iterate,
   // which is tried like a solution (a numerical error late in the IPM often leaves a good

@@ -101,6 +101,12 @@ Expected<Summary> minimize(variants::BuilderInput input,
       sum.message = "curvature error " + fmt(loop.err) + " <= " + fmt(settings.flat_tol_abs);
       break;
     }
+    if (settings.should_stop && settings.should_stop()) {
+      sum.reason = StopReason::kStopped;
+      sum.message =
+          "stopped by should_stop before SCP iteration " + std::to_string(sum.iterations + 1);
+      break;
+    }
     if (loop.try_finishers()) continue;
     if (sum.iterations >= settings.max_iterations) {
       sum.reason = StopReason::kMaxIterations;
@@ -110,12 +116,6 @@ Expected<Summary> minimize(variants::BuilderInput input,
     if (timer.seconds() >= settings.time_limit_s) {
       sum.reason = StopReason::kTimeLimit;
       sum.message = "time limit " + fmt(settings.time_limit_s) + " s reached";
-      break;
-    }
-    if (settings.should_stop && settings.should_stop()) {
-      sum.reason = StopReason::kStopped;
-      sum.message =
-          "stopped by should_stop before SCP iteration " + std::to_string(sum.iterations + 1);
       break;
     }
     auto ok_step = loop.step();

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "cetm/cetm.h"
+#include "flatten/least_change.h"
 #include "ipm/settings.h"
 #include "ipm/status.h"
 #include "kernels/expected.h"
@@ -59,16 +60,17 @@ enum class Finisher {
   kScp,           // an SCP step of the [CLW16] subproblem
   kEndgame,       // a minimal-change (endgame) SCP step
   kCetm,          // an accepted CETM attempt [§8.2]
-  kCetmFallback,  // a flat CETM metric rejected only by the energy gate, returned because the
-                  // run ended not flat (Settings::cetm_fallback)
+  kLeastChange,   // an accepted least-change flattening (flatten/least_change.h)
+  kCetmFallback,  // a flat CETM or least-change metric rejected only by the energy gate,
+                  // returned because the run ended not flat (Settings::cetm_fallback)
 };
 const char* to_string(Finisher f) noexcept;  // "none", "start", "scp", "endgame", "cetm", ...
 
 struct Settings {
   int32_t max_iterations = 500;                                   // SCP iterations cap [§7.2]
   double time_limit_s = std::numeric_limits<double>::infinity();  // wall clock cap (s)
-  // Asked where time_limit_s is checked (before each SCP iteration, and once per IPM iteration
-  // through ipm::Settings::should_stop); true ends the run like the time limit, not flat with
+  // Asked before each SCP iteration and its finishers, and once per IPM iteration (through
+  // ipm::Settings::should_stop); true ends the run like the time limit, not flat with
   // the bounded metric reached (StopReason::kStopped). Empty: never.
   std::function<bool()> should_stop;
   double flat_tol_abs = 1e-10;  // flat when ‖K(e) − K0‖∞ ≤ this (radians)
@@ -95,6 +97,18 @@ struct Settings {
   // kCetmFallback. V4 on bff-input/cowhead: CETM gave a flat metric inside σb ≥ 1 with E 193
   // (13x E(e_l) = 14.87) and SCP + endgame then stalled at 1.9e-4 rad until the time limit.
   bool cetm_fallback = true;
+  // Least-change flattening (flatten/least_change.h), ours: before every SCP step from the
+  // second on (and again only from a lower error than a failed attempt's), Gauss–Newton with
+  // minimum-norm relative edge changes from e_l to a flat metric, every trial inside the
+  // bounds; accepted if flat with energy <= least_change_max_energy_growth × E(e_l), else kept
+  // as the fallback (cetm_fallback) if flat, and the run goes on (CETM at its gates, SCP).
+  // Measured (bench/RESULTS.md, "Least-change flattening"): a gate of 1.05 raised max √τ by
+  // 1.5% on aircraft and 6% on cid moai; 1.01 keeps it within 0.7% and ends femur after 58
+  // SCP iterations instead of 76. An attempt costs 1-3 sparse Cholesky factorizations of
+  // J Jᵀ (|V|×|V|): ~0.1 s at 9K faces, 1.2-1.5 s at 106K (an SCP step: 0.5 s, 13 s).
+  bool use_least_change = true;
+  double least_change_max_energy_growth = 1.01;
+  flatten::Settings least_change;
   double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
   // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
   //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),
@@ -205,16 +219,19 @@ struct IterationRecord {
   double pulled_to_bounds = 0;  // e* was outside the bounds: 1 − θ of the pull toward c·e0
   double model_error = 0;   // the linear model's ‖r_l − J_l(e* − e_l)‖∞ at the used e*
   double trust_radius = 0;  // δ of the subproblem's box (0: no trust region)
-  ipm::Status ipm_status = ipm::Status::kSolved;        // the subproblem's (kScp, kEndgame)
-  cetm::Status cetm_status = cetm::Status::kConverged;  // Newton's (kCetm)
+  ipm::Status ipm_status = ipm::Status::kSolved;            // the subproblem's (kScp, kEndgame)
+  cetm::Status cetm_status = cetm::Status::kConverged;      // Newton's (kCetm)
+  flatten::Status flatten_status = flatten::Status::kFlat;  // Gauss–Newton's (kLeastChange)
   std::string cetm_error;  // kCetm: why CETM could not run (empty: it ran, see cetm_status)
   // What else happened, in words for the log: "fallback KKT ldl", "energy grows 3.2x:
   // rejected, kept as fallback", "stalled: ...", the fallback's account (kCetmFallback).
   std::vector<std::string> notes;
   double seconds = 0;  // wall time of this iteration
 
+  // A finisher's record (CETM, its fallback or least-change flattening), not an SCP step.
   [[nodiscard]] bool is_cetm() const {
-    return kind == Finisher::kCetm || kind == Finisher::kCetmFallback;
+    return kind == Finisher::kCetm || kind == Finisher::kCetmFallback ||
+           kind == Finisher::kLeastChange;
   }
   // The status in words, as the log and the report's ipm_status show it: "solved (fallback KKT
   // ldl)", "max_iterations (energy grows 15.3x: rejected)", "error: ...", "cetm_fallback: ...".
@@ -252,14 +269,16 @@ struct Summary {
   double iterate_curvature_error = std::numeric_limits<double>::quiet_NaN();  // and its error
   int32_t endgame_stalls = 0;  // times the endgame stall rule fired
   int32_t cetm_attempts = 0;
-  double seconds = 0;                     // total wall time
-  double ipm_seconds = 0;                 // time inside ipm::Solver::solve
-  double cetm_seconds = 0;                // time inside cetm::solve
-  int32_t ipm_analyses = 0;               // symbolic analyses (1: one solver per run)
-  int32_t ipm_iterations = 0;             // IPM iterations over all SCP steps
-  SolverEvents events;                    // fallbacks used
-  double start_scale = 1.0;               // e0 scaled into the bounds (Loop::scale_start_...)
-  Eigen::VectorXd e;                      // final squared lengths (original units)
+  int32_t least_change_attempts =
+      0;                       // least-change flattening attempts (Settings::use_least_change)
+  double seconds = 0;          // total wall time
+  double ipm_seconds = 0;      // time inside ipm::Solver::solve
+  double cetm_seconds = 0;     // time inside cetm::solve and least-change flattening
+  int32_t ipm_analyses = 0;    // symbolic analyses (1: one solver per run)
+  int32_t ipm_iterations = 0;  // IPM iterations over all SCP steps
+  SolverEvents events;         // fallbacks used
+  double start_scale = 1.0;    // e0 scaled into the bounds (Loop::scale_start_...)
+  Eigen::VectorXd e;           // final squared lengths (original units)
   std::vector<Eigen::VectorXd> iterates;  // e_0, e_1, ... if Settings::record_iterates
 };
 

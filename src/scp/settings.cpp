@@ -51,6 +51,8 @@ const char* to_string(Finisher f) noexcept {
       return "endgame";
     case Finisher::kCetm:
       return "cetm";
+    case Finisher::kLeastChange:
+      return "least_change";
     case Finisher::kCetmFallback:
       return "cetm_fallback";
   }
@@ -106,6 +108,12 @@ bdflat::Status Settings::validate() const {
   if (auto st = builder.validate(); !st) return st;
   if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);
   if (auto st = cetm.validate(); !st) return bad("scp.cetm: " + st.error().message);
+  if (!(least_change_max_energy_growth > 0.0)) {
+    return bad("scp.least_change_max_energy_growth must be > 0");
+  }
+  if (auto st = least_change.validate(); !st) {
+    return bad("scp.least_change: " + st.error().message);
+  }
   return ok();
 }
 

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "curvature/curvature.h"
+#include "curvature/metric_fixture.h"
 #include "curvature/test_meshes.h"
 #include "mesh/topology.h"
 
@@ -20,20 +21,9 @@ namespace {
 
 using mesh::Index;
 
-struct Fixture {
-  mesh::Topology topo;
-  Eigen::VectorXd e0;
-};
+using Fixture = testmesh::MetricFixture;
 
-Fixture make(const mesh::Mesh& m) {
-  auto t = mesh::build_topology(m);
-  REQUIRE(t.has_value());
-  Fixture f{std::move(t.value()), {}};
-  auto e = curvature::squared_lengths_from_positions(f.topo, m.positions);
-  REQUIRE(e.has_value());
-  f.e0 = e.value();
-  return f;
-}
+Fixture make(const mesh::Mesh& m) { return testmesh::with_metric(m); }
 
 Eigen::VectorXd random_u(Index n, std::mt19937& rng, double amp) {
   std::uniform_real_distribution<double> d(-amp, amp);

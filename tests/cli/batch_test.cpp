@@ -163,7 +163,7 @@ TEST_CASE("cli.batch.sigterm_midway_leaves_a_valid_table_and_resumes") {
   CHECK(jsonl(out / "results.jsonl").size() == 4);
   const std::string csv = slurp(out / "results.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 5);
-  CHECK(csv.find("hang") == std::string::npos);
+  CHECK(csv.find("hang.obj") == std::string::npos);  // ("least_change" holds "hang")
   CHECK(slurp(out / "summary.md").find("4 models") != std::string::npos);
   // Resume: the four are skipped.
   std::string log;

@@ -210,9 +210,10 @@ TEST_CASE("cli.newcomer.progress_has_a_legend_degrees_and_true_words") {
                            scratch_file("p.obj"));
   REQUIRE(r.code == 0);
   CHECK(has(r.err, "progress, one line per iteration"));
-  CHECK(has(r.err, "error = max |K - K0| over\n  the vertices in degrees"));
+  CHECK(has(r.err, "error = max |K - K0| over the vertices in degrees"));
   CHECK(has(r.err, " deg  energy "));
-  CHECK(has(r.err, "flat, accepted"));  // the CETM row that finished the run
+  // The finisher's row: CETM's "flat, accepted" or least-change flattening's "accepted".
+  CHECK((has(r.err, "flat, accepted") || (has(r.err, "\nflatten ") && has(r.err, ": accepted"))));
   CHECK_FALSE(has(r.err, "line search failed"));
   CHECK_FALSE(has(r.err, "lambda"));
   CHECK(has(r.err, "bdflat param: flat after "));
@@ -285,5 +286,7 @@ TEST_CASE("cli.newcomer.unmeetable_bounds_say_so") {
   CHECK(v.code == 1);
   const size_t header = v.err.find("tightest bound: the bounds stopped the run");
   REQUIRE(header != std::string::npos);
-  CHECK(v.err.find("\ncetm ", header) != std::string::npos);  // its rows, up to its finisher
+  // Its rows, up to its finisher (CETM or least-change flattening).
+  CHECK((v.err.find("\ncetm ", header) != std::string::npos ||
+         v.err.find("\nflatten ", header) != std::string::npos));
 }

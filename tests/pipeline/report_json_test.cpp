@@ -81,7 +81,9 @@ TEST_CASE("pipeline.report_json_summary_targets_and_error_report") {
   CHECK(sum.at("ipm_iterations") == j.at("scp").at("ipm_iterations"));
   CHECK(sum.at("seconds") == j.at("timings").at("total_s"));
   CHECK(sum.at("message") == j.at("message"));
-  CHECK_FALSE(j.at("scp").contains("cetm_fallback"));  // none was kept
+  // A flat least-change metric rejected for its energy may have been kept; it was not used.
+  CHECK((!j.at("scp").contains("cetm_fallback") ||
+         j.at("scp").at("cetm_fallback").at("used") == false));
   const nlohmann::json& t = j.at("targets");
   REQUIRE(t.size() == 8);
   CHECK(t[0].at("vertex") == 0);

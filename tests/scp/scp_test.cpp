@@ -66,8 +66,9 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
       if (cetm) {
         CHECK(sum->status == scp::Status::kFlat);
         CHECK(err <= 1e-10);
-        // The finisher is accepted (V4: after the uniform rescale into σb ≥ 1).
-        CHECK(sum->cetm_accepted);
+        // A finisher is accepted (CETM for V4: after the uniform rescale into σb ≥ 1).
+        CHECK((sum->finisher == scp::Finisher::kCetm ||
+               sum->finisher == scp::Finisher::kLeastChange));
       } else {
         // Pure SCP: fast decrease; the last digits are limited by the IPM's accuracy at
         // large λ (the paper always finishes with CETM [§8.2]).
@@ -103,18 +104,19 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
 }
 
 TEST_CASE("scp.v1_matches_known_optimum_trend") {
-  // V1 on the disk: max √τ > 1 (a bump cannot be flattened isometrically) and CETM raises
-  // the final distortion only slightly versus pure SCP [§9.3].
+  // V1 on the disk: max √τ > 1 (a bump cannot be flattened isometrically) and the finisher
+  // raises the final distortion only slightly versus pure SCP [§9.3].
   Disk d;
   scp::Settings with, without;
   without.use_cetm = false;
+  without.use_least_change = false;
   without.max_iterations = 10;
   auto a = scp::minimize(d.input(Variant::kV1), with);
   auto b = scp::minimize(d.input(Variant::kV1), without);
   REQUIRE(a);
   REQUIRE(b);
   REQUIRE(a->status == scp::Status::kFlat);
-  CHECK(a->cetm_accepted);
+  CHECK((a->finisher == scp::Finisher::kCetm || a->finisher == scp::Finisher::kLeastChange));
   REQUIRE(b->final_curvature_error < 1e-3);
   CHECK(a->final_energy > 1.01);
   CHECK(std::abs(a->final_energy / b->final_energy - 1.0) < 0.05);
@@ -143,6 +145,7 @@ TEST_CASE("scp.stopping_rules_and_validation") {
   scp::Settings s;
   s.max_iterations = 1;
   s.use_cetm = false;
+  s.use_least_change = false;  // it would flatten the disk after the first step
   auto sum = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(sum);
   CHECK(sum->status == scp::Status::kNotFlat);
@@ -252,6 +255,7 @@ TEST_CASE("scp.cetm_when_scp_stalls") {
   // an accepted SCP step is <= cetm_stall_step; stall_step = 1 makes every step count.
   Disk d;
   scp::Settings stall, never;
+  stall.use_least_change = never.use_least_change = false;  // CETM's gates alone
   stall.cetm_threshold_rel = never.cetm_threshold_rel = 1e-9;
   stall.max_iterations = never.max_iterations = 5;
   stall.cetm_stall_step = 1.0;
@@ -357,6 +361,7 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   Disk d;
   scp::Settings s;
   s.builder.proximal_weight = 0.0;
+  s.use_least_change = false;  // SCP steps until CETM, so that some are capped
   s.subproblem_max_iter = 6;
   auto sum = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(sum);
@@ -488,7 +493,8 @@ TEST_CASE("scp.trust_region_keeps_steps_in_the_box") {
   s.trust_region = true;
   s.trust_region_trigger_step = 1.0;
   s.use_cetm = false;
-  s.endgame_threshold = 0.0;  // the box alone (the endgame would take over below 1°)
+  s.use_least_change = false;  // the box alone (no finisher)
+  s.endgame_threshold = 0.0;   // (the endgame would take over below 1°)
   s.record_iterates = true;
   s.subproblem_tol_max = 1e-8;  // exact solves: the box holds to the IPM tolerance
   s.flat_tol_abs = 1e-8;        // without CETM, below ~1e-9 rad the angle sums are noise
@@ -590,6 +596,7 @@ TEST_CASE("scp.failed_box_subproblem_drops_the_trust_region") {
   s.trust_region_trigger_step = 1.0;
   s.trust_max_ipm_iter = 1;
   s.trust_drop_on_failure = false;
+  s.use_least_change = false;  // else it flattens the disk before the first boxed step
   auto off = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(off);
   CHECK(off->status == scp::Status::kError);

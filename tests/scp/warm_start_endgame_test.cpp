@@ -37,12 +37,13 @@ double violation(const Disk& d, const variants::BuilderInput& in, const Eigen::V
 }  // namespace
 
 TEST_CASE("scp.warm_start_resumes_the_run") {
-  // Without CETM and endgame the run is a pure function of the iterate (λ, tolerances and
-  // the line search depend only on e_l), so 3 + (resumed) N iterations = 3 + N in one go.
+  // Without finishers and endgame the run is a pure function of the iterate (λ, tolerances
+  // and the line search depend only on e_l), so 3 + (resumed) N iterations = 3 + N in one go.
   Disk d;
   scp::Settings s;
   s.builder.variant = Variant::kV2;
   s.use_cetm = false;
+  s.use_least_change = false;
   s.endgame_threshold = 0.0;
   s.max_iterations = 6;
   auto full = scp::minimize(d.input(Variant::kV2), s);
@@ -98,6 +99,7 @@ TEST_CASE("scp.endgame_converges_quadratically_inside_the_bounds") {
     scp::Settings s;
     s.builder.variant = v;
     s.use_cetm = false;  // the endgame is the finisher
+    s.use_least_change = false;
     s.record_iterates = true;
     const auto in = d.input(v);
     auto sum = scp::minimize(in, s);

@@ -11,6 +11,8 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--hard-curvature", false},
                                              {"--max-iterations", true},
                                              {"--no-cetm", false},
+                                             {"--no-least-change", false},
+                                             {"--least-change-max-energy-growth", true},
                                              {"--trust-region", false},
                                              {"--subproblem-tol", true},
                                              {"--subproblem-tol-factor", true},

@@ -79,6 +79,10 @@ constexpr const char* kExpertUsage =
     "  --curvature-equality  linearized curvature as an equality (Eq. 12), not the soft term\n"
     "                        (old name --hard-curvature)\n"
     "  --no-cetm             no CETM (conformal) finisher [§8.2]\n"
+    "  --no-least-change     no least-change flattening (Gauss-Newton to the nearest flat\n"
+    "                        metric in relative edge change) before each SCP step\n"
+    "  --least-change-max-energy-growth X  keep its flat metric only if its energy <= X\n"
+    "                        times the SCP iterate's (default 1.01)\n"
     "  --cetm-below DEG      try CETM once the curvature error < DEG degrees (default 1)\n"
     "  --cetm-max-energy-growth X  keep a flat CETM metric only if its energy <= X times the\n"
     "                        SCP iterate's (default 1.05)\n"
@@ -181,12 +185,16 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   }
   if (auto x = a.get_double("--cetm-max-energy-growth", &err)) s->scp.cetm_max_energy_growth = *x;
   if (auto x = a.get_double("--proximal-weight", &err)) s->scp.builder.proximal_weight = *x;
+  if (auto x = a.get_double("--least-change-max-energy-growth", &err)) {
+    s->scp.least_change_max_energy_growth = *x;
+  }
   if (auto n = a.get_int("--stall-steps", &err)) {
     s->scp.endgame_stall_steps = static_cast<int32_t>(*n);
   }
   if (auto x = a.get_double("--stall-fraction", &err)) s->scp.endgame_stall_fraction = *x;
   if (!err.empty()) return err;
   s->scp.use_cetm = !a.has("--no-cetm");
+  s->scp.use_least_change = !a.has("--no-least-change");
   s->scp.cetm_fallback = !a.has("--no-cetm-fallback");
   s->scp.trust_region = a.has("--trust-region");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
@@ -205,6 +213,7 @@ ArgSpec param_spec() {
                 "-h",
                 "--help-all",
                 "--no-cetm",
+                "--no-least-change",
                 "--quiet",
                 "--trust-region",
                 "--no-cetm-fallback",
@@ -233,6 +242,7 @@ ArgSpec param_spec() {
                   "--min-change-below",
                   "--min-change-curvature-weight",
                   "--proximal-weight",
+                  "--least-change-max-energy-growth",
                   "--cetm-max-energy-growth",
                   "--stall-steps",
                   "--stall-fraction"};
@@ -267,10 +277,10 @@ std::string cetm_words(const scp::IterationRecord& r, double flat_tol) {
 void print_legend() {
   std::fputs(
       "progress, one line per iteration: kind (scp: a [CLW16] step; min-change: a minimal-\n"
-      "  change step; cetm: the conformal finisher), SCP iteration, error = max |K - K0| over\n"
-      "  the vertices in degrees, energy of the variant, weight of the curvature term, step =\n"
-      "  the fraction of the step taken (0: none), ipm = interior-point iterations, status\n"
-      "  (tol: its tolerance), seconds\n",
+      "  change step; flatten: least-change flattening; cetm: the conformal finisher), SCP\n"
+      "  iteration, error = max |K - K0| over the vertices in degrees, energy of the variant,\n"
+      "  weight of the curvature term, step = the fraction of the step taken (0: none), ipm =\n"
+      "  interior-point iterations (newton: Newton steps), status (tol: its tolerance), seconds\n",
       stderr);
 }
 
@@ -278,6 +288,10 @@ void print_row(const scp::IterationRecord& r, double flat_tol) {
   if (r.kind == scp::Finisher::kCetmFallback) {
     std::fprintf(stderr, "fallback   %4d  error %.3e deg  energy %.6g  %s  %.2fs\n", r.iteration,
                  r.curvature_error * kDeg, r.energy, r.status_text().c_str(), r.seconds);
+  } else if (r.kind == scp::Finisher::kLeastChange) {
+    std::fprintf(stderr, "flatten    %4d  error %.3e deg  energy %.6g  newton %d: %s  %.2fs\n",
+                 r.iteration, r.curvature_error * kDeg, r.energy, r.ipm_iterations,
+                 r.step > 0.0 ? "accepted" : r.status_text().c_str(), r.seconds);
   } else if (r.kind == scp::Finisher::kCetm) {
     std::fprintf(stderr, "cetm       %4d  error %.3e deg  energy %.6g  newton %d: %s  %.2fs\n",
                  r.iteration, r.curvature_error * kDeg, r.energy, r.ipm_iterations,

@@ -22,13 +22,13 @@ endforeach()
 set(BDFLAT_CORE_LIBS "")
 if(BDFLAT_BUILD_CORE)
   # Link order (dependents first); only the modules with sources are libraries.
-  foreach(m api pipeline cone_placement io scp variants cetm layout curvature metric mesh)
+  foreach(m api pipeline cone_placement io scp variants cetm flatten layout curvature metric mesh)
     set_target_properties(bdflat_core_${m} PROPERTIES EXPORT_NAME core_${m})
     list(APPEND BDFLAT_CORE_LIBS "-lbdflat_core_${m}")
   endforeach()
   set_target_properties(bdflat_core_api PROPERTIES EXPORT_NAME bdflat)
   install(TARGETS bdflat_core_api bdflat_core_pipeline bdflat_core_cone_placement bdflat_core_io bdflat_core_scp
-    bdflat_core_variants bdflat_core_cetm bdflat_core_layout bdflat_core_curvature
+    bdflat_core_variants bdflat_core_cetm bdflat_core_flatten bdflat_core_layout bdflat_core_curvature
     bdflat_core_metric bdflat_core_mesh EXPORT bdflatTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT bdflatTargets NAMESPACE bdflat:: DESTINATION ${BDFLAT_CMAKE_DIR})

@@ -1,0 +1,226 @@
+// Least-change flattening (least_change.h): Gauss–Newton with minimum-norm steps in log edge
+// coordinates on the constrained curvature equations, a halving line search on ‖K − K0‖∞.
+#include "flatten/least_change.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <utility>
+
+#include "curvature/curvature.h"
+#include "kernels/spd_factorization.h"
+
+namespace bdflat::flatten {
+
+const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::kFlat:
+      return "flat";
+    case Status::kMaxIterations:
+      return "max_iterations";
+    case Status::kSlow:
+      return "slow";
+    case Status::kNoDescent:
+      return "no_descent";
+    case Status::kFactorization:
+      return "factorization_failed";
+  }
+  return "unknown";
+}
+
+bdflat::Status Settings::validate() const {
+  auto bad = [](const std::string& m) {
+    return make_error(ErrorCode::kInvalidArgument, "flatten.Settings: " + m);
+  };
+  if (!(tol_abs > 0.0) || !std::isfinite(tol_abs)) return bad("tol_abs must be finite and > 0");
+  if (max_iterations < 0) return bad("max_iterations must be >= 0");
+  if (max_halvings < 0 || max_halvings > 60) return bad("max_halvings must be in [0, 60]");
+  if (!(max_ratio > 0.0 && max_ratio < 1.0)) return bad("max_ratio must be in (0, 1)");
+  if (max_slow_steps < 1) return bad("max_slow_steps must be >= 1");
+  return ok();
+}
+
+namespace {
+
+using SparseMatrix = curvature::SparseMatrix;
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+// The Gauss–Newton system at one metric: the rows of the constrained (referenced) vertices.
+class Newton {
+ public:
+  Newton(const mesh::Topology& topo,
+         const Eigen::VectorXd& target,
+         const std::vector<uint8_t>& constrained)
+      : topo_(topo), target_(target), jac_(topo) {
+    std::vector<Eigen::Triplet<double, int32_t>> sel;
+    for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+      const auto i = static_cast<size_t>(v);
+      if (constrained[i] && topo.vertex_referenced[i]) {
+        sel.emplace_back(static_cast<int32_t>(rows_.size()), v, 1.0);
+        rows_.push_back(v);
+      }
+    }
+    select_.resize(static_cast<int32_t>(rows_.size()), topo.num_vertices);
+    select_.setFromTriplets(sel.begin(), sel.end());
+  }
+
+  [[nodiscard]] double error(const Eigen::VectorXd& e) const {
+    const Eigen::VectorXd K = curvature::gaussian_curvature(topo_, e);
+    double err = 0.0;
+    for (const mesh::Index v : rows_) err = std::max(err, std::abs(K[v] - target_[v]));
+    return err;
+  }
+
+  // δ = Ĵᵀ (Ĵ Ĵᵀ + β I)⁻¹ r at e (least_change.h).
+  Expected<Eigen::VectorXd> direction(const Eigen::VectorXd& e) {
+    if (rows_.empty()) return Eigen::VectorXd(Eigen::VectorXd::Zero(e.size()));
+    jac_.update(e);
+    const SparseMatrix jhat = select_ * jac_.matrix() * e.asDiagonal();
+    const SparseMatrix normal = jhat * jhat.transpose();
+    const SparseMatrix upper = normal.triangularView<Eigen::Upper>();
+    Eigen::VectorXd r(static_cast<Eigen::Index>(rows_.size()));
+    for (size_t i = 0; i < rows_.size(); ++i) {
+      r[static_cast<Eigen::Index>(i)] = target_[rows_[i]] - jac_.curvature()[rows_[i]];
+    }
+    const double beta = 1e-10 * std::max(upper.diagonal().mean(), 1e-300);
+    kernels::FactorStatus fs = kernels::FactorStatus::kOk;
+    for (const double shift : {beta, 1e4 * beta}) {
+      if (analyzed_nonzeros_ != upper.nonZeros()) {
+        fs = chol_.analyze(upper);
+        analyzed_nonzeros_ = upper.nonZeros();
+        if (fs != kernels::FactorStatus::kOk) break;
+      }
+      fs = chol_.factorize(upper, shift);
+      if (fs == kernels::FactorStatus::kInvalidInput) {  // the pattern changed: analyze again
+        fs = chol_.analyze(upper);
+        if (fs == kernels::FactorStatus::kOk) fs = chol_.factorize(upper, shift);
+      }
+      if (fs != kernels::FactorStatus::kNotPositiveDefinite) break;
+    }
+    Eigen::VectorXd y;
+    if (fs == kernels::FactorStatus::kOk) fs = chol_.solve(r, y);
+    if (fs != kernels::FactorStatus::kOk) {
+      return make_error(ErrorCode::kNumerical,
+                        std::string("least-change flattening: factorization of J J^T: ") +
+                            kernels::to_string(fs));
+    }
+    return Eigen::VectorXd(jhat.transpose() * y);
+  }
+
+ private:
+  const mesh::Topology& topo_;
+  const Eigen::VectorXd& target_;
+  curvature::CurvatureJacobian jac_;
+  std::vector<mesh::Index> rows_;  // constrained referenced vertices, in vertex order
+  SparseMatrix select_;            // |rows| x |V| row selection
+  kernels::SpdFactorization chol_;
+  Eigen::Index analyzed_nonzeros_ = -1;
+};
+
+bdflat::Status check_inputs(const mesh::Topology& topo,
+                            const Eigen::VectorXd& e,
+                            const Eigen::VectorXd& target,
+                            const std::vector<uint8_t>& constrained) {
+  auto bad = [](const std::string& m) {
+    return make_error(ErrorCode::kInvalidArgument, "least_change_flatten: " + m);
+  };
+  if (e.size() != topo.num_edges) return bad("e has the wrong size");
+  if (target.size() != topo.num_vertices) return bad("target_curvature has the wrong size");
+  if (constrained.size() != static_cast<size_t>(topo.num_vertices)) {
+    return bad("constrained has the wrong size");
+  }
+  if (auto st = curvature::check_metric(topo, e); !st) {
+    return bad("the start is not a valid metric: " + st.error().message);
+  }
+  return ok();
+}
+
+}  // namespace
+
+Expected<Eigen::VectorXd> least_change_direction(const mesh::Topology& topo,
+                                                 const Eigen::VectorXd& e,
+                                                 const Eigen::VectorXd& target_curvature,
+                                                 const std::vector<uint8_t>& constrained) {
+  if (auto st = check_inputs(topo, e, target_curvature, constrained); !st) return st.error();
+  Newton newton(topo, target_curvature, constrained);
+  return newton.direction(e);
+}
+
+Expected<Result> least_change_flatten(const mesh::Topology& topo,
+                                      const Eigen::VectorXd& e_start,
+                                      const Eigen::VectorXd& target_curvature,
+                                      const std::vector<uint8_t>& constrained,
+                                      const Settings& settings,
+                                      const Admissible& admissible) {
+  if (auto st = settings.validate(); !st) return st.error();
+  if (auto st = check_inputs(topo, e_start, target_curvature, constrained); !st) {
+    return st.error();
+  }
+  Newton newton(topo, target_curvature, constrained);
+  Result res;
+  res.e = e_start;
+  res.error = newton.error(res.e);
+  res.errors.push_back(res.error);
+  int32_t slow = 0;  // consecutive slow steps
+  for (;;) {
+    if (res.error <= settings.tol_abs) {
+      res.status = Status::kFlat;
+      res.message = "error " + fmt(res.error) + " <= " + fmt(settings.tol_abs) + " after " +
+                    std::to_string(res.iterations) + " steps";
+      break;
+    }
+    if (res.iterations >= settings.max_iterations) {
+      res.status = Status::kMaxIterations;
+      res.message = "error " + fmt(res.error) + " after max_iterations " +
+                    std::to_string(settings.max_iterations);
+      break;
+    }
+    auto delta = newton.direction(res.e);
+    if (!delta) {
+      res.status = Status::kFactorization;
+      res.message = delta.error().message;
+      break;
+    }
+    std::optional<double> accepted;
+    double step = 1.0;
+    for (int32_t k = 0; k <= settings.max_halvings && !accepted; ++k, step *= 0.5) {
+      const Eigen::VectorXd trial = res.e.array() * (step * delta->array()).exp();
+      if (!curvature::check_metric(topo, trial) || (admissible && !admissible(trial))) continue;
+      const double err = newton.error(trial);
+      if (err < res.error) {
+        accepted = err;
+        res.e = trial;
+      }
+    }
+    if (!accepted) {
+      res.status = Status::kNoDescent;
+      res.message = "no step >= 2^-" + std::to_string(settings.max_halvings) +
+                    " lowered the error " + fmt(res.error) + " (step " +
+                    std::to_string(res.iterations + 1) + ")";
+      break;
+    }
+    const double ratio = *accepted / res.error;
+    res.error = *accepted;
+    res.errors.push_back(res.error);
+    ++res.iterations;
+    slow = ratio > settings.max_ratio ? slow + 1 : 0;
+    if (res.error > settings.tol_abs && slow >= settings.max_slow_steps) {
+      res.status = Status::kSlow;
+      res.message = std::to_string(slow) + " steps in a row each kept > " +
+                    fmt(settings.max_ratio) + " of the error (step " +
+                    std::to_string(res.iterations) + ": " + fmt(ratio) + ", " + fmt(res.error) +
+                    " rad)";
+      break;
+    }
+  }
+  res.max_log_change = (res.e.array() / e_start.array()).log().abs().maxCoeff();
+  return res;
+}
+
+}  // namespace bdflat::flatten
