@@ -51,90 +51,11 @@ std::string fmt(double x) {
   return buf;
 }
 
-// The Gauss–Newton system at one metric: the rows of the constrained (referenced) vertices.
-class Newton {
- public:
-  Newton(const mesh::Topology& topo,
-         const Eigen::VectorXd& target,
-         const std::vector<uint8_t>& constrained)
-      : topo_(topo), target_(target), jac_(topo) {
-    std::vector<Eigen::Triplet<double, int32_t>> sel;
-    for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
-      const auto i = static_cast<size_t>(v);
-      if (constrained[i] && topo.vertex_referenced[i]) {
-        sel.emplace_back(static_cast<int32_t>(rows_.size()), v, 1.0);
-        rows_.push_back(v);
-      }
-    }
-    select_.resize(static_cast<int32_t>(rows_.size()), topo.num_vertices);
-    select_.setFromTriplets(sel.begin(), sel.end());
-  }
-
-  [[nodiscard]] double error(const Eigen::VectorXd& e) const {
-    const Eigen::VectorXd K = curvature::gaussian_curvature(topo_, e);
-    double err = 0.0;
-    for (const mesh::Index v : rows_) err = std::max(err, std::abs(K[v] - target_[v]));
-    return err;
-  }
-
-  // δ = Ĵᵀ (Ĵ Ĵᵀ + β I)⁻¹ r at e (least_change.h).
-  Expected<Eigen::VectorXd> direction(const Eigen::VectorXd& e) {
-    if (rows_.empty()) return Eigen::VectorXd(Eigen::VectorXd::Zero(e.size()));
-    jac_.update(e);
-    const SparseMatrix jhat = select_ * jac_.matrix() * e.asDiagonal();
-    const SparseMatrix normal = jhat * jhat.transpose();
-    const SparseMatrix upper = normal.triangularView<Eigen::Upper>();
-    Eigen::VectorXd r(static_cast<Eigen::Index>(rows_.size()));
-    for (size_t i = 0; i < rows_.size(); ++i) {
-      r[static_cast<Eigen::Index>(i)] = target_[rows_[i]] - jac_.curvature()[rows_[i]];
-    }
-    const double beta = 1e-10 * std::max(upper.diagonal().mean(), 1e-300);
-    kernels::FactorStatus fs = kernels::FactorStatus::kOk;
-    for (const double shift : {beta, 1e4 * beta}) {
-      if (analyzed_nonzeros_ != upper.nonZeros()) {
-        fs = chol_.analyze(upper);
-        analyzed_nonzeros_ = upper.nonZeros();
-        if (fs != kernels::FactorStatus::kOk) break;
-      }
-      fs = chol_.factorize(upper, shift);
-      if (fs == kernels::FactorStatus::kInvalidInput) {  // the pattern changed: analyze again
-        fs = chol_.analyze(upper);
-        if (fs == kernels::FactorStatus::kOk) fs = chol_.factorize(upper, shift);
-      }
-      if (fs != kernels::FactorStatus::kNotPositiveDefinite) break;
-    }
-    Eigen::VectorXd y;
-    if (fs == kernels::FactorStatus::kOk) fs = chol_.solve(r, y);
-    if (fs != kernels::FactorStatus::kOk) {
-      return make_error(ErrorCode::kNumerical,
-                        std::string("least-change flattening: factorization of J J^T: ") +
-                            kernels::to_string(fs));
-    }
-    return Eigen::VectorXd(jhat.transpose() * y);
-  }
-
- private:
-  const mesh::Topology& topo_;
-  const Eigen::VectorXd& target_;
-  curvature::CurvatureJacobian jac_;
-  std::vector<mesh::Index> rows_;  // constrained referenced vertices, in vertex order
-  SparseMatrix select_;            // |rows| x |V| row selection
-  kernels::SpdFactorization chol_;
-  Eigen::Index analyzed_nonzeros_ = -1;
-};
-
-bdflat::Status check_inputs(const mesh::Topology& topo,
-                            const Eigen::VectorXd& e,
-                            const Eigen::VectorXd& target,
-                            const std::vector<uint8_t>& constrained) {
+bdflat::Status check_start(const mesh::Topology& topo, const Eigen::VectorXd& e) {
   auto bad = [](const std::string& m) {
     return make_error(ErrorCode::kInvalidArgument, "least_change_flatten: " + m);
   };
   if (e.size() != topo.num_edges) return bad("e has the wrong size");
-  if (target.size() != topo.num_vertices) return bad("target_curvature has the wrong size");
-  if (constrained.size() != static_cast<size_t>(topo.num_vertices)) {
-    return bad("constrained has the wrong size");
-  }
   if (auto st = curvature::check_metric(topo, e); !st) {
     return bad("the start is not a valid metric: " + st.error().message);
   }
@@ -143,13 +64,88 @@ bdflat::Status check_inputs(const mesh::Topology& topo,
 
 }  // namespace
 
+Expected<LeastChange> LeastChange::create(const mesh::Topology& topo,
+                                          Eigen::VectorXd target_curvature,
+                                          std::vector<uint8_t> constrained) {
+  auto bad = [](const std::string& m) {
+    return make_error(ErrorCode::kInvalidArgument, "least_change_flatten: " + m);
+  };
+  if (target_curvature.size() != topo.num_vertices) {
+    return bad("target_curvature has the wrong size");
+  }
+  if (constrained.size() != static_cast<size_t>(topo.num_vertices)) {
+    return bad("constrained has the wrong size");
+  }
+  LeastChange lc(topo);
+  lc.target_ = std::move(target_curvature);
+  std::vector<Eigen::Triplet<double, int32_t>> sel;
+  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
+    const auto i = static_cast<size_t>(v);
+    if (constrained[i] && topo.vertex_referenced[i]) {
+      sel.emplace_back(static_cast<int32_t>(lc.rows_.size()), v, 1.0);
+      lc.rows_.push_back(v);
+    }
+  }
+  lc.select_.resize(static_cast<int32_t>(lc.rows_.size()), topo.num_vertices);
+  lc.select_.setFromTriplets(sel.begin(), sel.end());
+  return lc;
+}
+
+LeastChange::LeastChange(const mesh::Topology& topo) : topo_(&topo), jac_(topo) {}
+
+double LeastChange::error(const Eigen::VectorXd& e) const {
+  const Eigen::VectorXd K = curvature::gaussian_curvature(*topo_, e);
+  double err = 0.0;
+  for (const mesh::Index v : rows_) err = std::max(err, std::abs(K[v] - target_[v]));
+  return err;
+}
+
+Expected<Eigen::VectorXd> LeastChange::direction(const Eigen::VectorXd& e) {
+  if (auto st = check_start(*topo_, e); !st) return st.error();
+  return step_direction(e);
+}
+
+// δ = Ĵᵀ (Ĵ Ĵᵀ + β I)⁻¹ r at e (least_change.h); the first call analyzes the pattern.
+Expected<Eigen::VectorXd> LeastChange::step_direction(const Eigen::VectorXd& e) {
+  if (rows_.empty()) return Eigen::VectorXd(Eigen::VectorXd::Zero(e.size()));
+  jac_.update(e);
+  const SparseMatrix jhat = select_ * jac_.matrix() * e.asDiagonal();
+  const SparseMatrix normal = jhat * jhat.transpose();
+  const SparseMatrix upper = normal.triangularView<Eigen::Upper>();
+  Eigen::VectorXd r(static_cast<Eigen::Index>(rows_.size()));
+  for (size_t i = 0; i < rows_.size(); ++i) {
+    r[static_cast<Eigen::Index>(i)] = target_[rows_[i]] - jac_.curvature()[rows_[i]];
+  }
+  const double beta = 1e-10 * std::max(upper.diagonal().mean(), 1e-300);
+  kernels::FactorStatus fs = kernels::FactorStatus::kOk;
+  for (const double shift : {beta, 1e4 * beta}) {
+    if (!chol_.analyzed()) fs = chol_.analyze(upper);
+    if (fs == kernels::FactorStatus::kOk) fs = chol_.factorize(upper, shift);
+    if (fs == kernels::FactorStatus::kInvalidInput) {  // the pattern changed: analyze again
+      fs = chol_.analyze(upper);
+      if (fs == kernels::FactorStatus::kOk) fs = chol_.factorize(upper, shift);
+    }
+    if (fs != kernels::FactorStatus::kNotPositiveDefinite) break;
+  }
+  Eigen::VectorXd y;
+  if (fs == kernels::FactorStatus::kOk) fs = chol_.solve(r, y);
+  if (fs != kernels::FactorStatus::kOk) {
+    return make_error(
+        ErrorCode::kNumerical,
+        std::string("least-change flattening: factorization of J J^T: ") + kernels::to_string(fs));
+  }
+  return Eigen::VectorXd(jhat.transpose() * y);
+}
+
+int32_t LeastChange::num_analyses() const noexcept { return chol_.num_analyses(); }
+
 Expected<Eigen::VectorXd> least_change_direction(const mesh::Topology& topo,
                                                  const Eigen::VectorXd& e,
                                                  const Eigen::VectorXd& target_curvature,
                                                  const std::vector<uint8_t>& constrained) {
-  if (auto st = check_inputs(topo, e, target_curvature, constrained); !st) return st.error();
-  Newton newton(topo, target_curvature, constrained);
-  return newton.direction(e);
+  auto lc = LeastChange::create(topo, target_curvature, constrained);
+  if (!lc) return lc.error();
+  return lc->direction(e);
 }
 
 Expected<Result> least_change_flatten(const mesh::Topology& topo,
@@ -158,14 +154,20 @@ Expected<Result> least_change_flatten(const mesh::Topology& topo,
                                       const std::vector<uint8_t>& constrained,
                                       const Settings& settings,
                                       const Admissible& admissible) {
+  auto lc = LeastChange::create(topo, target_curvature, constrained);
+  if (!lc) return lc.error();
+  return lc->flatten(e_start, settings, admissible);
+}
+
+Expected<Result> LeastChange::flatten(const Eigen::VectorXd& e_start,
+                                      const Settings& settings,
+                                      const Admissible& admissible) {
   if (auto st = settings.validate(); !st) return st.error();
-  if (auto st = check_inputs(topo, e_start, target_curvature, constrained); !st) {
-    return st.error();
-  }
-  Newton newton(topo, target_curvature, constrained);
+  if (auto st = check_start(*topo_, e_start); !st) return st.error();
+  const mesh::Topology& topo = *topo_;
   Result res;
   res.e = e_start;
-  res.error = newton.error(res.e);
+  res.error = error(res.e);
   res.errors.push_back(res.error);
   int32_t slow = 0;  // consecutive slow steps
   for (;;) {
@@ -181,7 +183,7 @@ Expected<Result> least_change_flatten(const mesh::Topology& topo,
                     std::to_string(settings.max_iterations);
       break;
     }
-    auto delta = newton.direction(res.e);
+    auto delta = step_direction(res.e);
     if (!delta) {
       res.status = Status::kFactorization;
       res.message = delta.error().message;
@@ -192,7 +194,7 @@ Expected<Result> least_change_flatten(const mesh::Topology& topo,
     for (int32_t k = 0; k <= settings.max_halvings && !accepted; ++k, step *= 0.5) {
       const Eigen::VectorXd trial = res.e.array() * (step * delta->array()).exp();
       if (!curvature::check_metric(topo, trial) || (admissible && !admissible(trial))) continue;
-      const double err = newton.error(trial);
+      const double err = error(trial);
       if (err < res.error) {
         accepted = err;
         res.e = trial;

@@ -21,18 +21,20 @@
 #include <string>
 #include <vector>
 
+#include "curvature/curvature.h"
 #include "kernels/expected.h"
+#include "kernels/spd_factorization.h"
 #include "mesh/mesh.h"
 
 namespace bdflat::flatten {
 
 enum class Status {
-  kFlat,            // ‖K − K0‖∞ <= tol_abs
-  kMaxIterations,   // max_iterations steps without reaching tol_abs
-  kSlow,            // max_slow_steps steps in a row each kept more than max_ratio of the error:
-                    // not converging like Newton
-  kNoDescent,       // no step s >= 2^-max_halvings gave a valid, admissible, lower-error metric
-  kFactorization,   // CHOLMOD could not factor Ĵ Ĵᵀ + β I
+  kFlat,           // ‖K − K0‖∞ <= tol_abs
+  kMaxIterations,  // max_iterations steps without reaching tol_abs
+  kSlow,           // max_slow_steps steps in a row each kept more than max_ratio of the error:
+                   // not converging like Newton
+  kNoDescent,      // no step s >= 2^-max_halvings gave a valid, admissible, lower-error metric
+  kFactorization,  // CHOLMOD could not factor Ĵ Ĵᵀ + β I
 };
 const char* to_string(Status s) noexcept;  // "flat", "max_iterations", "slow", ...
 
@@ -51,16 +53,46 @@ struct Settings {
 
 struct Result {
   Status status = Status::kNoDescent;
-  std::string message;          // the stopping rule with its numbers
-  Eigen::VectorXd e;            // the last accepted metric (the start if no step was taken)
-  double error = 0;             // ‖K(e) − K0‖∞ over the constrained vertices
-  int32_t iterations = 0;       // accepted steps
-  std::vector<double> errors;   // ‖K − K0‖∞ at the start and after each accepted step
-  double max_log_change = 0;    // max_e |log(e/e_start)| of the returned metric
+  std::string message;         // the stopping rule with its numbers
+  Eigen::VectorXd e;           // the last accepted metric (the start if no step was taken)
+  double error = 0;            // ‖K(e) − K0‖∞ over the constrained vertices
+  int32_t iterations = 0;      // accepted steps
+  std::vector<double> errors;  // ‖K − K0‖∞ at the start and after each accepted step
+  double max_log_change = 0;   // max_e |log(e/e_start)| of the returned metric
 };
 
 // Admissible(e): false rejects a trial point (e.g. outside the distortion bounds); empty: all.
 using Admissible = std::function<bool(const Eigen::VectorXd&)>;
+
+// The Gauss–Newton system of one problem (topology, targets, constrained vertices). It keeps
+// the symbolic analysis of Ĵ Ĵᵀ across calls, so the SCP loop's repeated attempts order once.
+class LeastChange {
+ public:
+  // Errors (kInvalidArgument) for sizes. topo must outlive the object.
+  static Expected<LeastChange> create(const mesh::Topology& topo,
+                                      Eigen::VectorXd target_curvature,
+                                      std::vector<uint8_t> constrained);
+  // From the valid metric e_start toward K(e) = target on the constrained (referenced)
+  // vertices; errors for a wrong size, an invalid start or invalid settings.
+  [[nodiscard]] Expected<Result> flatten(const Eigen::VectorXd& e_start,
+                                         const Settings& settings = {},
+                                         const Admissible& admissible = {});
+  // One step's direction δ at the valid metric e (see least_change_direction).
+  [[nodiscard]] Expected<Eigen::VectorXd> direction(const Eigen::VectorXd& e);
+  [[nodiscard]] int32_t num_analyses() const noexcept;  // symbolic analyses so far
+
+ private:
+  explicit LeastChange(const mesh::Topology& topo);
+  [[nodiscard]] double error(const Eigen::VectorXd& e) const;
+  [[nodiscard]] Expected<Eigen::VectorXd> step_direction(const Eigen::VectorXd& e);
+
+  const mesh::Topology* topo_;
+  Eigen::VectorXd target_;
+  curvature::CurvatureJacobian jac_;
+  std::vector<mesh::Index> rows_;   // constrained referenced vertices, in vertex order
+  curvature::SparseMatrix select_;  // |rows| x |V| row selection
+  kernels::SpdFactorization chol_;
+};
 
 // From the valid metric e_start (curvature::check_metric), toward K(e) = target on the vertices
 // with constrained[v] = 1 (referenced ones). Errors (kInvalidArgument) for sizes, an invalid

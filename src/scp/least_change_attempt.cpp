@@ -18,8 +18,16 @@ bool Loop::try_least_change() {
   auto inside = [&](const Eigen::VectorXd& x) {
     return builder.max_bound_violation(x) <= s.bound_tol_rel;
   };
-  auto res =
-      flatten::least_change_flatten(topo, e, in.target_curvature, in.constrained, fs, inside);
+  Expected<flatten::Result> res = make_error(ErrorCode::kInternal, "no least-change system");
+  if (!least_change) {
+    auto lc = flatten::LeastChange::create(topo, in.target_curvature, in.constrained);
+    if (lc) {
+      least_change.emplace(std::move(*lc));
+    } else {
+      res = lc.error();  // not expected: the builder validated the sizes
+    }
+  }
+  if (least_change) res = least_change->flatten(e, fs, inside);
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kLeastChange;

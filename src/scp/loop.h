@@ -54,6 +54,7 @@ struct Loop {
   // Least-change flattening below this error (Settings::use_least_change): +inf, then the
   // error of the last failed attempt.
   double least_change_gate = std::numeric_limits<double>::infinity();
+  std::optional<flatten::LeastChange> least_change;  // its system: one analysis per run
   bool endgame = false;      // min-change subproblems are on (Settings::endgame_threshold)
   bool endgame_off = false;  // an endgame step failed: the [CLW16] subproblem for the rest
   std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem

@@ -95,7 +95,7 @@ TEST_CASE("flatten.direction_is_the_minimum_norm_solution_of_the_linearized_equa
     CHECK(cod.rank() == (closed ? m - 1 : m));  // Gauss–Bonnet: one null vector when closed
     CHECK((*delta - ref).norm() <= 1e-5 * ref.norm());
     CHECK(std::abs(delta->sum()) <= 1e-9 * delta->lpNorm<1>());  // no uniform scale (Ĵ 1 = 0)
-    CHECK(ref.norm() > 1e-3);                                     // the test is not vacuous
+    CHECK(ref.norm() > 1e-3);                                    // the test is not vacuous
   }
 }
 
