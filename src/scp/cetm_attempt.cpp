@@ -40,7 +40,8 @@ bool Loop::try_cetm() {
       if (!in_bounds) {
         rec.notes.emplace_back("leaves the bounds: rejected");
       } else {
-        accepted = judge_flat_candidate(res->e, err_c, s.cetm_max_energy_growth, rec);
+        const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
+        accepted = judge_flat_candidate(res->e, err_c, energy_l, s.cetm_max_energy_growth, rec);
       }
     }
   } else {
@@ -58,7 +59,8 @@ bool Loop::try_finishers() {
   const IterationRecord* last = sum.history.empty() ? nullptr : &sum.history.back();
   const bool stalled =
       last != nullptr && !last->is_cetm() && last->step > 0.0 && last->step <= s.cetm_stall_step;
-  if (s.use_least_change && err < least_change_gate && sum.iterations >= s.cetm_min_iterations) {
+  if (s.use_least_change && err < least_change_gate && sum.iterations >= s.cetm_min_iterations &&
+      energy_settled()) {
     if (try_least_change()) return true;
     least_change_gate = err;  // again once an SCP step has lowered the error
   }

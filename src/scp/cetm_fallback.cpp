@@ -4,7 +4,6 @@
 // 1 [§6, §8.1]) any flat metric inside the bounds is a valid answer, just not a low-energy one.
 // Invariant: fallback_e (energy and iteration in sum.fallback_*) is flat (≤ flat_tol_abs) and
 // inside the bounds (bound_tol_rel).
-#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -12,12 +11,9 @@
 
 namespace bdflat::scp::detail {
 
-bool Loop::judge_flat_candidate(const Eigen::VectorXd& x,
-                                double err_x,
-                                double growth,
-                                IterationRecord& rec) {
+bool Loop::judge_flat_candidate(
+    const Eigen::VectorXd& x, double err_x, double energy_l, double growth, IterationRecord& rec) {
   if (!(err_x <= s.flat_tol_abs)) return false;
-  const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
   if (rec.energy <= growth * energy_l) {
     e = x;
     err = err_x;

@@ -40,7 +40,8 @@ bool Loop::try_least_change() {
     if (res->error > s.flat_tol_abs) {
       rec.notes.push_back(res->message);
     } else {  // every trial was inside the bounds (`inside`)
-      accepted = judge_flat_candidate(res->e, res->error, s.least_change_max_energy_growth, rec);
+      accepted = judge_flat_candidate(res->e, res->error, builder.energy(e),
+                                      s.least_change_max_energy_growth, rec);
     }
   } else {
     rec.cetm_error = res.error().message;
@@ -50,6 +51,22 @@ bool Loop::try_least_change() {
   sum.cetm_seconds += rec.seconds;
   emit(std::move(rec));
   return accepted;
+}
+
+// The gate E ≤ 1.01·E(e_l) bounds the loss only where E(e_l) is not above the energy SCP would
+// end at. While the energy still falls it is: tests/data/cube (V1) was accepted at E 7.12
+// where SCP went on to 6.85 (max √τ +2%), sculpt V2 at 2.339 where SCP ended at 2.256. So the
+// attempt runs only once the last accepted SCP step lowered E by less than kSettled of it
+// (femur's tail: 0.03% per step).
+bool Loop::energy_settled() const {
+  constexpr double kSettled = 1e-3;
+  double last = -1.0, before = sum.initial_energy;
+  for (const IterationRecord& h : sum.history) {
+    if (h.is_cetm() || h.step == 0.0) continue;  // accepted SCP / endgame steps only
+    if (last >= 0.0) before = last;
+    last = h.energy;
+  }
+  return last >= 0.0 && last >= (1.0 - kSettled) * before;
 }
 
 bool Loop::try_flat_finishers() {

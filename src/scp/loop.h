@@ -51,8 +51,8 @@ struct Loop {
   std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
   double cetm_gate = 0.0;   // CETM below this error: min(1°, 5% of the initial) [§8.2]
   double stall_gate = 0.0;  // ... or below this once SCP stalls (Settings::cetm_stall_step)
-  // Least-change flattening below this error (Settings::use_least_change): +inf, then the
-  // error of the last failed attempt.
+  // Least-change flattening below this error (Settings::use_least_change): cetm_threshold_rel
+  // × the initial error, then the error of the last failed attempt.
   double least_change_gate = std::numeric_limits<double>::infinity();
   std::optional<flatten::LeastChange> least_change;  // its system: one analysis per run
   bool endgame = false;      // min-change subproblems are on (Settings::endgame_threshold)
@@ -85,13 +85,13 @@ struct Loop {
   // Keeps a flat CETM metric x inside the bounds rejected only by the energy gate as the
   // fallback if it has the lowest energy so far (Settings::cetm_fallback).
   // A finisher's candidate x inside the bounds with error err_x and energy rec.energy (rec.kind:
-  // kCetm or kLeastChange): accepted (e := x) if flat with E <= growth × E(e_l); a flat one
-  // rejected only for its energy may become the fallback (keep_fallback). Notes the outcome
-  // in rec; true if accepted (cetm_fallback.cpp).
-  bool judge_flat_candidate(const Eigen::VectorXd& x,
-                            double err_x,
-                            double growth,
-                            IterationRecord& rec);
+  // kCetm or kLeastChange): accepted (e := x) if flat with E <= growth × energy_l (the
+  // iterate's, floored for CETM); a flat one rejected only for its energy may become the
+  // fallback (keep_fallback). Notes the outcome in rec; true if accepted (cetm_fallback.cpp).
+  bool judge_flat_candidate(
+      const Eigen::VectorXd& x, double err_x, double energy_l, double growth, IterationRecord& rec);
+  // The last accepted SCP step lowered the energy by less than 0.1% (least_change_attempt.cpp).
+  [[nodiscard]] bool energy_settled() const;
   // `from`: the finisher that made x (kCetm or kLeastChange), named in the run's message.
   void keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration, Finisher from);
   // At the end of a run that is not flat: e := the fallback, status flat (Summary::finisher

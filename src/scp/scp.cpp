@@ -91,6 +91,7 @@ Expected<Summary> minimize(variants::BuilderInput input,
   const double err_e0 = warm ? loop.error_of(builder.input().e0) : loop.err;
   loop.cetm_gate = std::min(settings.cetm_threshold, settings.cetm_threshold_rel * err_e0);
   loop.stall_gate = settings.cetm_threshold;
+  loop.least_change_gate = settings.cetm_threshold_rel * err_e0;
   bool running = true;
   while (running) {
     // Flat counts only inside the bounds: a flat start that breaks them (and that no uniform

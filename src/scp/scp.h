@@ -97,15 +97,18 @@ struct Settings {
   // kCetmFallback. V4 on bff-input/cowhead: CETM gave a flat metric inside σb ≥ 1 with E 193
   // (13x E(e_l) = 14.87) and SCP + endgame then stalled at 1.9e-4 rad until the time limit.
   bool cetm_fallback = true;
-  // Least-change flattening (flatten/least_change.h), ours: before every SCP step from the
-  // second on (and again only from a lower error than a failed attempt's), Gauss–Newton with
-  // minimum-norm relative edge changes from e_l to a flat metric, every trial inside the
-  // bounds; accepted if flat with energy <= least_change_max_energy_growth × E(e_l), else kept
-  // as the fallback (cetm_fallback) if flat, and the run goes on (CETM at its gates, SCP).
+  // Least-change flattening (flatten/least_change.h), ours: before an SCP step, once the
+  // error is below cetm_threshold_rel × the initial one and the last SCP step lowered the
+  // energy by less than 0.1% (Loop::energy_settled), and again only from a lower error than a
+  // failed attempt's: Gauss–Newton with minimum-norm relative edge changes from e_l to a flat
+  // metric, every trial inside the bounds; accepted if flat with energy <=
+  // least_change_max_energy_growth × E(e_l) (no floor: V3–V5 energies are < 1), else kept as
+  // the fallback (cetm_fallback) if flat, and the run goes on (CETM at its gates, SCP).
   // Measured (bench/RESULTS.md, "Least-change flattening"): a gate of 1.05 raised max √τ by
-  // 1.5% on aircraft and 6% on cid moai; 1.01 keeps it within 0.7% and ends femur after 58
-  // SCP iterations instead of 76. An attempt costs 1-3 sparse Cholesky factorizations of
-  // J Jᵀ (|V|×|V|): ~0.1 s at 9K faces, 1.2-1.5 s at 106K (an SCP step: 0.5 s, 13 s).
+  // 1.5% on aircraft and 6% on cid moai; tried before every step, V2 and V3 were accepted
+  // while their energy was still falling (sculpt V2 +3.7%, V3 +26%, cube V1 +2% in max √τ).
+  // An attempt costs 1-3 sparse Cholesky factorizations of J Jᵀ (|V|×|V|, one symbolic
+  // analysis per run): 0.2 s at 43K faces (an SCP step there: ~3 s).
   bool use_least_change = true;
   double least_change_max_energy_growth = 1.01;
   flatten::Settings least_change;

@@ -52,18 +52,36 @@ TEST_CASE("scp.least_change_finisher_keeps_the_iterate_energy") {
     CHECK(start->curvature_error > 1e-8);  // the SCP iterate was not flat yet
     CHECK(sum->final_energy <= s.least_change_max_energy_growth * start->energy);
     CHECK(sum->final_energy == doctest::Approx(last.energy));
+    // Every attempt came after an SCP step that lowered E by < 0.1% (the energy had settled),
+    // below 5% of the initial error (cetm_threshold_rel).
+    double before = sum->initial_energy, prev = -1.0, err = sum->initial_curvature_error;
+    int attempts = 0;
+    for (const auto& h : sum->history) {
+      if (h.kind == scp::Finisher::kLeastChange) {
+        ++attempts;
+        REQUIRE(prev >= 0.0);
+        CHECK(prev >= (1.0 - 1e-3) * before);
+        CHECK(err < s.cetm_threshold_rel * sum->initial_curvature_error);
+      } else if (!h.is_cetm() && h.step > 0.0) {
+        if (prev >= 0.0) before = prev;
+        prev = h.energy;
+        err = h.curvature_error;
+      }
+    }
+    CHECK(attempts == sum->least_change_attempts);
   }
 }
 
 TEST_CASE("scp.least_change_results_rejected_for_energy_become_the_fallback") {
   // A gate no flat metric passes: every flat least-change metric is rejected; the run ends
-  // not flat after 2 SCP iterations and returns the lowest-energy one.
+  // not flat after 12 SCP iterations (SCP alone does not reach 1e-10 rad) and returns the
+  // lowest-energy one.
   Disk d;
   scp::Settings s;
   s.use_cetm = false;
   s.endgame_threshold = 0.0;
   s.least_change_max_energy_growth = 1e-6;
-  s.max_iterations = 2;
+  s.max_iterations = 12;
   const auto in = d.input(Variant::kV1);
   auto sum = scp::minimize(in, s);
   REQUIRE(sum);
