@@ -84,7 +84,6 @@ struct ScpOptions {
   std::optional<double> endgame_threshold;               // radians (0: no endgame)
   std::optional<int32_t> endgame_stall_steps;            // 0: no stall rule
   std::optional<double> endgame_stall_fraction;          // a step is slow below this decrease
-  std::optional<bool> trust_region;                      // trust region once SCP stalls
   std::optional<double> proximal_weight;  // proximal term of each subproblem (0: off)
   std::optional<bool> hard_curvature;     // curvature rows as equalities
   std::string dump_cbf_prefix;            // if set: subproblem l -> <prefix><l>.cbf

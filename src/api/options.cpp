@@ -75,7 +75,6 @@ void apply_scp(const ScpOptions& o, scp::Settings* s) {
   take(o.endgame_threshold, &s->endgame_threshold);
   take(o.endgame_stall_steps, &s->endgame_stall_steps);
   take(o.endgame_stall_fraction, &s->endgame_stall_fraction);
-  take(o.trust_region, &s->trust_region);
   take(o.proximal_weight, &s->builder.proximal_weight);
   take(o.hard_curvature, &s->builder.hard_curvature);
   s->dump_cbf_prefix = o.dump_cbf_prefix;

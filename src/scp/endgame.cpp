@@ -19,7 +19,6 @@ void Loop::maybe_start_endgame() {
   }
   if (!end_builder) {
     variants::BuilderSettings bs = builder.settings();
-    bs.trust_region = false;
     bs.hard_curvature = false;
     bs.min_change = true;
     bs.proximal_weight = 0.0;  // the min-change objective has its own change term
@@ -32,12 +31,10 @@ void Loop::maybe_start_endgame() {
   }
   endgame = true;
   slow_steps = 0;
-  radius = 0.0;  // the endgame step is small by construction: no trust box on top
   // The [CLW16] subproblem's solvers are idle while the endgame runs: free their factors
   // (common-3d-test-models/igea, 269K faces: peak 4.26 GB with both kept). Returning to them
   // after a failed or stalled endgame costs one more symbolic analysis.
   solver.reset();
-  tr_solver.reset();
   fallback_solver.reset();
 }
 

@@ -1,7 +1,6 @@
 // The SCP step of [CLW16 §7.2] (detail::Loop, loop.h): subproblem settings and solvers, the
-// bounds pull of a loose e*, the halving line search, the KKT fallback and the trust-region
-// bookkeeping (trust_region.h). Invariant: an accepted iterate is a valid metric inside the
-// bounds with a lower ‖K − K0‖∞.
+// bounds pull of a loose e*, the halving line search and the KKT fallback. Invariant: an accepted
+// iterate is a valid metric inside the bounds with a lower ‖K − K0‖∞.
 #include "scp/loop.h"
 
 #include <algorithm>
@@ -12,7 +11,6 @@
 
 #include "curvature/curvature.h"
 #include "ipm/cbf.h"
-#include "scp/trust_region.h"
 
 namespace bdflat::scp::detail {
 
@@ -43,9 +41,6 @@ ipm::Settings Loop::subproblem_settings(bool exact) const {
     is.reduced_tol_feas = std::max(is.reduced_tol_feas, 10.0 * tol);
   }
   if (s.subproblem_max_iter > 0) is.max_iter = std::min(is.max_iter, s.subproblem_max_iter);
-  if (radius > 0.0 && s.trust_max_ipm_iter > 0) {
-    is.max_iter = std::min(is.max_iter, s.trust_max_ipm_iter);
-  }
   if (std::isfinite(s.time_limit_s)) {
     is.time_limit_s = std::min(is.time_limit_s, std::max(1e-3, s.time_limit_s - timer.seconds()));
   }
@@ -56,7 +51,7 @@ ipm::Settings Loop::subproblem_settings(bool exact) const {
 // symbolic analysis of the first subproblem is reused by every later one.
 ipm::Solver& Loop::solver_for(const ipm::Settings& is) {
   if (endgame) return solver_in(end_solver, is);
-  return solver_in(radius > 0.0 ? tr_solver : solver, is);
+  return solver_in(solver, is);
 }
 
 // The solver in `slot`, created with `is` or given its stopping rules.
@@ -69,42 +64,8 @@ ipm::Solver& Loop::solver_in(std::optional<ipm::Solver>& slot, const ipm::Settin
   return *slot;
 }
 
-// The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
-// the box rows, radius set (a second pattern: one more symbolic analysis per run).
-variants::ProblemBuilder& Loop::sub() {
-  if (endgame) return *end_builder;
-  if (radius > 0.0) {
-    (void)tr_builder->set_trust_radius(radius);  // radius is finite and > 0
-    return *tr_builder;
-  }
-  return builder;
-}
-
-// After an accepted step from (e_prev, err_prev): the ratio-test update of the radius
-// (trust_region.h), or switching the trust region on once a step is <= the trigger.
-void Loop::update_trust_region(const Eigen::VectorXd& e_prev,
-                               double err_prev,
-                               double model_err,
-                               IterationRecord& rec) {
-  const TrustStep t{err_prev - err, err_prev - model_err, rec.step, max_log_ratio(e, e_prev)};
-  if (radius > 0.0) {
-    radius = next_trust_radius(radius, t, s.trust_rule);
-    return;
-  }
-  if (!s.trust_region || trust_off || rec.step > s.trust_region_trigger_step) return;
-  if (!activate_trust_region()) return;
-  radius = std::clamp(2.0 * t.log_ratio, s.trust_rule.min_radius, s.trust_rule.max_radius);
-}
-
-bool Loop::activate_trust_region() {
-  if (tr_builder) return true;
-  variants::BuilderSettings bs = builder.settings();
-  bs.trust_region = true;
-  auto b = variants::ProblemBuilder::create(builder.input(), bs);
-  if (!b || !b->has_trust_region()) return false;  // e.g. hard curvature: no box rows
-  tr_builder.emplace(std::move(*b));
-  return true;
-}
+// The subproblem builder: the minimal-change one in the endgame, else the [CLW16] one.
+variants::ProblemBuilder& Loop::sub() { return endgame ? *end_builder : builder; }
 
 // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
 // or, rarely, with a triangle whose lengths just fail the triangle inequality (violation
@@ -113,13 +74,9 @@ bool Loop::activate_trust_region() {
 // of the segment inside the bounds (bisection on θ in anchor + θ(e* − anchor)), so every
 // trial point of the line search can be inside. Without an anchor e* is returned as is
 // and the line search's bound check rejects what is outside.
-// Pull target (Settings::pull_toward_iterate): e_l itself when it is strictly inside the
-// bounds (then the pull only shortens the step e* − e_l and keeps its direction), else c·e0.
 Eigen::VectorXd Loop::into_bounds(const Eigen::VectorXd& e_star, IterationRecord& rec) const {
   if (builder.max_bound_violation(e_star) <= s.bound_tol_rel) return e_star;
-  const bool to_iterate =
-      s.pull_toward_iterate && radius > 0.0 && builder.max_bound_violation(e) < -s.bound_tol_rel;
-  const Eigen::VectorXd& target = to_iterate ? e : anchor;
+  const Eigen::VectorXd& target = anchor;
   if (target.size() == 0) return e_star;
   double lo = 0.0, hi = 1.0;  // target + lo(e* − target) is inside, hi is outside
   for (int k = 0; k < 40; ++k) {
@@ -231,9 +188,7 @@ Expected<bool> Loop::step() {
   IterationRecord rec;
   rec.iteration = ++sum.iterations;
   variants::ProblemBuilder& b = sub();
-  rec.trust_radius = radius;
   rec.kind = endgame ? Finisher::kEndgame : Finisher::kScp;
-  const Eigen::VectorXd e_prev = e;
   const double err_prev = err;
   auto lin = b.linearize(e);
   if (!lin) return lin.error();
@@ -259,7 +214,7 @@ Expected<bool> Loop::step() {
   if (!use && res->status != ipm::Status::kMaxTime && s.kkt_fallback) {
     // The other KKT path, exact, with the full iteration cap (Settings::kkt_fallback).
     ipm::Settings fs = subproblem_settings(true);
-    fs.max_iter = radius > 0.0 && s.trust_max_ipm_iter > 0 ? s.trust_max_ipm_iter : s.ipm.max_iter;
+    fs.max_iter = s.ipm.max_iter;
     fs.kkt_method = res->kkt_method == ipm::KktMethod::kNormalCholmod
                         ? ipm::KktMethod::kQuasidefiniteSupernodal
                         : ipm::KktMethod::kNormalCholmod;
@@ -271,7 +226,6 @@ Expected<bool> Loop::step() {
     ++sum.events.kkt_path_switches;
   }
   if (!use) ++sum.events.unusable_subproblems;
-  if (accepted && !endgame) update_trust_region(e_prev, err_prev, b.model_error(e), rec);
   if (accepted) {
     last_step = endgame ? Finisher::kEndgame : Finisher::kScp;
     count_slow_step(err_prev, rec);
@@ -279,11 +233,6 @@ Expected<bool> Loop::step() {
   const bool stalled = rec.stalled;
   const bool drop_endgame = endgame && !accepted && res->status != ipm::Status::kMaxTime;
   if (drop_endgame) stop_endgame(rec);
-  // Settings::trust_drop_on_failure: an unusable box subproblem ends the trust region for
-  // the run and SCP goes on with the [CLW16] subproblem (pegaso stopped at SCP step 9).
-  const bool drop_box =
-      !use && radius > 0.0 && s.trust_drop_on_failure && res->status != ipm::Status::kMaxTime;
-  if (drop_box) rec.notes.emplace_back("trust region dropped for the run");
   rec.curvature_error = err;
   rec.energy = builder.energy(e);
   rec.seconds = t.seconds();
@@ -300,26 +249,12 @@ Expected<bool> Loop::step() {
     return false;
   }
   if (drop_endgame) return true;
-  if (drop_box) {
-    radius = 0.0;
-    trust_off = true;
-    return true;
-  }
   if (!use) {
     sum.reason = StopReason::kSolverFailure;
     sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": IPM " +
                   ipm::to_string(res->status) + " (pres " + fmt(res->pres) + ", gap " +
                   fmt(res->gap) + "): " + res->message;
     return false;
-  }
-  if (!accepted && radius > 0.0) {
-    // No step: a smaller box; at the smallest one, back to the [CLW16] subproblem for the
-    // rest of the run (helmet stopped 'no progress' at 0.08 rad with the box at 1e-3,
-    // where the plain subproblem still crawls on).
-    radius =
-        radius > s.trust_rule.min_radius ? std::max(s.trust_rule.min_radius, 0.25 * radius) : 0.0;
-    trust_off = radius == 0.0;
-    return true;
   }
   if (!accepted) {
     sum.reason = StopReason::kNoProgress;

@@ -1,5 +1,5 @@
 // detail::Loop: the state and the named steps of one scp::minimize() run [CLW16 §7.2, §8.2],
-// shared by loop.cpp (subproblem, line search, trust-region bookkeeping), cetm_attempt.cpp
+// shared by loop.cpp (subproblem, line search, KKT fallback), cetm_attempt.cpp
 // (the CETM finisher) and scp.cpp (the driver). Internal: not installed.
 // Invariant: e is always a valid metric inside the bounds; err = ‖K(e) − K0‖∞.
 #pragma once
@@ -44,10 +44,6 @@ struct Loop {
   double err = 0.0;                   // ‖K(e_l) − K0‖∞
   std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
   Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
-  double radius = 0.0;     // trust-region radius δ (0: off, the [CLW16] subproblem)
-  bool trust_off = false;  // the box failed at its smallest radius: off for the run
-  std::optional<variants::ProblemBuilder> tr_builder;  // the subproblem with box rows
-  std::optional<ipm::Solver> tr_solver;                // its solver (its own analysis)
   std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
   double cetm_gate = 0.0;   // CETM below this error: min(1°, 5% of the initial) [§8.2]
   double stall_gate = 0.0;  // ... or below this once SCP stalls (Settings::cetm_stall_step)
@@ -112,18 +108,8 @@ struct Loop {
   // the fallback slot serves both directions of a switch.
   static ipm::Solver& solver_in(std::optional<ipm::Solver>& slot, const ipm::Settings& is);
 
-  // The subproblem builder: the [CLW16] one, or (once the trust region is on) its twin with
-  // the box rows, radius set (a second pattern: one more symbolic analysis per run).
+  // The subproblem builder: the minimal-change one in the endgame, else the [CLW16] one.
   variants::ProblemBuilder& sub();
-
-  // After an accepted step from (e_prev, err_prev): the ratio-test update of the radius
-  // (trust_region.h), or switching the trust region on once a step is <= the trigger.
-  void update_trust_region(const Eigen::VectorXd& e_prev,
-                           double err_prev,
-                           double model_err,
-                           IterationRecord& rec);
-
-  bool activate_trust_region();
 
   // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
   // or, rarely, with a triangle whose lengths just fail the triangle inequality (violation
@@ -132,8 +118,6 @@ struct Loop {
   // of the segment inside the bounds (bisection on θ in anchor + θ(e* − anchor)), so every
   // trial point of the line search can be inside. Without an anchor e* is returned as is
   // and the line search's bound check rejects what is outside.
-  // Pull target (Settings::pull_toward_iterate): e_l itself when it is strictly inside the
-  // bounds (then the pull only shortens the step e* − e_l and keeps its direction), else c·e0.
   Eigen::VectorXd into_bounds(const Eigen::VectorXd& e_star, IterationRecord& rec) const;
 
   double error_of(const Eigen::VectorXd& x) const;

@@ -3,9 +3,10 @@
 // relative edge change by default, BuilderSettings::proximal_weight), backtrack by halving the
 // step from e_l toward the SOCP solution e* until ‖K(e) − K0‖∞ decreases, repeat until flat;
 // once the error is below 1° hand over to the CETM Newton finisher [SSP08]. Subproblems are
-// solved inexactly while the error is large (Settings::subproblem_tol_*); once SCP stalls
-// (an accepted step <= 1/16) a trust region on e/e_l with a ratio test takes over
-// (trust_region.h, opt-in), and pulled loose points must keep the linear model's decrease.
+// solved inexactly while the error is large (Settings::subproblem_tol_*), and pulled loose
+// points must keep the linear model's decrease. Least-change flattening (flatten/) is tried
+// before SCP steps near the end. (An opt-in trust region on e/e_l was deleted on 2026-12-24:
+// with the proximal term it was worse on 7 of the 44 shipped models, bench/RESULTS.md.)
 // Below 1° with CETM rejected, minimal-change endgame steps (endgame.cpp) with a stall rule;
 // a flat CETM metric rejected only for its energy is the fallback of a run that ends not
 // flat (Settings::cetm_fallback, cetm_fallback.cpp). The loop itself is detail::Loop (loop.h).
@@ -29,7 +30,6 @@
 #include "ipm/settings.h"
 #include "ipm/status.h"
 #include "kernels/expected.h"
-#include "scp/trust_region.h"
 #include "variants/problem_builder.h"
 
 namespace bdflat::scp {
@@ -133,32 +133,6 @@ struct Settings {
   // crept (steps 1e-2 ... 1.9e-9, 14 iterations at 0.43 rad). -inf: the previous rule
   // (exact re-solve only when no step lowers the error).
   double loose_pull_keep_min = 0.5;
-  // Trust region (trust_region.h): once an accepted step is <= trust_region_trigger_step,
-  // later subproblems get the box e_l·exp(−δ) ≤ e ≤ e_l·exp(δ) with the ratio-test radius.
-  // Measured on helmet with exact solves: e* changed edges by up to 14x, the model predicted
-  // ~1e-5 rad at e* and the truth was 2.9 rad (0.42 at s = 1/8): the full SOCP step is far
-  // outside where the linearization holds. Models whose steps stay > 1/16 never switch it on.
-  // Off by default: with it, helmet reaches 0.0055 rad in 120 s (0.020 without) and femur
-  // 0.0013 rad in 69 SCP iterations (0.029 in 49 without), but femur's max τ stays at 174
-  // where plain SCP has lowered it to 40, and aircraft flattens in 27 instead of 83 SCP
-  // iterations with max √τ +0.29% (the other 7 regression models unchanged): a trade-off
-  // for the lead to decide (CLI --trust-region).
-  bool trust_region = false;
-  double trust_region_trigger_step = 1.0 / 16;  // switch on after an accepted step <= this
-  TrustRule trust_rule;                         // radius bounds and ratio-test constants
-  // An unusable box subproblem (IPM failure in both KKT paths, not the time limit) switches
-  // the trust region off for the run, as a failed smallest radius does, and SCP goes on
-  // without the box: penner-closed-myles/pegaso (31K faces, --trust-region) stopped with an
-  // SCP error at step 9, its box subproblem stalling in the IPM in both KKT paths.
-  bool trust_drop_on_failure = true;
-  int32_t trust_max_ipm_iter = 0;  // IPM iteration cap of box subproblems (0: as the plain ones)
-  // While the trust region is on, pull a point e* outside the bounds toward e_l (if e_l is
-  // strictly inside) instead of c·e0. Off by default, measured on helmet (V1, 11π cone):
-  // with c·e0 an exact ("almost solved") e* with an invalid triangle was pulled out of a box
-  // of radius 1e-3, the model predicted 12-27 rad there (error 0.055) and the run stopped
-  // (no progress); with e_l the iterates chased that invalid e* (step 1/2 each time, E
-  // doubling per step up to 1e11) until the IPM failed, or crawled at 0.085 rad.
-  bool pull_toward_iterate = false;
   // The line search also rejects a trial with E > max_energy_growth·max(E(e_l), floor).
   // Measured on helmet (V1, trust region on): an IPM "numerical_error" point gave a trial
   // with E = 3.4e15 from E(e_l) = 1.7e4 (one triangle almost degenerate) that lowered the
@@ -220,8 +194,7 @@ struct IterationRecord {
   int32_t ipm_iterations = 0;   // IPM iterations (CETM: Newton iterations)
   double ipm_tol = 0;           // gap/feasibility tolerance of the subproblem (0 for CETM)
   double pulled_to_bounds = 0;  // e* was outside the bounds: 1 − θ of the pull toward c·e0
-  double model_error = 0;   // the linear model's ‖r_l − J_l(e* − e_l)‖∞ at the used e*
-  double trust_radius = 0;  // δ of the subproblem's box (0: no trust region)
+  double model_error = 0;  // the linear model's ‖r_l − J_l(e* − e_l)‖∞ at the used e*
   ipm::Status ipm_status = ipm::Status::kSolved;            // the subproblem's (kScp, kEndgame)
   cetm::Status cetm_status = cetm::Status::kConverged;      // Newton's (kCetm)
   flatten::Status flatten_status = flatten::Status::kFlat;  // Gauss–Newton's (kLeastChange)

@@ -84,17 +84,6 @@ bdflat::Status Settings::validate() const {
     return bad("scp.cetm_stall_step must be in (0, 1]");
   }
   if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
-  if (!(trust_region_trigger_step > 0.0 && trust_region_trigger_step <= 1.0)) {
-    return bad("scp.trust_region_trigger_step must be in (0, 1]");
-  }
-  if (!(trust_rule.min_radius > 0.0 && trust_rule.min_radius <= trust_rule.max_radius) ||
-      !std::isfinite(trust_rule.max_radius)) {
-    return bad("scp.trust_rule: need 0 < min_radius <= max_radius < inf");
-  }
-  if (!(trust_rule.shrink_ratio >= 0.0 && trust_rule.shrink_ratio < trust_rule.grow_ratio) ||
-      !(trust_rule.shrink_factor > 0.0 && trust_rule.shrink_factor < 1.0)) {
-    return bad("scp.trust_rule: need 0 <= shrink_ratio < grow_ratio, shrink_factor in (0, 1)");
-  }
   if (!(max_energy_growth > 1.0)) return bad("scp.max_energy_growth must be > 1 (+inf: off)");
   if (!(loose_pull_keep_min <= 1.0)) {
     return bad("scp.loose_pull_keep_min must be <= 1 (-inf: trust every pulled loose point)");
@@ -104,7 +93,6 @@ bdflat::Status Settings::validate() const {
   if (!(endgame_stall_fraction > 0.0 && endgame_stall_fraction < 1.0)) {
     return bad("scp.endgame_stall_fraction must be in (0, 1)");
   }
-  if (trust_max_ipm_iter < 0) return bad("scp.trust_max_ipm_iter must be >= 0");
   if (auto st = builder.validate(); !st) return st;
   if (auto st = ipm.validate(); !st) return bad("scp.ipm: " + st.error().message);
   if (auto st = cetm.validate(); !st) return bad("scp.cetm: " + st.error().message);

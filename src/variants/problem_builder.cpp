@@ -45,10 +45,9 @@ Status BuilderSettings::validate() const {
   if (!(energy_floor >= 0.0) || !std::isfinite(energy_floor)) {
     return make_error(ErrorCode::kInvalidArgument, "BuilderSettings.energy_floor must be >= 0");
   }
-  if (min_change && (trust_region || hard_curvature || proximal_weight > 0.0)) {
-    return make_error(
-        ErrorCode::kInvalidArgument,
-        "BuilderSettings.min_change excludes trust_region, hard_curvature and proximal_weight");
+  if (min_change && (hard_curvature || proximal_weight > 0.0)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "BuilderSettings.min_change excludes hard_curvature and proximal_weight");
   }
   if (!(proximal_weight >= 0.0) || !std::isfinite(proximal_weight)) {
     return make_error(ErrorCode::kInvalidArgument,
@@ -210,15 +209,6 @@ void ProblemBuilder::assemble() {
       h.push_back(-fb.min_sigma_b_sq);
     }
   }
-  trust_first_row_ = -1;
-  if (soft && settings_.trust_region) {  // x_e ≤ h_+ and −x_e ≤ h_− (values: write_trust_rows)
-    trust_first_row_ = row;
-    for (int32_t e = 0; e < topo.num_edges; ++e) {
-      trip.emplace_back(row++, e, 1.0);
-      trip.emplace_back(row++, e, -1.0);
-    }
-    h.resize(static_cast<size_t>(row), 0.0);
-  }
   change_first_row_ = -1;
   if (L.d >= 0) {  // x_e − x_l·(d + s) ≤ 0, −x_e − x_l·(d − s) ≤ 0 (values: write_change_rows)
     change_first_row_ = row;
@@ -360,7 +350,6 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
   lin.residual_inf = num_constrained_ > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
   x_l_ = x;
   r_l_ = r;
-  write_trust_rows();
   if (!prox_slots_.empty()) write_proximal_terms(lin.energy);  // before q_u = λ_l below
   const bool hard = problem_.A.rows() > 0;
   double* gv = problem_.G.valuePtr();
@@ -393,32 +382,6 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     problem_.q[layout_.u] = lin.lambda;
   }
   return lin;
-}
-
-Status ProblemBuilder::set_trust_radius(double delta) {
-  if (trust_first_row_ < 0) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "set_trust_radius: the builder has no trust-region rows "
-                      "(BuilderSettings.trust_region, soft curvature with constrained vertices)");
-  }
-  if (!(delta > 0.0) || !std::isfinite(delta)) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "set_trust_radius: delta must be > 0 and finite");
-  }
-  trust_radius_ = delta;
-  write_trust_rows();
-  return ok();
-}
-
-// Box rows [trust region]: e_l·exp(−δ) ≤ e ≤ e_l·exp(δ), in solver units x = e / scale.
-// e_l is inside, so the (soft) subproblem stays feasible.
-void ProblemBuilder::write_trust_rows() {
-  if (trust_first_row_ < 0 || x_l_.size() == 0) return;
-  const double up = std::exp(trust_radius_), down = std::exp(-trust_radius_);
-  for (int32_t e = 0; e < layout_.num_edges; ++e) {
-    problem_.h[trust_first_row_ + 2 * e] = up * x_l_[e];
-    problem_.h[trust_first_row_ + 2 * e + 1] = -down * x_l_[e];
-  }
 }
 
 // min_change rows at x_l: |x_e − s·x_l,e| ≤ d·x_l,e (h = 0, the d and s coefficients −x_l and

@@ -34,10 +34,8 @@ struct BuilderSettings {
   bool hard_curvature = false;  // true: linearized equality J e = r (Eq. 12); false: soft ∞-norm
   double lambda_factor = 100.0;  // λ_l = lambda_factor·max(E(e_l), energy_floor)/‖r_l‖∞ [§7.2]
   double energy_floor = 1.0;  // keeps λ > 0 where E(e_l) = 0 (V3/V4 at e0; paper: none)
-  bool trust_region =
-      false;  // soft mode: 2|E| rows e_l·exp(−δ) ≤ e ≤ e_l·exp(δ) (δ: set_trust_radius)
   // Minimal-change (Newton-like) subproblem for the SCP endgame (soft mode: not with
-  // trust_region or hard_curvature): variables d (change) and s (uniform scale) with
+  // hard_curvature): variables d (change) and s (uniform scale) with
   //   |e − s·e_l| ≤ d·e_l per edge (2|E| rows),  |s − 1| ≤ d (2 rows),
   //   min  d + min_change_lambda·‖J_l e − r_l‖∞ + min_change_energy_weight·E(e)/max(E_l, floor)
   // under the same cones: the smallest relative edge change that meets the linearized
@@ -125,11 +123,6 @@ class ProblemBuilder {
   [[nodiscard]] const BuilderSettings& settings() const { return settings_; }
   [[nodiscard]] const std::vector<double>& face_weights() const { return weights_; }
 
-  // Trust-region radius δ > 0 (log scale per edge) of the box rows; takes effect now if
-  // linearize() ran, else at the next one. Error if the builder has no box rows.
-  Status set_trust_radius(double delta);
-  [[nodiscard]] double trust_radius() const { return trust_radius_; }
-  [[nodiscard]] bool has_trust_region() const { return trust_first_row_ >= 0; }
   [[nodiscard]] bool has_min_change() const { return layout_.s >= 0; }
 
   // The linear model of the last linearize() at e (original units):
@@ -178,9 +171,6 @@ class ProblemBuilder {
   VariableLayout layout_;
   std::vector<ConeTag> tags_;
   std::optional<curvature::CurvatureJacobian> jacobian_;  // fixed pattern, refilled per l
-  int32_t trust_first_row_ = -1;  // first of the 2|E| box rows in G (-1: none)
-  double trust_radius_ = 1.0;     // δ of the box rows
-  void write_trust_rows();
   // min_change: first of its 2|E| + 2 rows, the slots of their d, s coefficients in G, and the
   // energy part of q / P (and the offset) before the per-linearize() weight.
   int32_t change_first_row_ = -1;

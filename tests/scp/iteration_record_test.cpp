@@ -10,8 +10,8 @@ TEST_CASE("scp.iteration_record_status_text") {
   scp::IterationRecord r;  // an SCP step
   r.ipm_status = ipm::Status::kMaxIterations;
   CHECK(r.status_text() == "max_iterations");
-  r.notes = {"fallback KKT ldl", "trust region dropped for the run"};
-  CHECK(r.status_text() == "max_iterations (fallback KKT ldl) (trust region dropped for the run)");
+  r.notes = {"fallback KKT ldl", "stalled: 3 steps"};
+  CHECK(r.status_text() == "max_iterations (fallback KKT ldl) (stalled: 3 steps)");
 
   scp::IterationRecord c;  // a CETM attempt: Newton's status, not the IPM's
   c.kind = scp::Finisher::kCetm;

@@ -77,11 +77,9 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
       }
       CHECK(sum->history.size() >= 1);
       // One symbolic analysis for the whole run, although the subproblem accuracy changes
-      // (plus one for the trust-region subproblem's pattern, if a small step switched it on,
-      // and one for the endgame's minimal-change subproblem).
+      // (plus one for the endgame's minimal-change subproblem).
       std::vector<double> levels;
-      bool boxed = false, endgame = false;
-      for (const auto& h : sum->history) boxed = boxed || h.trust_radius > 0.0;
+      bool endgame = false;
       for (const auto& h : sum->history) endgame = endgame || h.kind == scp::Finisher::kEndgame;
       for (const auto& h : sum->history) {
         if (!h.is_cetm() && std::find(levels.begin(), levels.end(), h.ipm_tol) == levels.end()) {
@@ -89,7 +87,7 @@ TEST_CASE("scp.flattens_disk_every_variant_within_bounds") {
         }
       }
       INFO("accuracy levels " << levels.size());
-      CHECK(sum->ipm_analyses == 1 + (boxed ? 1 : 0) + (endgame ? 1 : 0));
+      CHECK(sum->ipm_analyses == 1 + (endgame ? 1 : 0));
       REQUIRE(sum->iterates.size() >= 2);
       // Every SCP iterate inside the bounds (convexity, §7.2); the CETM result too.
       for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
@@ -456,75 +454,6 @@ TEST_CASE("scp.should_stop_ends_the_run_not_flat") {
   }
 }
 
-TEST_CASE("scp.trust_radius_rule") {
-  // [NW06 Alg. 4.1] in log scale: shrink on a poor model or a cut step, grow on a good full
-  // step that used the box, clamp to [min, max].
-  const scp::TrustRule rule;
-  CHECK(scp::trust_ratio({0.1, 0.2, 1.0, 0.0}) == doctest::Approx(0.5));
-  CHECK(scp::trust_ratio({0.1, 0.0, 1.0, 0.0}) == 1.0);  // model saw no decrease, truth did
-  CHECK(scp::trust_ratio({0.1, -1.0, 1.0, 0.0}) == 1.0);
-  CHECK(scp::next_trust_radius(0.4, {0.01, 0.2, 1.0, 0.4}, rule) == doctest::Approx(0.2));
-  CHECK(scp::next_trust_radius(0.4, {0.19, 0.2, 0.5, 0.2}, rule) == doctest::Approx(0.2));
-  CHECK(scp::next_trust_radius(0.4, {0.19, 0.2, 1.0, 0.4}, rule) == doctest::Approx(0.8));
-  CHECK(scp::next_trust_radius(0.4, {0.19, 0.2, 1.0, 0.1}, rule) == doctest::Approx(0.4));
-  CHECK(scp::next_trust_radius(0.4, {0.1, 0.2, 1.0, 0.4}, rule) == doctest::Approx(0.4));
-  CHECK(scp::next_trust_radius(rule.min_radius, {0.0, 0.2, 0.5, 0.0}, rule) == rule.min_radius);
-  CHECK(scp::next_trust_radius(rule.max_radius, {0.2, 0.2, 1.0, 7.0}, rule) == rule.max_radius);
-  const Eigen::VectorXd a = Eigen::Vector3d(1.0, 2.0, 4.0), b = Eigen::Vector3d(2.0, 2.0, 1.0);
-  CHECK(scp::max_log_ratio(a, b) == doctest::Approx(std::log(4.0)));
-  scp::Settings bad;
-  bad.trust_rule.min_radius = 0.0;
-  CHECK(!bad.validate());
-  bad = {};
-  bad.trust_region_trigger_step = 0.0;
-  CHECK(!bad.validate());
-  bad = {};
-  bad.trust_rule.shrink_factor = 1.0;
-  CHECK(!bad.validate());
-}
-
-TEST_CASE("scp.trust_region_keeps_steps_in_the_box") {
-  // Trigger after every step: from SCP step 2 on the subproblem has the box
-  // e_l·exp(−δ) ≤ e ≤ e_l·exp(δ); each accepted iterate is within the radius it was solved
-  // with (checked on the recorded iterates), the run still flattens, and the second pattern
-  // costs exactly one more symbolic analysis.
-  Disk d;
-  scp::Settings s;
-  s.trust_region = true;
-  s.trust_region_trigger_step = 1.0;
-  s.use_cetm = false;
-  s.use_least_change = false;  // the box alone (no finisher)
-  s.endgame_threshold = 0.0;   // (the endgame would take over below 1°)
-  s.record_iterates = true;
-  s.subproblem_tol_max = 1e-8;  // exact solves: the box holds to the IPM tolerance
-  s.flat_tol_abs = 1e-8;        // without CETM, below ~1e-9 rad the angle sums are noise
-  auto sum = scp::minimize(d.input(Variant::kV1), s);
-  REQUIRE(sum);
-  INFO(sum->message);
-  CHECK(sum->status == scp::Status::kFlat);
-  CHECK(sum->ipm_analyses == 2);
-  bool boxed = false;
-  size_t j = 0;  // iterates[j] = e_l of history record k (rejected steps add no iterate)
-  CHECK(sum->history.front().trust_radius == 0.0);
-  for (const auto& h : sum->history) {
-    if (h.step == 0.0) continue;
-    REQUIRE(j + 1 < sum->iterates.size());
-    if (h.trust_radius > 0.0) {
-      boxed = true;
-      CHECK(scp::max_log_ratio(sum->iterates[j + 1], sum->iterates[j]) <=
-            h.trust_radius * (1 + 1e-5) + 1e-9);
-    }
-    ++j;
-  }
-  CHECK(boxed);
-  scp::Settings off = s;
-  off.trust_region = false;
-  auto plain = scp::minimize(d.input(Variant::kV1), off);
-  REQUIRE(plain);
-  CHECK(plain->ipm_analyses == 1);
-  for (const auto& h : plain->history) CHECK(h.trust_radius == 0.0);
-}
-
 TEST_CASE("scp.pulled_loose_points_must_keep_the_model_decrease") {
   // K <= 1.1 on the bumpy disk (as in loose_solutions_are_pulled_into_the_bounds): loose e*
   // land outside the active bound and are pulled toward c·e0. With keep = 1 a pulled loose
@@ -583,40 +512,5 @@ TEST_CASE("scp.energy_growth_guard") {
   CHECK(max_growth(1e3) > 1.05);
   scp::Settings bad;
   bad.max_energy_growth = 1.0;
-  CHECK(!bad.validate());
-}
-
-TEST_CASE("scp.failed_box_subproblem_drops_the_trust_region") {
-  // Box subproblems capped at 1 IPM iteration (fallback KKT path included) are unusable:
-  // without trust_drop_on_failure the run stops on a solver failure at the first boxed step;
-  // with it the box is dropped for the run and the plain subproblem flattens the disk.
-  Disk d;
-  scp::Settings s;
-  s.trust_region = true;
-  s.trust_region_trigger_step = 1.0;
-  s.trust_max_ipm_iter = 1;
-  s.trust_drop_on_failure = false;
-  s.use_least_change = false;  // else it flattens the disk before the first boxed step
-  auto off = scp::minimize(d.input(Variant::kV1), s);
-  REQUIRE(off);
-  CHECK(off->status == scp::Status::kError);
-  CHECK(off->reason == scp::StopReason::kSolverFailure);
-  CHECK(off->history.back().trust_radius > 0.0);
-  s.trust_drop_on_failure = true;
-  auto on = scp::minimize(d.input(Variant::kV1), s);
-  REQUIRE(on);
-  INFO(on->message);
-  CHECK(on->status == scp::Status::kFlat);
-  size_t dropped = on->history.size();
-  for (size_t k = 0; k < on->history.size(); ++k) {
-    if (on->history[k].status_text().find("(trust region dropped") != std::string::npos)
-      dropped = k;
-  }
-  REQUIRE(dropped < on->history.size());
-  CHECK(on->history[dropped].trust_radius > 0.0);
-  for (size_t k = dropped + 1; k < on->history.size(); ++k)
-    CHECK(on->history[k].trust_radius == 0.0);
-  scp::Settings bad;
-  bad.trust_max_ipm_iter = -1;
   CHECK(!bad.validate());
 }

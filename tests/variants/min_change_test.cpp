@@ -31,7 +31,6 @@ struct OneVertex : testing::BumpyDisk {
 
 TEST_CASE("variants.min_change.settings_and_rows") {
   OneVertex d;
-  CHECK(!variants::BuilderSettings{.trust_region = true, .min_change = true}.validate());
   CHECK(!variants::BuilderSettings{.hard_curvature = true, .min_change = true}.validate());
   CHECK(!variants::BuilderSettings{.min_change = true, .min_change_lambda = 0.0}.validate());
   auto plain = variants::ProblemBuilder::create(d.input(0.01), {.variant = Variant::kV3});

@@ -13,7 +13,6 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--no-cetm", false},
                                              {"--no-least-change", false},
                                              {"--least-change-max-energy-growth", true},
-                                             {"--trust-region", false},
                                              {"--subproblem-tol", true},
                                              {"--subproblem-tol-factor", true},
                                              {"--subproblem-max-iter", true},

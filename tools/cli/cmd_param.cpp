@@ -94,7 +94,6 @@ constexpr const char* kExpertUsage =
     "                        than --stall-fraction F (defaults 3, 0.01; K = 0: off)\n"
     "  --proximal-weight W   weight of the proximal term 1/2 W E(e_l) sum_e ((e - e_l)/e_l)^2\n"
     "                        in each SCP subproblem (default 3e-4; 0: the [CLW16] subproblem)\n"
-    "  --trust-region        a trust region on e/e_l once SCP steps get small\n"
     "  --subproblem-tol X    loosest IPM tolerance of an SCP step (default 1e-4; 1e-8: exact)\n"
     "  --subproblem-tol-factor F  step l uses clamp(F * error, 1e-8, X) (default 1e-4)\n"
     "  --subproblem-max-iter N    IPM iteration cap per SCP step (default: none)\n"
@@ -196,7 +195,6 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   s->scp.use_cetm = !a.has("--no-cetm");
   s->scp.use_least_change = !a.has("--no-least-change");
   s->scp.cetm_fallback = !a.has("--no-cetm-fallback");
-  s->scp.trust_region = a.has("--trust-region");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
   s->scp.builder.hard_curvature = a.has("--curvature-equality");
   if (auto st = s->validate(); !st) return option_words(st.error().message);
@@ -215,7 +213,6 @@ ArgSpec param_spec() {
                 "--no-cetm",
                 "--no-least-change",
                 "--quiet",
-                "--trust-region",
                 "--no-cetm-fallback",
                 "--uv-normalize",
                 "--triangulate",
