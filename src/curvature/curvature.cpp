@@ -94,6 +94,21 @@ Eigen::VectorXd gaussian_curvature(const mesh::Topology& topo, const Eigen::Vect
   return flat_angle_sums(topo) - angle_sums(topo, e);
 }
 
+double max_curvature_error(const mesh::Topology& topo,
+                           const Eigen::VectorXd& e,
+                           const Eigen::VectorXd& target_curvature,
+                           const std::vector<uint8_t>& constrained) {
+  const Eigen::VectorXd K = gaussian_curvature(topo, e);
+  double err = 0.0;
+  for (Index v = 0; v < topo.num_vertices; ++v) {
+    const auto i = static_cast<size_t>(v);
+    if (constrained[i] && topo.vertex_referenced[i]) {
+      err = std::max(err, std::abs(K[v] - target_curvature[v]));
+    }
+  }
+  return err;
+}
+
 CurvatureJacobian::CurvatureJacobian(const mesh::Topology& topo)
     : topo_(&topo), flat_(flat_angle_sums(topo)), curvature_(flat_) {
   using Triplet = Eigen::Triplet<double, int32_t>;

@@ -46,6 +46,13 @@ using mesh::Index;
 [[nodiscard]] Eigen::VectorXd gaussian_curvature(const mesh::Topology& topo,
                                                  const Eigen::VectorXd& e);
 
+// max_v |K(v) − target(v)| over the vertices with constrained[v] = 1 that faces reference (0 if
+// none): the curvature error of SCP and of least-change flattening. e must be valid.
+[[nodiscard]] double max_curvature_error(const mesh::Topology& topo,
+                                         const Eigen::VectorXd& e,
+                                         const Eigen::VectorXd& target_curvature,
+                                         const std::vector<uint8_t>& constrained);
+
 // dK/de, |V| x |E|, with a pattern fixed at construction.
 //   ∂K_v/∂l = −Σ_{faces f ∋ v} ∂α_{f,v}/∂l,  ∂α_k/∂l_k = 1/(4 Area),
 //   ∂α_k/∂l_j = −cot α_i/(2 l_j) [CLW16 App. C]. Rows of unreferenced vertices are empty.

@@ -78,10 +78,11 @@ Expected<LeastChange> LeastChange::create(const mesh::Topology& topo,
   }
   LeastChange lc(topo);
   lc.target_ = std::move(target_curvature);
+  lc.constrained_ = std::move(constrained);
   std::vector<Eigen::Triplet<double, int32_t>> sel;
   for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
     const auto i = static_cast<size_t>(v);
-    if (constrained[i] && topo.vertex_referenced[i]) {
+    if (lc.constrained_[i] && topo.vertex_referenced[i]) {
       sel.emplace_back(static_cast<int32_t>(lc.rows_.size()), v, 1.0);
       lc.rows_.push_back(v);
     }
@@ -94,10 +95,7 @@ Expected<LeastChange> LeastChange::create(const mesh::Topology& topo,
 LeastChange::LeastChange(const mesh::Topology& topo) : topo_(&topo), jac_(topo) {}
 
 double LeastChange::error(const Eigen::VectorXd& e) const {
-  const Eigen::VectorXd K = curvature::gaussian_curvature(*topo_, e);
-  double err = 0.0;
-  for (const mesh::Index v : rows_) err = std::max(err, std::abs(K[v] - target_[v]));
-  return err;
+  return curvature::max_curvature_error(*topo_, e, target_, constrained_);
 }
 
 Expected<Eigen::VectorXd> LeastChange::direction(const Eigen::VectorXd& e) {

@@ -88,6 +88,7 @@ class LeastChange {
 
   const mesh::Topology* topo_;
   Eigen::VectorXd target_;
+  std::vector<uint8_t> constrained_;
   curvature::CurvatureJacobian jac_;
   std::vector<mesh::Index> rows_;   // constrained referenced vertices, in vertex order
   curvature::SparseMatrix select_;  // |rows| x |V| row selection

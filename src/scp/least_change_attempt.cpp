@@ -1,8 +1,9 @@
 // The least-change finisher of the SCP loop (detail::Loop, loop.h; flatten/least_change.h):
-// Gauss–Newton with minimum-norm relative edge changes from e_l to a flat metric, tried at the
-// CETM gates before CETM [CLW16 §8.2]. Invariant: e changes only to a flat valid metric inside
-// the bounds whose energy passes cetm_max_energy_growth; a flat one inside the bounds that
-// fails only that gate may become the fallback (cetm_fallback.cpp), as a CETM one may.
+// Gauss–Newton with minimum-norm relative edge changes from e_l to a flat metric, tried before
+// SCP steps near the end (Settings::use_least_change), before CETM [CLW16 §8.2]. Invariant: e
+// changes only to a flat valid metric inside the bounds whose energy passes
+// least_change_max_energy_growth; a flat one inside the bounds that fails only that gate may
+// become the fallback (cetm_fallback.cpp), as a CETM one may.
 #include <string>
 
 #include "scp/loop.h"

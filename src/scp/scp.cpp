@@ -20,14 +20,7 @@ double curvature_error(const mesh::Topology& topo,
                        const Eigen::VectorXd& e,
                        const Eigen::VectorXd& target_curvature,
                        const std::vector<uint8_t>& constrained) {
-  const Eigen::VectorXd K = curvature::gaussian_curvature(topo, e);
-  double err = 0.0;
-  for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
-    if (constrained[static_cast<size_t>(v)] && topo.vertex_referenced[static_cast<size_t>(v)]) {
-      err = std::max(err, std::abs(K[v] - target_curvature[v]));
-    }
-  }
-  return err;
+  return curvature::max_curvature_error(topo, e, target_curvature, constrained);
 }
 
 using detail::fmt;

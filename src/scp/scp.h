@@ -105,14 +105,14 @@ struct Settings {
   // least_change_max_energy_growth × E(e_l) (no floor: V3–V5 energies are < 1), else kept as
   // the fallback (cetm_fallback) if flat, and the run goes on (CETM at its gates, SCP).
   // Measured (bench/RESULTS.md, "Least-change flattening"): a gate of 1.05 raised max √τ by
-  // 1.5% on aircraft and 6% on cid moai; tried before every step, V2 and V3 were accepted
+  // 1.5% on aircraft; tried before every step, V2 and V3 were accepted
   // while their energy was still falling (sculpt V2 +3.7%, V3 +26%, cube V1 +2% in max √τ).
   // An attempt costs 1-3 sparse Cholesky factorizations of J Jᵀ (|V|×|V|, one symbolic
   // analysis per run): 0.2 s at 43K faces (an SCP step there: ~3 s).
   bool use_least_change = true;
   double least_change_max_energy_growth = 1.01;
-  flatten::Settings least_change;
-  double bound_tol_rel = 1e-6;  // relative bound slack accepted for a trial point / CETM result
+  flatten::Settings least_change;  // its tol_abs is replaced by flat_tol_abs
+  double bound_tol_rel = 1e-6;     // relative bound slack accepted for a trial point / CETM result
   // Inexact subproblems: SCP step l solves its SOCP only to the gap/feasibility tolerance
   //   tol_l = clamp(subproblem_tol_factor · ‖K(e_l) − K0‖∞, ipm.tol_gap_rel, subproblem_tol_max),
   // rounded up to a power of ten (ipm::Solver::set_stopping_rules: one analysis per run). The
@@ -198,7 +198,8 @@ struct IterationRecord {
   ipm::Status ipm_status = ipm::Status::kSolved;            // the subproblem's (kScp, kEndgame)
   cetm::Status cetm_status = cetm::Status::kConverged;      // Newton's (kCetm)
   flatten::Status flatten_status = flatten::Status::kFlat;  // Gauss–Newton's (kLeastChange)
-  std::string cetm_error;  // kCetm: why CETM could not run (empty: it ran, see cetm_status)
+  std::string cetm_error;  // kCetm / kLeastChange: why the finisher could not run (empty: it
+                           // ran, see cetm_status / flatten_status)
   // What else happened, in words for the log: "fallback KKT ldl", "energy grows 3.2x:
   // rejected, kept as fallback", "stalled: ...", the fallback's account (kCetmFallback).
   std::vector<std::string> notes;

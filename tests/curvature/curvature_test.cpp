@@ -103,6 +103,21 @@ TEST_CASE("curvature.gauss_bonnet") {
   CHECK(std::abs(gaussian_curvature(topo, e).sum()) < 1e-11);
 }
 
+TEST_CASE("curvature.max_curvature_error_reads_only_constrained_vertices") {
+  const mesh::Mesh m = testmesh::grid_disk(4);
+  const mesh::Topology topo = topology_of(m);
+  const Eigen::VectorXd e = lengths_of(topo, m);
+  Eigen::VectorXd target = gaussian_curvature(topo, e);
+  std::vector<uint8_t> constrained(static_cast<size_t>(topo.num_vertices), 1);
+  CHECK(max_curvature_error(topo, e, target, constrained) < 1e-14);
+  target[3] += 0.25;  // constrained: counts
+  target[7] -= 0.5;   // the largest, but left free below
+  constrained[7] = 0;
+  CHECK(max_curvature_error(topo, e, target, constrained) == doctest::Approx(0.25));
+  std::fill(constrained.begin(), constrained.end(), 0);
+  CHECK(max_curvature_error(topo, e, target, constrained) == 0.0);
+}
+
 TEST_CASE("curvature.jacobian_fd_and_scale_invariance") {
   std::mt19937 rng(77u);
   for (const Case& c : cases()) {
