@@ -103,7 +103,8 @@ TEST_CASE("scp.least_change_results_rejected_for_energy_become_the_fallback") {
   REQUIRE(rejected >= 1);
   CHECK(sum->fallback_energy == lowest);
   CHECK(sum->final_energy == doctest::Approx(lowest));
-  CHECK(sum->fallback_energy > sum->iterate_energy * 1e-6);
+  CHECK(sum->iterate_curvature_error > s.flat_tol_abs);  // it replaced a non-flat iterate
+  CHECK(sum->fallback_iteration >= 1);
   CHECK(sum->message.find("returned the least-change fallback") != std::string::npos);
 }
 
