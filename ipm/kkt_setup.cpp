@@ -159,6 +159,21 @@ void KktSystem::build_gather_map(const Problem& p) {
   qd_ = choose_quasidefinite();
   if (!qd_) clear_row_groups();
   nr_ = ns_ + nl_;
+  // The border B (nr x k), Z = H^{-1}B (and D^{-1}L^{-1}PB with our LDL'), the corner C and
+  // its LU (k x k): checked before any of it is allocated (Settings::max_dense_border_mib).
+  const double k = num_dense_columns() + p_;
+  const double border_mib = 8.0 * (3.0 * nr_ * k + 3.0 * k * k) / (1024.0 * 1024.0);
+  if (border_mib > s.max_dense_border_mib) {
+    return make_error(
+        ErrorCode::kInvalidArgument,
+        "the KKT border of " + std::to_string(p_) + " equality rows and " +
+            std::to_string(num_dense_columns()) + " dense columns needs " +
+            std::to_string(static_cast<int64_t>(border_mib)) + " MiB of dense storage (" +
+            std::to_string(nr_) + " x " + std::to_string(static_cast<int64_t>(k)) +
+            "; limit max_dense_border_mib " +
+            std::to_string(static_cast<int64_t>(s.max_dense_border_mib)) +
+            "): the IPM keeps equality rows dense, pose most of them as inequalities");
+  }
   build_blocks(p);
   build_pattern(p);
   build_gather_map(p);

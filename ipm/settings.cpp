@@ -101,6 +101,7 @@ const char* to_string(StartPoint p) noexcept {
   if (dense_column_min_nnz < 1) return bad("dense_column_min_nnz", "must be >= 1");
   if (!(dense_column_factor > 0.0)) return bad("dense_column_factor", "must be > 0");
   if (max_dense_columns < 0) return bad("max_dense_columns", "must be >= 0");
+  if (!(max_dense_border_mib > 0.0)) return bad("max_dense_border_mib", "must be > 0");
   if (unreduced_row_min_nnz < 1) return bad("unreduced_row_min_nnz", "must be >= 1");
   if (quasidefinite_min_size < 0) return bad("quasidefinite_min_size", "must be >= 0");
   if (equilibrate_passes < 0) return bad("equilibrate_passes", "must be >= 0");

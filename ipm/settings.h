@@ -100,6 +100,12 @@ struct Settings {
   int32_t dense_column_min_nnz = 40;  // a column of G is dense if nnz > max(this,
   double dense_column_factor = 10.0;  //   factor * nnz(G)/n)
   int32_t max_dense_columns = 32;     // at most this many columns are treated as dense
+  // The dense columns and every equality row form a dense border of the KKT factor
+  // (kkt_system.h): about 8·(3·n·k + 3·k²) bytes for k = dense columns + rows of A. setup()
+  // refuses a problem whose border needs more than this many MiB with a clear error instead
+  // of failing inside an allocation (an SCP subproblem with one curvature equality per vertex,
+  // variants::BuilderSettings::hard_curvature: 63 GiB at 106K faces, 53K rows of A).
+  double max_dense_border_mib = 4096;
   // --- data scaling ---
   // Ruiz passes on [P A' G'; A; G] (0 = off). Off by default: measured on SCP subproblem
   // dumps at 1e-8, 10 passes (with the cost scaling c clipped to [1e-4, 1e4]) cost IPM

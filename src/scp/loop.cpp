@@ -158,7 +158,15 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
                                       bool& use,
                                       bool& accepted) {
   res = with.solve(b.problem());
-  if (!res) return res.error();
+  if (!res) {
+    Error failure = res.error();
+    if (b.settings().hard_curvature && b.problem().A.rows() > 0) {
+      failure.message +=
+          " (the hard curvature subproblem, Eq. 12, has one equality row per "
+          "constrained vertex; the soft term of §7.2, the default, has none)";
+    }
+    return failure;
+  }
   sum.ipm_seconds += res->timings.total_s;
   sum.ipm_analyses += res->timings.analyses;
   sum.ipm_iterations += res->iterations;

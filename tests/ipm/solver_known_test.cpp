@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <random>
+#include <string>
 
 #include "ipm/solver.h"
 #include "ipm_test_util.h"
@@ -221,6 +223,27 @@ TEST_CASE("ipm.known.invalid_input") {
   auto r2 = bad.solve(p);
   REQUIRE_FALSE(r2.has_value());
   CHECK(r2.error().message.find("max_step_fraction") != std::string::npos);
+}
+
+TEST_CASE("ipm.dense_border_limit_is_a_clear_error") {
+  // 20 equality rows form a dense KKT border of about 8·(3·40·20 + 3·20²) bytes (28 KiB): with
+  // a 10 KiB limit setup() refuses the problem with the counts and the setting named, before
+  // allocating it; with the default limit the same problem is solved.
+  std::mt19937 rng(7);
+  const Problem p = test::random_socp(40, 40, {3, 3}, 20, false, 0.1, rng);
+  Settings s;
+  s.max_dense_border_mib = 0.01;
+  Solver small(s);
+  auto r = small.solve(p);
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error().message.find("20 equality rows") != std::string::npos);
+  CHECK(r.error().message.find("max_dense_border_mib") != std::string::npos);
+  Solver solver;
+  auto ok = solver.solve(p);
+  REQUIRE(ok);
+  CHECK(ok->status == Status::kSolved);
+  s.max_dense_border_mib = 0.0;
+  CHECK_FALSE(s.validate().has_value());
 }
 
 TEST_CASE("ipm.should_stop_ends_the_solve") {
