@@ -80,15 +80,16 @@ struct ScpOptions {
   std::optional<double> least_change_max_energy_growth;  // accepted if E <= this × E(e_l)
   std::optional<double> cetm_threshold;                  // radians
   std::optional<bool> cetm_fallback;                     // keep a flat CETM metric rejected for E
-  std::optional<double> cetm_max_energy_growth;          // CETM accepted if E <= this × E(e_l)
-  std::optional<double> endgame_threshold;               // radians (0: no endgame)
-  std::optional<int32_t> endgame_stall_steps;            // 0: no stall rule
-  std::optional<double> endgame_stall_fraction;          // a step is slow below this decrease
-  std::optional<double> proximal_weight;  // proximal term of each subproblem (0: off)
-  std::optional<bool> hard_curvature;     // curvature rows as equalities
-  std::string dump_cbf_prefix;            // if set: subproblem l -> <prefix><l>.cbf
-  Eigen::VectorXd initial_metric;         // warm start (squared lengths per edge of
-                                          // Result::edges' numbering); empty: e0
+  std::optional<bool> flat_descent;  // not flat: descend along flat metrics from the best one
+  std::optional<double> cetm_max_energy_growth;  // CETM accepted if E <= this × E(e_l)
+  std::optional<double> endgame_threshold;       // radians (0: no endgame)
+  std::optional<int32_t> endgame_stall_steps;    // 0: no stall rule
+  std::optional<double> endgame_stall_fraction;  // a step is slow below this decrease
+  std::optional<double> proximal_weight;         // proximal term of each subproblem (0: off)
+  std::optional<bool> hard_curvature;            // curvature rows as equalities
+  std::string dump_cbf_prefix;                   // if set: subproblem l -> <prefix><l>.cbf
+  Eigen::VectorXd initial_metric;                // warm start (squared lengths per edge of
+                                                 // Result::edges' numbering); empty: e0
 };
 
 // Automatic cone placement before the run, as `bdflat param --auto-cones` (README "Automatic

@@ -11,16 +11,20 @@
 
 namespace bdflat::scp::detail {
 
-// One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
-bool Loop::try_cetm() {
-  kernels::Timer t;
+Eigen::VectorXd Loop::cetm_angle_targets() const {
   const auto& in = builder.input();
   Eigen::VectorXd theta = curvature::flat_angle_sums(topo) - in.target_curvature;
   for (mesh::Index v = 0; v < topo.num_vertices; ++v) {
     if (!in.constrained[static_cast<size_t>(v)]) theta[v] = std::nan("");
   }
+  return theta;
+}
+
+// One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
+bool Loop::try_cetm() {
+  kernels::Timer t;
   ++sum.cetm_attempts;
-  auto res = cetm::solve(topo, e, theta, s.cetm);
+  auto res = cetm::solve(topo, e, cetm_angle_targets(), s.cetm);
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kCetm;

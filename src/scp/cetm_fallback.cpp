@@ -40,6 +40,7 @@ void Loop::keep_fallback(const Eigen::VectorXd& x,
   if (fallback_e.size() > 0 && !(energy < sum.fallback_energy)) return;
   fallback_e = x;
   fallback_from = from;
+  fallback_conformal = false;
   sum.fallback_energy = energy;
   sum.fallback_iteration = iteration;
 }
@@ -55,11 +56,15 @@ void Loop::use_fallback_if_not_flat() {
   err = error_of(e);
   sum.status = Status::kFlat;
   sum.finisher = Finisher::kCetmFallback;
-  const std::string what =
-      std::string(from_least_change ? "least-change" : "CETM") + " fallback of iteration " +
-      std::to_string(sum.fallback_iteration) + " (flat " + fmt(err) + " rad, E " +
-      fmt(sum.fallback_energy) + " = " + fmt(ratio) + "x the E " + fmt(energy_l) +
-      " of the last SCP iterate at " + fmt(sum.iterate_curvature_error) + " rad)";
+  const std::string source =
+      fallback_conformal ? "conformal flat metric of e0 (CETM)"
+      : from_least_change
+          ? "least-change fallback of iteration " + std::to_string(sum.fallback_iteration)
+          : "CETM fallback of iteration " + std::to_string(sum.fallback_iteration);
+  const std::string what = source + " (flat " + fmt(err) + " rad, E " + fmt(sum.fallback_energy) +
+                           " = " + fmt(ratio) + "x the E " + fmt(energy_l) +
+                           " of the last SCP iterate at " + fmt(sum.iterate_curvature_error) +
+                           " rad)";
   sum.message += "; returned the " + what;
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;

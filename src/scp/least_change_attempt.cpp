@@ -12,7 +12,6 @@ namespace bdflat::scp::detail {
 
 bool Loop::try_least_change() {
   kernels::Timer t;
-  const auto& in = builder.input();
   ++sum.least_change_attempts;
   flatten::Settings fs = s.least_change;
   fs.tol_abs = s.flat_tol_abs;
@@ -20,15 +19,7 @@ bool Loop::try_least_change() {
     return builder.max_bound_violation(x) <= s.bound_tol_rel;
   };
   Expected<flatten::Result> res = make_error(ErrorCode::kInternal, "no least-change system");
-  if (!least_change) {
-    auto lc = flatten::LeastChange::create(topo, in.target_curvature, in.constrained);
-    if (lc) {
-      least_change.emplace(std::move(*lc));
-    } else {
-      res = lc.error();  // not expected: the builder validated the sizes
-    }
-  }
-  if (least_change) res = least_change->flatten(e, fs, inside);
+  if (ensure_least_change()) res = least_change->flatten(e, fs, inside);
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kLeastChange;

@@ -24,11 +24,15 @@ std::string fmt(double x) {
 // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
 // --time-limit also stops inside an SOCP.
 ipm::Settings Loop::subproblem_settings(bool exact) const {
+  return subproblem_settings_at(err, exact);
+}
+
+ipm::Settings Loop::subproblem_settings_at(double err_level, bool exact) const {
   ipm::Settings is = s.ipm;
   if (s.should_stop) is.should_stop = s.should_stop;
   const double tight = std::max({is.tol_gap_rel, is.tol_gap_abs, is.tol_feas});
   double tol = exact ? tight
-                     : std::clamp(s.subproblem_tol_factor * err, tight,
+                     : std::clamp(s.subproblem_tol_factor * err_level, tight,
                                   std::max(tight, s.subproblem_tol_max));
   if (tol > tight) {
     tol = std::min(std::pow(10.0, std::ceil(std::log10(tol) - 1e-9)), s.subproblem_tol_max);

@@ -56,10 +56,11 @@ struct Loop {
   std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem
   std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
   Finisher fallback_from = Finisher::kCetm;             // the finisher that made fallback_e
-  Eigen::VectorXd fallback_e;      // flat CETM metric rejected only for energy (empty: none);
-                                   // its energy and iteration: sum.fallback_energy / _iteration
-  int32_t slow_steps = 0;          // consecutive slow steps (Settings::endgame_stall_steps)
-  bool watch_after_stall = false;  // [CLW16] steps after a stalled endgame: the rule watches them
+  bool fallback_conformal = false;  // fallback_e is the conformal start (keep_conformal_start)
+  Eigen::VectorXd fallback_e;       // flat CETM metric rejected only for energy (empty: none);
+                                    // its energy and iteration: sum.fallback_energy / _iteration
+  int32_t slow_steps = 0;           // consecutive slow steps (Settings::endgame_stall_steps)
+  bool watch_after_stall = false;   // [CLW16] steps after a stalled endgame: the rule watches them
   Finisher last_step = Finisher::kStart;  // what produced e so far
 
   // Switches the endgame on if its gate holds (endgame.cpp): error below
@@ -98,6 +99,8 @@ struct Loop {
   // tolerances if `exact`), the iteration cap and the remaining wall-clock budget, so
   // --time-limit also stops inside an SOCP.
   ipm::Settings subproblem_settings(bool exact) const;
+  // The same for a curvature error of err_level instead of err.
+  ipm::Settings subproblem_settings_at(double err_level, bool exact) const;
 
   // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
   // symbolic analysis of the first subproblem is reused by every later one.
@@ -129,10 +132,25 @@ struct Loop {
   // gates to cetm_retry_factor × the error. True if e changed.
   bool try_finishers();
 
+  // CETM's target angle sums [§8.2]: 2π − K0 at the constrained vertices, NaN (free) elsewhere.
+  Eigen::VectorXd cetm_angle_targets() const;
   // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
   bool try_cetm();
   // One least-change flattening from e_l (least_change_attempt.cpp); true if accepted.
   bool try_least_change();
+  // The least-change system, created on first use (one symbolic analysis per run).
+  bool ensure_least_change();
+
+  // The end of a run that is not flat (flat_descent.cpp): with Settings::flat_descent, the
+  // conformal flat metric of e0 joins the fallback candidates (keep_conformal_start), the
+  // lowest-energy one is returned (use_fallback_if_not_flat) and flat-descent steps lower its
+  // energy; without it, only the fallback. No-op for a flat or cancelled run.
+  void finish_not_flat();
+  // CETM from e0 at its best uniform scale, kept as the fallback if flat, inside the bounds and
+  // of lower energy (a record either way).
+  void keep_conformal_start();
+  // One descent step along flat metrics from the flat e (flat_descent.cpp); true if accepted.
+  bool flat_descent_step();
   // Least-change flattening (if on), then CETM; true if either was accepted.
   bool try_flat_finishers();
 

@@ -120,7 +120,7 @@ Expected<Summary> minimize(variants::BuilderInput input,
                : sum.reason == StopReason::kSolverFailure ? Status::kError
                                                           : Status::kNotFlat;
   sum.finisher = sum.status == Status::kFlat ? loop.last_step : Finisher::kNone;
-  loop.use_fallback_if_not_flat();  // Settings::cetm_fallback (cetm_fallback.cpp)
+  loop.finish_not_flat();  // the fallback and the flat descent (flat_descent.cpp)
   sum.final_curvature_error = loop.err;
   sum.final_energy = builder.energy(loop.e);
   sum.e = std::move(loop.e);

@@ -62,7 +62,9 @@ enum class Finisher {
   kCetm,          // an accepted CETM attempt [§8.2]
   kLeastChange,   // an accepted least-change flattening (flatten/least_change.h)
   kCetmFallback,  // a flat CETM or least-change metric rejected only by the energy gate,
-                  // returned because the run ended not flat (Settings::cetm_fallback)
+                  // returned because the run ended not flat (Settings::cetm_fallback), or
+                  // the conformal flat metric of e0 (Settings::flat_descent)
+  kFlatDescent,   // that metric after descent steps along flat metrics (flat_descent.cpp)
 };
 const char* to_string(Finisher f) noexcept;  // "none", "start", "scp", "endgame", "cetm", ...
 
@@ -97,6 +99,15 @@ struct Settings {
   // kCetmFallback. V4 on bff-input/cowhead: CETM gave a flat metric inside σb ≥ 1 with E 193
   // (13x E(e_l) = 14.87) and SCP + endgame then stalled at 1.9e-4 rad until the time limit.
   bool cetm_fallback = true;
+  // Flat descent (flat_descent.cpp, ours): a run that ends not flat (iteration or time limit,
+  // stall, no progress, solver failure; not a cancel) also tries CETM from e0 at its best
+  // uniform scale, returns the lowest-energy flat metric at hand (that or the fallback) and
+  // lowers its energy by descent steps along flat metrics (each an SCP subproblem at the flat
+  // metric, restored to flat by least-change flattening, kept if E falls) until two steps
+  // in a row gain < 0.1%, a step gains nothing, or max_iterations / time_limit_s (its steps
+  // count as SCP iterations). Measured (bench/RESULTS.md, "Flat descent"): bff-input/kitten
+  // (V1, no cones), which ended on a CETM fallback at max √τ 19.4, ...
+  bool flat_descent = true;
   // Least-change flattening (flatten/least_change.h), ours: before an SCP step, once the
   // error is below cetm_threshold_rel × the initial one and the last SCP step lowered the
   // energy by less than 0.1% (Loop::energy_settled), and again only from a lower error than a
@@ -179,8 +190,9 @@ struct Settings {
 struct IterationRecord {
   int32_t iteration = 0;  // 1-based SCP iteration (CETM records carry the next number)
   // The step that made this record: kScp (a [CLW16] subproblem), kEndgame (a minimal-change
-  // subproblem), kCetm (a CETM finisher attempt) or kCetmFallback (the CETM fallback returned
-  // at the end, Settings::cetm_fallback).
+  // subproblem), kCetm (a CETM finisher attempt or the conformal start), kLeastChange,
+  // kCetmFallback (the fallback returned at the end, Settings::cetm_fallback) or kFlatDescent
+  // (a descent step along flat metrics after it, Settings::flat_descent).
   Finisher kind = Finisher::kScp;
   // A row of the V1 run without bounds that a run stopped by its bounds makes to name the
   // tightest bound that can be met (pipeline/tightest_bound.h), not of the run itself.
@@ -247,15 +259,16 @@ struct Summary {
   int32_t endgame_stalls = 0;  // times the endgame stall rule fired
   int32_t cetm_attempts = 0;
   int32_t least_change_attempts =
-      0;                       // least-change flattening attempts (Settings::use_least_change)
-  double seconds = 0;          // total wall time
-  double ipm_seconds = 0;      // time inside ipm::Solver::solve
-  double cetm_seconds = 0;     // time inside cetm::solve and least-change flattening
-  int32_t ipm_analyses = 0;    // symbolic analyses (1: one solver per run)
-  int32_t ipm_iterations = 0;  // IPM iterations over all SCP steps
-  SolverEvents events;         // fallbacks used
-  double start_scale = 1.0;    // e0 scaled into the bounds (Loop::scale_start_...)
-  Eigen::VectorXd e;           // final squared lengths (original units)
+      0;                           // least-change flattening attempts (Settings::use_least_change)
+  int32_t flat_descent_steps = 0;  // accepted flat-descent steps (Settings::flat_descent)
+  double seconds = 0;              // total wall time
+  double ipm_seconds = 0;          // time inside ipm::Solver::solve
+  double cetm_seconds = 0;         // time inside cetm::solve and least-change flattening
+  int32_t ipm_analyses = 0;        // symbolic analyses (1: one solver per run)
+  int32_t ipm_iterations = 0;      // IPM iterations over all SCP steps
+  SolverEvents events;             // fallbacks used
+  double start_scale = 1.0;        // e0 scaled into the bounds (Loop::scale_start_...)
+  Eigen::VectorXd e;               // final squared lengths (original units)
   std::vector<Eigen::VectorXd> iterates;  // e_0, e_1, ... if Settings::record_iterates
 };
 

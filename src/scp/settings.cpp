@@ -55,6 +55,8 @@ const char* to_string(Finisher f) noexcept {
       return "least_change";
     case Finisher::kCetmFallback:
       return "cetm_fallback";
+    case Finisher::kFlatDescent:
+      return "flat_descent";
   }
   return "?";
 }

@@ -242,6 +242,44 @@ std::pair<double, double> ProblemBuilder::feasible_scale_range(const Eigen::Vect
   return {lo, hi};
 }
 
+double ProblemBuilder::best_uniform_scale(const Eigen::VectorXd& e) const {
+  const auto [lo, hi] = feasible_scale_range(e);
+  if (!(lo <= hi)) return 1.0;
+  double a = std::log(std::max(lo, 1e-6)), b = std::log(std::min(hi, 1e6));
+  if (!(a <= b)) return 1.0;
+  auto f = [&](double z) { return energy(std::exp(z) * e); };
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);  // golden section: 50 steps shrink by 3.6e-11
+  double c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
+  for (int32_t it = 0; it < 50; ++it) {
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - g * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + g * (b - a);
+      fd = f(d);
+    }
+  }
+  const double z = 0.5 * (a + b);
+  const bool inside_one = lo <= 1.0 && 1.0 <= hi;
+  if (inside_one && !(f(z) < energy(e))) return 1.0;
+  return std::exp(z);
+}
+
+Status ProblemBuilder::set_step_weights(double proximal_weight, double lambda_residual_floor) {
+  BuilderSettings next = settings_;
+  next.proximal_weight = prox_slots_.empty() ? settings_.proximal_weight : proximal_weight;
+  next.lambda_residual_floor = lambda_residual_floor;
+  if (auto st = next.validate(); !st) return st;
+  settings_ = next;
+  return ok();
+}
+
 Eigen::VectorXd ProblemBuilder::point_at(const Eigen::VectorXd& e) const {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(layout_.num_variables);
   x.head(layout_.num_edges) = e / scale_;

@@ -53,6 +53,10 @@ Status BuilderSettings::validate() const {
     return make_error(ErrorCode::kInvalidArgument,
                       "BuilderSettings.proximal_weight must be >= 0 and finite");
   }
+  if (!(lambda_residual_floor > 0.0) || !std::isfinite(lambda_residual_floor)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "BuilderSettings.lambda_residual_floor must be > 0 and finite");
+  }
   if (!(min_change_lambda > 0.0) || !std::isfinite(min_change_lambda) ||
       !(min_change_energy_weight >= 0.0) || !std::isfinite(min_change_energy_weight)) {
     return make_error(ErrorCode::kInvalidArgument,
@@ -372,9 +376,10 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
       problem_.h[2 * c] = r[c];
       problem_.h[2 * c + 1] = -r[c];
     }
-    // λ_l = 100·E(e_l)/‖r_l‖∞ [§7.2]; the residual is floored so a flat e_l stays finite.
+    // λ_l = 100·E(e_l)/‖r_l‖∞ [§7.2]; the residual is floored (lambda_residual_floor) so a
+    // flat e_l stays finite.
     lin.lambda = settings_.lambda_factor * std::max(lin.energy, settings_.energy_floor) /
-                 std::max(lin.residual_inf, 1e-14);
+                 std::max(lin.residual_inf, settings_.lambda_residual_floor);
     if (layout_.d >= 0) {
       write_change_rows(lin.energy);
       lin.lambda = settings_.min_change_lambda;

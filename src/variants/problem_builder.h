@@ -54,6 +54,9 @@ struct BuilderSettings {
   // energy floor: with max(E_l, 1) the V5 energy (~1e-8 at its optimum) grew 100–10⁶×. 0: off
   // (the [CLW16] subproblem).
   double proximal_weight = 0;
+  // λ_l's residual floor (rad): λ_l = lambda_factor·max(E_l, energy_floor)/max(‖r_l‖∞, this).
+  // At a flat e_l (scp's flat descent, ‖r_l‖∞ ~ 1e-12) the paper's rule would give λ ~ 1e14·E.
+  double lambda_residual_floor = 1e-14;
 
   [[nodiscard]] Status validate() const;
 };
@@ -143,6 +146,14 @@ class ProblemBuilder {
   // Uniform scales c with c·e inside the σ bounds: [max_f Cb/σb², min_f Ca/σa²] (K and the
   // curvature are scale invariant [§7.1]); empty (first > second) if no such c exists.
   [[nodiscard]] std::pair<double, double> feasible_scale_range(const Eigen::VectorXd& e) const;
+  // The uniform scale c inside feasible_scale_range(e) (and [1e-6, 1e6]) that minimizes E(c·e),
+  // by golden section on log c (E(c·e) is convex in log c for V1, V2 and V4: a max or sum of
+  // max(c a, 1/(c b))-like terms); 1 if the range is empty or no c lowers E below E(e).
+  [[nodiscard]] double best_uniform_scale(const Eigen::VectorXd& e) const;
+  // The weights of later linearize() calls (the pattern is unchanged, so the solver's analysis
+  // is kept): proximal_weight (used only if the builder was created with one > 0, which made
+  // its entries) and lambda_residual_floor; both validated as in BuilderSettings.
+  [[nodiscard]] Status set_step_weights(double proximal_weight, double lambda_residual_floor);
   [[nodiscard]] const BuilderInput& input() const { return input_; }
 
  private:

@@ -21,24 +21,6 @@ namespace {
 
 using Disk = testing::ScpDisk;
 
-// V4 from metric::distortion directly: max_i |η_i| = (σa² − σb²)/4, and the largest
-// relative violation of σb² ≥ 1 (1e300 for an invalid triangle).
-struct V4Check {
-  double energy = 0.0;
-  double violation = -1.0;
-};
-V4Check v4_check(const Disk& d, const Eigen::VectorXd& e) {
-  V4Check c;
-  for (mesh::Index f = 0; f < d.topo.num_faces; ++f) {
-    const auto dist = metric::distortion(curvature::face_squared_lengths(d.topo, d.e0, f),
-                                         curvature::face_squared_lengths(d.topo, e, f));
-    if (!dist.valid) return {0.0, 1e300};
-    c.energy = std::max(c.energy, 0.25 * (dist.sigma_a_sq - dist.sigma_b_sq));
-    c.violation = std::max(c.violation, 1.0 - dist.sigma_b_sq);
-  }
-  return c;
-}
-
 // CETM from e0 at once (gates wide open), every CETM result rejected by the energy gate,
 // no endgame, 2 SCP iterations: SCP alone does not flatten the disk in 2.
 scp::Settings gated() {
@@ -50,6 +32,7 @@ scp::Settings gated() {
   s.use_least_change = false;  // CETM's fallback (least_change_fallback_test covers its own)
   s.endgame_threshold = 0.0;
   s.max_iterations = 2;
+  s.flat_descent = false;  // the fallback as it is (flat_descent_test covers the descent)
   return s;
 }
 
@@ -81,7 +64,7 @@ TEST_CASE("scp.cetm_fallback_returns_a_flat_metric_inside_the_bounds") {
   CHECK(on->message.find("returned the CETM fallback") != std::string::npos);
   CHECK(scp::curvature_error(d.topo, on->e, in.target_curvature, in.constrained) <= 1e-10);
   CHECK(on->final_curvature_error <= 1e-10);
-  const V4Check fb = v4_check(d, on->e);
+  const testing::V4Check fb = v4_check(d, on->e);
   CHECK(fb.violation <= 1e-6);
   CHECK(on->fallback_energy == doctest::Approx(fb.energy).epsilon(1e-9));
   CHECK(on->final_energy == doctest::Approx(fb.energy).epsilon(1e-9));

@@ -382,6 +382,7 @@ TEST_CASE("scp.kkt_fallback_on_ipm_failure") {
   scp::Settings s;
   s.subproblem_max_iter = 2;
   s.kkt_fallback = false;
+  s.flat_descent = false;  // it would return the conformal flat metric of e0 instead
   auto off = scp::minimize(d.input(Variant::kV1), s);
   REQUIRE(off);
   CHECK(off->status == scp::Status::kError);

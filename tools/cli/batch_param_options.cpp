@@ -23,6 +23,7 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--endgame-stall-fraction", true},
                                              {"--cetm-max-energy-growth", true},
                                              {"--no-cetm-fallback", false},
+                                             {"--no-flat-descent", false},
                                              {"--curvature-equality", false},
                                              {"--cetm-below", true},
                                              {"--min-change-below", true},

@@ -88,6 +88,9 @@ constexpr const char* kExpertUsage =
     "  --cetm-max-energy-growth X  keep a flat CETM metric only if its energy <= X times the\n"
     "                        SCP iterate's (default 1.05)\n"
     "  --no-cetm-fallback    never return a flat CETM metric rejected only for its energy\n"
+    "  --no-flat-descent     a run that is not flat returns the fallback as it is (default:\n"
+    "                        the lowest-energy flat metric at hand, the fallback or CETM of\n"
+    "                        the input, lowered by descent steps along flat metrics)\n"
     "  --min-change-below DEG  minimal-change SCP steps once the error < DEG degrees and CETM\n"
     "                        was rejected (default 1; 0: off)  (old --endgame-threshold)\n"
     "  --min-change-curvature-weight X  weight of their curvature residual (default 1e3)\n"
@@ -196,6 +199,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   s->scp.use_cetm = !a.has("--no-cetm");
   s->scp.use_least_change = !a.has("--no-least-change");
   s->scp.cetm_fallback = !a.has("--no-cetm-fallback");
+  s->scp.flat_descent = !a.has("--no-flat-descent");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
   s->scp.builder.hard_curvature = a.has("--curvature-equality");
   if (auto st = s->validate(); !st) return option_words(st.error().message);
@@ -215,6 +219,7 @@ ArgSpec param_spec() {
                 "--no-least-change",
                 "--quiet",
                 "--no-cetm-fallback",
+                "--no-flat-descent",
                 "--uv-normalize",
                 "--triangulate",
                 "--curvature-equality"};
@@ -267,6 +272,7 @@ std::string cetm_words(const scp::IterationRecord& r, double flat_tol) {
     return std::string("no valid flat metric (Newton: ") + cetm::to_string(r.cetm_status) + ")";
   }
   std::string reason = r.notes.front();
+  if (reason.rfind("conformal start", 0) == 0) return reason;  // flat_descent.cpp
   if (auto at = reason.find(": rejected"); at != std::string::npos) reason.erase(at, 10);
   return std::string(r.curvature_error <= flat_tol ? "flat" : "not flat") +
          " but rejected: " + reason;
@@ -275,7 +281,8 @@ std::string cetm_words(const scp::IterationRecord& r, double flat_tol) {
 void print_legend() {
   std::fputs(
       "progress, one line per iteration: kind (scp: a [CLW16] step; min-change: a minimal-\n"
-      "  change step; flatten: least-change flattening; cetm: the conformal finisher), SCP\n"
+      "  change step; flatten: least-change flattening; cetm: the conformal finisher;\n"
+      "  descent: a step along flat metrics after a run that was not flat), SCP\n"
       "  iteration, error = max |K - K0| over the vertices in degrees, energy of the variant,\n"
       "  weight of the curvature term, step = the fraction of the step taken (0: none), ipm =\n"
       "  interior-point iterations (newton: Newton steps), status (tol: its tolerance), seconds\n",
@@ -298,9 +305,11 @@ void print_row(const scp::IterationRecord& r, double flat_tol) {
     std::fprintf(stderr,
                  "%s %4d  error %.3e deg  energy %.6g  weight %.3g  step %.4g  ipm %d %s (tol "
                  "%.0e)  %.2fs\n",
-                 r.kind == scp::Finisher::kEndgame ? "min-change" : "scp       ", r.iteration,
-                 r.curvature_error * kDeg, r.energy, r.lambda, r.step, r.ipm_iterations,
-                 r.status_text().c_str(), r.ipm_tol, r.seconds);
+                 r.kind == scp::Finisher::kEndgame       ? "min-change"
+                 : r.kind == scp::Finisher::kFlatDescent ? "descent   "
+                                                         : "scp       ",
+                 r.iteration, r.curvature_error * kDeg, r.energy, r.lambda, r.step,
+                 r.ipm_iterations, r.status_text().c_str(), r.ipm_tol, r.seconds);
   }
 }
 

@@ -1,0 +1,162 @@
+// Flat descent (ours, not [CLW16]'s; detail::Loop, loop.h): the end of a run that did not
+// become flat. Its flat candidates are the fallback (a flat CETM or least-change metric
+// rejected for its energy, cetm_fallback.cpp) and the conformal flat metric of e0 (CETM from
+// the start [SSP08], at its best uniform scale); the lower-energy one is returned, after
+// descent steps along flat metrics that lower its energy:
+//   e* = the SCP subproblem's point at the flat e_l (the [CLW16] soft subproblem with its own
+//        proximal weight and a residual floor for λ_l, see kProximalWeight / kResidualFloor),
+//   e  = least-change flattening (flatten/) of e_l + s(e* − e_l), s = 1, ½, …, the first that
+//        is flat, inside the bounds and of lower energy than e_l.
+// The linearized curvature of e* is that of e_l (r_l = 0 up to the floor), so e* moves along
+// the tangent of the flat set and the restoration corrects only its O(‖e* − e_l‖²) error.
+// Invariant: every metric this file gives e is flat and inside the bounds.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "curvature/curvature.h"
+#include "scp/loop.h"
+
+namespace bdflat::scp::detail {
+namespace {
+
+// Measured on bff-input/kitten (V1, no cones; conformal start E 131.8, bench/RESULTS.md "Flat
+// descent"): with the SCP's proximal weight 3e-4 the steps lowered E by ~4% each (E 41 after
+// 30 steps); 3e-5 reached E 8.3 in 18; 1e-4 was slower from step 5 on. Without a residual
+// floor λ_l = 100·E/1e-12; 1e-3 rad is the λ of an SCP step at 1e-3 rad error.
+constexpr double kProximalWeight = 3e-5;
+constexpr double kResidualFloor = 1e-3;
+constexpr double kSettledGain = 1e-3;  // a step lowering E by less than 0.1% is slow ...
+constexpr int32_t kSlowSteps = 2;      // ... and two in a row end the descent
+constexpr int32_t kMaxHalvings = 10;   // trials s = 1 ... 2^-10 per step
+
+}  // namespace
+
+bool Loop::ensure_least_change() {
+  if (least_change) return true;
+  const auto& in = builder.input();
+  auto lc = flatten::LeastChange::create(topo, in.target_curvature, in.constrained);
+  if (!lc) return false;  // not expected: the builder validated the sizes
+  least_change.emplace(std::move(*lc));
+  return true;
+}
+
+void Loop::keep_conformal_start() {
+  kernels::Timer t;
+  ++sum.cetm_attempts;
+  auto res = cetm::solve(topo, builder.input().e0, cetm_angle_targets(), s.cetm);
+  IterationRecord rec;
+  rec.iteration = sum.iterations + 1;
+  rec.kind = Finisher::kCetm;
+  std::string outcome = "no valid metric";
+  if (!res) {
+    rec.cetm_error = res.error().message;
+  } else {
+    rec.ipm_iterations = res->iterations;
+    rec.cetm_status = res->status;
+    if (curvature::check_metric(topo, res->e)) {
+      res->e *= builder.best_uniform_scale(res->e);
+      rec.curvature_error = error_of(res->e);
+      rec.energy = builder.energy(res->e);
+      const bool inside = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
+      if (rec.curvature_error <= s.flat_tol_abs && inside) {
+        const bool lower = fallback_e.size() == 0 || rec.energy < sum.fallback_energy;
+        keep_fallback(res->e, rec.energy, rec.iteration, Finisher::kCetm);
+        if (lower) fallback_conformal = true;
+        outcome = lower ? "flat, kept" : "flat, but the fallback has a lower energy";
+      } else {
+        outcome = inside ? "not flat" : "leaves the bounds";
+      }
+    }
+  }
+  rec.notes.push_back("conformal start from e0: " + outcome);
+  rec.seconds = t.seconds();
+  sum.cetm_seconds += rec.seconds;
+  emit(std::move(rec));
+}
+
+bool Loop::flat_descent_step() {
+  kernels::Timer t;
+  IterationRecord rec;
+  rec.iteration = ++sum.iterations;
+  rec.kind = Finisher::kFlatDescent;
+  const double energy_l = builder.energy(e);
+  bool accepted = false;
+  auto lin = builder.linearize(e);
+  // Solved as loosely as an SCP step at 1 rad (Settings::subproblem_tol_max): only a
+  // direction is needed, and every trial is restored and checked.
+  const ipm::Settings is = subproblem_settings_at(1.0, false);
+  rec.ipm_tol = is.tol_gap_rel;
+  Expected<ipm::Result> res = make_error(ErrorCode::kInternal, "no subproblem solved");
+  if (lin) {
+    rec.lambda = lin->lambda;
+    res = solver_in(solver, is).solve(builder.problem());
+  }
+  if (res) {
+    sum.ipm_seconds += res->timings.total_s;
+    sum.ipm_analyses += res->timings.analyses;
+    sum.ipm_iterations += res->iterations;
+    rec.ipm_iterations = res->iterations;
+    rec.ipm_status = res->status;
+  } else {
+    rec.notes.push_back(res.error().message);
+  }
+  if (res && usable(*res, is) && ensure_least_change()) {
+    const Eigen::VectorXd e_star = into_bounds(builder.edge_lengths(res->x), rec);
+    flatten::Settings fs = s.least_change;
+    fs.tol_abs = s.flat_tol_abs;
+    auto inside = [&](const Eigen::VectorXd& x) {
+      return builder.max_bound_violation(x) <= s.bound_tol_rel;
+    };
+    double step_len = 1.0;
+    for (int32_t k = 0; k <= kMaxHalvings && !accepted; ++k, step_len *= 0.5) {
+      const Eigen::VectorXd trial = e + step_len * (e_star - e);
+      if (!curvature::check_metric(topo, trial) || !inside(trial)) continue;
+      auto r = least_change->flatten(trial, fs, inside);
+      if (!r || !(r->error <= s.flat_tol_abs)) continue;
+      if (builder.energy(r->e) < energy_l) {
+        e = r->e;
+        err = r->error;
+        rec.step = step_len;
+        rec.halvings = k;
+        accepted = true;
+        if (s.record_iterates) sum.iterates.push_back(e);
+      }
+    }
+  }
+  if (!accepted) rec.notes.emplace_back("no trial lowered the energy: descent ends");
+  rec.curvature_error = err;
+  rec.energy = builder.energy(e);
+  rec.seconds = t.seconds();
+  emit(std::move(rec));
+  return accepted;
+}
+
+void Loop::finish_not_flat() {
+  if (sum.status == Status::kFlat || sum.reason == StopReason::kStopped) return;
+  const bool budget = sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s;
+  if (s.flat_descent && budget) keep_conformal_start();
+  use_fallback_if_not_flat();
+  if (!s.flat_descent || sum.status != Status::kFlat) return;
+  // The SCP subproblems are done: free the endgame's solver; the [CLW16] builder takes the
+  // descent's weights (same pattern, so the run's solver and its analysis serve it).
+  leave_endgame();
+  if (!builder.set_step_weights(kProximalWeight, kResidualFloor)) return;
+  const double energy_start = builder.energy(e);
+  int32_t steps = 0, slow = 0;
+  while (sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s &&
+         !(s.should_stop && s.should_stop())) {
+    const double before = builder.energy(e);
+    if (!flat_descent_step()) break;
+    ++steps;
+    slow = builder.energy(e) > (1.0 - kSettledGain) * before ? slow + 1 : 0;
+    if (slow >= kSlowSteps) break;
+  }
+  sum.flat_descent_steps = steps;
+  if (steps == 0) return;
+  sum.finisher = Finisher::kFlatDescent;
+  sum.message += "; then " + std::to_string(steps) + " flat-descent steps: E " +
+                 fmt(energy_start) + " -> " + fmt(builder.energy(e));
+}
+
+}  // namespace bdflat::scp::detail

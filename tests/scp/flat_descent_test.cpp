@@ -1,0 +1,105 @@
+// Flat descent (scp::Settings::flat_descent, flat_descent.cpp) at the end of a run that is not
+// flat: the bumpy disk in V4 (σb ≥ 1) with the stall rule made to fire at the first endgame
+// step and no fallback kept, so the run stops not flat with iterations to spare. With the
+// descent: the conformal flat metric of e0 (CETM, best uniform scale) starts it, and every
+// descent step is flat, inside the bounds and lowers the energy; all checked independently of
+// the loop (curvature_error, metric::distortion).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "metric/triangle_metric.h"
+#include "scp/bumpy_disk.h"
+#include "scp/scp.h"
+
+using namespace bdflat;
+using variants::Variant;
+
+namespace {
+
+scp::Settings stalls_not_flat() {
+  scp::Settings s;
+  s.builder.variant = Variant::kV4;
+  s.cetm_threshold = s.cetm_threshold_rel = 10.0;
+  s.cetm_min_iterations = 0;
+  s.cetm_max_energy_growth = 1e-6;  // every CETM result rejected ...
+  s.cetm_fallback = false;          // ... and none kept
+  s.use_least_change = false;
+  s.max_iterations = 50;
+  s.endgame_stall_steps = 1;  // every step is slow: the endgame and the [CLW16] steps stall
+  s.endgame_stall_fraction = 1.0 - 1e-9;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("scp.flat_descent_from_the_conformal_start") {
+  testing::ScpDisk d;
+  const auto in = d.input(Variant::kV4);
+  scp::Settings s = stalls_not_flat();
+  s.flat_descent = false;
+  auto off = scp::minimize(in, s);
+  s.flat_descent = true;
+  auto on = scp::minimize(in, s);
+  REQUIRE(off);
+  REQUIRE(on);
+  INFO(on->message);
+  CHECK(off->status == scp::Status::kNotFlat);
+  CHECK(off->reason == scp::StopReason::kStalled);
+  CHECK(on->reason == scp::StopReason::kStalled);  // the SCP part is the same run
+  CHECK(on->status == scp::Status::kFlat);
+  CHECK(on->finisher == scp::Finisher::kFlatDescent);
+  CHECK(std::string(scp::to_string(on->finisher)) == "flat_descent");
+  REQUIRE(on->flat_descent_steps >= 1);
+  // History after the SCP part: the conformal start, the fallback record, the descent steps
+  // (each an SCP iteration; the last may be the rejected one that ends the descent).
+  const size_t k = off->history.size();
+  REQUIRE(on->history.size() >= k + 3);
+  const auto tried = static_cast<int32_t>(on->history.size() - k - 2);
+  CHECK(on->iterations == off->iterations + tried);
+  int32_t accepted = 0;
+  const scp::IterationRecord& start = on->history[k];
+  CHECK(start.kind == scp::Finisher::kCetm);
+  CHECK(start.status_text().find("conformal start from e0: flat, kept") != std::string::npos);
+  CHECK(start.curvature_error <= 1e-10);
+  CHECK(on->history[k + 1].kind == scp::Finisher::kCetmFallback);
+  double energy = start.energy;
+  for (size_t j = k + 2; j < on->history.size(); ++j) {
+    const scp::IterationRecord& h = on->history[j];
+    CAPTURE(j);
+    CHECK(h.kind == scp::Finisher::kFlatDescent);
+    CHECK(h.curvature_error <= 1e-10);
+    if (h.step > 0.0) {
+      CHECK(h.energy < energy);
+      energy = h.energy;
+      ++accepted;
+    }
+  }
+  CHECK(accepted == on->flat_descent_steps);
+  CHECK(tried - accepted <= 1);
+  // The result, checked from scratch: flat, inside σb ≥ 1, its energy the last record's and
+  // below the conformal start's.
+  CHECK(scp::curvature_error(d.topo, on->e, in.target_curvature, in.constrained) <= 1e-10);
+  const testing::V4Check c = v4_check(d, on->e);
+  CHECK(c.violation <= 1e-6);
+  CHECK(c.energy == doctest::Approx(on->final_energy).epsilon(1e-9));
+  CHECK(on->final_energy == doctest::Approx(energy).epsilon(1e-12));
+  CHECK(on->final_energy < start.energy);
+}
+
+TEST_CASE("scp.flat_descent_needs_an_iteration_left") {
+  // Stopped by max_iterations: no budget for the conformal start or a descent step, so the
+  // run ends not flat as without the descent (no fallback is kept here).
+  testing::ScpDisk d;
+  scp::Settings s = stalls_not_flat();
+  s.endgame_stall_steps = 0;
+  s.max_iterations = 2;
+  auto r = scp::minimize(d.input(Variant::kV4), s);
+  REQUIRE(r);
+  INFO(r->message);
+  CHECK(r->reason == scp::StopReason::kMaxIterations);
+  CHECK(r->status == scp::Status::kNotFlat);
+  CHECK(r->flat_descent_steps == 0);
+  for (const auto& h : r->history) CHECK(h.kind != scp::Finisher::kFlatDescent);
+}
