@@ -11,7 +11,7 @@
 namespace bdflat::scp::detail {
 
 void Loop::maybe_start_endgame() {
-  if (endgame || endgame_off || !(err < s.endgame_threshold)) return;
+  if (phase != Phase::kScp || !(err < s.endgame_threshold)) return;
   // With CETM: only after it was rejected (an accepted CETM ends the run). Without: as soon
   // as the error is below the threshold (the endgame is then the finisher).
   if ((s.use_cetm || s.use_least_change) && sum.cetm_attempts + sum.least_change_attempts == 0) {
@@ -24,12 +24,12 @@ void Loop::maybe_start_endgame() {
     bs.proximal_weight = 0.0;  // the min-change objective has its own change term
     auto b = variants::ProblemBuilder::create(builder.input(), bs);
     if (!b || !b->has_min_change()) {  // no constrained vertex: nothing to finish
-      endgame_off = true;
+      phase = Phase::kScpAfterEndgame;
       return;
     }
     end_builder.emplace(std::move(*b));
   }
-  endgame = true;
+  phase = Phase::kEndgame;
   slow_steps = 0;
   // The [CLW16] subproblem's solvers are idle while the endgame runs: free their factors
   // (common-3d-test-models/igea, 269K faces: peak 4.26 GB with both kept). Returning to them
@@ -39,8 +39,7 @@ void Loop::maybe_start_endgame() {
 }
 
 void Loop::leave_endgame() {
-  endgame = false;
-  endgame_off = true;  // for the rest of the run: its solver and builder are freed
+  phase = Phase::kScpAfterEndgame;  // for the rest of the run: its solver and builder are freed
   end_solver.reset();
   end_builder.reset();
 }
@@ -52,7 +51,9 @@ void Loop::stop_endgame(IterationRecord& rec) {
 
 // A step is slow if err > (1 − f)·err_prev; k slow steps in a row are a stall.
 void Loop::count_slow_step(double err_prev, IterationRecord& rec) {
-  if (s.endgame_stall_steps == 0 || !(endgame || watch_after_stall)) return;
+  if (s.endgame_stall_steps == 0 || !(phase == Phase::kEndgame || phase == Phase::kScpAfterStall)) {
+    return;
+  }
   const bool slow = err > (1.0 - s.endgame_stall_fraction) * err_prev;
   slow_steps = slow ? slow_steps + 1 : 0;
   if (slow_steps < s.endgame_stall_steps) return;
@@ -68,7 +69,7 @@ bool Loop::on_stall() {
   const std::string where = "iteration " + std::to_string(sum.iterations) + " (error " + fmt(err) +
                             ", " + std::to_string(s.endgame_stall_steps) + " steps each < " +
                             fmt(100.0 * s.endgame_stall_fraction) + "%)";
-  if (!endgame) {  // the [CLW16] steps after a stalled endgame
+  if (phase != Phase::kEndgame) {  // the [CLW16] steps after a stalled endgame
     sum.reason = StopReason::kStalled;
     sum.message = "stalled at " + where + " after the endgame had stalled";
     return false;
@@ -86,7 +87,7 @@ bool Loop::on_stall() {
     sum.message = "endgame stalled at " + where;
     return false;
   }
-  watch_after_stall = true;  // no fallback: the [CLW16] subproblem, watched by the same rule
+  phase = Phase::kScpAfterStall;  // no fallback: [CLW16] steps, watched by the same rule
   return true;
 }
 

@@ -141,6 +141,7 @@ void Loop::finish_not_flat() {
   // The SCP subproblems are done: free the endgame's solver; the [CLW16] builder takes the
   // descent's weights (same pattern, so the run's solver and its analysis serve it).
   leave_endgame();
+  phase = Phase::kFlatDescent;
   if (!builder.set_step_weights(kProximalWeight, kResidualFloor)) return;
   const double energy_start = builder.energy(e);
   int32_t steps = 0, slow = 0;
@@ -155,8 +156,8 @@ void Loop::finish_not_flat() {
   sum.flat_descent_steps = steps;
   if (steps == 0) return;
   sum.finisher = Finisher::kFlatDescent;
-  sum.message += "; then " + std::to_string(steps) + " flat-descent steps: E " +
-                 fmt(energy_start) + " -> " + fmt(builder.energy(e));
+  sum.message += "; then " + std::to_string(steps) + " flat-descent steps: E " + fmt(energy_start) +
+                 " -> " + fmt(builder.energy(e));
 }
 
 }  // namespace bdflat::scp::detail

@@ -54,7 +54,7 @@ ipm::Settings Loop::subproblem_settings_at(double err_level, bool exact) const {
 // The run's solver with the stopping rules of `is` (accuracy level, remaining time): the
 // symbolic analysis of the first subproblem is reused by every later one.
 ipm::Solver& Loop::solver_for(const ipm::Settings& is) {
-  if (endgame) return solver_in(end_solver, is);
+  if (phase == Phase::kEndgame) return solver_in(end_solver, is);
   return solver_in(solver, is);
 }
 
@@ -69,7 +69,7 @@ ipm::Solver& Loop::solver_in(std::optional<ipm::Solver>& slot, const ipm::Settin
 }
 
 // The subproblem builder: the minimal-change one in the endgame, else the [CLW16] one.
-variants::ProblemBuilder& Loop::sub() { return endgame ? *end_builder : builder; }
+variants::ProblemBuilder& Loop::sub() { return phase == Phase::kEndgame ? *end_builder : builder; }
 
 // A loose solve may leave e* slightly outside the bounds (by ~ its feasibility tolerance),
 // or, rarely, with a triangle whose lengths just fail the triangle inequality (violation
@@ -200,6 +200,7 @@ Expected<bool> Loop::step() {
   IterationRecord rec;
   rec.iteration = ++sum.iterations;
   variants::ProblemBuilder& b = sub();
+  const bool endgame = phase == Phase::kEndgame;
   rec.kind = endgame ? Finisher::kEndgame : Finisher::kScp;
   const double err_prev = err;
   auto lin = b.linearize(e);

@@ -18,6 +18,19 @@ namespace bdflat::scp::detail {
 
 std::string fmt(double x);  // "%.3g"
 
+// The phase of the outer loop. SCP steps solve the [CLW16] subproblem except in kEndgame (the
+// minimal-change one, endgame.cpp); the finishers (CETM, least change) are tried before a step
+// in every SCP phase; kFlatDescent follows a run that ended not flat (flat_descent.cpp).
+enum class Phase {
+  kScp,              // [CLW16] steps; the endgame may start (maybe_start_endgame)
+  kEndgame,          // minimal-change steps, watched by the stall rule
+  kScpAfterEndgame,  // [CLW16] steps for the rest of the run: an endgame step failed (or the
+                     // endgame has nothing to finish)
+  kScpAfterStall,    // [CLW16] steps after a stalled endgame with no fallback, watched by the
+                     // same stall rule
+  kFlatDescent,      // descent steps along flat metrics (finish_not_flat)
+};
+
 struct Loop {
   // The run's fixed context and its start e_0; every other member starts at its default below.
   Loop(const Settings& settings,
@@ -51,8 +64,7 @@ struct Loop {
   // × the initial error, then the error of the last failed attempt.
   double least_change_gate = std::numeric_limits<double>::infinity();
   std::optional<flatten::LeastChange> least_change;  // its system: one analysis per run
-  bool endgame = false;      // min-change subproblems are on (Settings::endgame_threshold)
-  bool endgame_off = false;  // an endgame step failed: the [CLW16] subproblem for the rest
+  Phase phase = Phase::kScp;
   std::optional<variants::ProblemBuilder> end_builder;  // the min-change subproblem
   std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
   Finisher fallback_from = Finisher::kCetm;             // the finisher that made fallback_e
@@ -60,7 +72,6 @@ struct Loop {
   Eigen::VectorXd fallback_e;       // flat CETM metric rejected only for energy (empty: none);
                                     // its energy and iteration: sum.fallback_energy / _iteration
   int32_t slow_steps = 0;           // consecutive slow steps (Settings::endgame_stall_steps)
-  bool watch_after_stall = false;   // [CLW16] steps after a stalled endgame: the rule watches them
   Finisher last_step = Finisher::kStart;  // what produced e so far
 
   // Switches the endgame on if its gate holds (endgame.cpp): error below

@@ -106,7 +106,9 @@ struct Settings {
   // metric, restored to flat by least-change flattening, kept if E falls) until two steps
   // in a row gain < 0.1%, a step gains nothing, or max_iterations / time_limit_s (its steps
   // count as SCP iterations). Measured (bench/RESULTS.md, "Flat descent"): bff-input/kitten
-  // (V1, no cones), which ended on a CETM fallback at max √τ 19.4, ...
+  // (V1, no cones) ended on a CETM fallback at max √τ 19.4 after 12 SCP iterations; now the
+  // conformal start (√τ 11.5) and 23 descent steps give 2.86. bff-input/punctured-torus:
+  // 2.276 -> 1.590. Runs that end flat are unchanged.
   bool flat_descent = true;
   // Least-change flattening (flatten/least_change.h), ours: before an SCP step, once the
   // error is below cetm_threshold_rel × the initial one and the last SCP step lowered the

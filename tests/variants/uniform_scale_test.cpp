@@ -74,8 +74,7 @@ TEST_CASE("variants.set_step_weights_sets_the_residual_floor_of_lambda") {
   REQUIRE(b->set_step_weights(3e-5, 1e-3));
   lin = b->linearize(ef);
   REQUIRE(lin);
-  CHECK(lin->lambda ==
-        doctest::Approx(100.0 * std::max(lin->energy, 1.0) / 1e-3).epsilon(1e-12));
+  CHECK(lin->lambda == doctest::Approx(100.0 * std::max(lin->energy, 1.0) / 1e-3).epsilon(1e-12));
   CHECK(b->settings().proximal_weight == 3e-5);
   CHECK_FALSE(b->set_step_weights(3e-5, 0.0));  // the floor must be > 0
   CHECK_FALSE(b->set_step_weights(-1.0, 1e-3));
