@@ -33,16 +33,15 @@ bool Loop::judge_flat_candidate(
   return false;
 }
 
-void Loop::keep_fallback(const Eigen::VectorXd& x,
-                         double energy,
-                         int32_t iteration,
-                         Finisher from) {
-  if (fallback_e.size() > 0 && !(energy < sum.fallback_energy)) return;
+bool Loop::keep_fallback(
+    const Eigen::VectorXd& x, double energy, int32_t iteration, Finisher from, bool conformal) {
+  if (fallback_e.size() > 0 && !(energy < sum.fallback_energy)) return false;
   fallback_e = x;
   fallback_from = from;
-  fallback_conformal = false;
+  fallback_conformal = conformal;
   sum.fallback_energy = energy;
   sum.fallback_iteration = iteration;
+  return true;
 }
 
 void Loop::use_fallback_if_not_flat() {

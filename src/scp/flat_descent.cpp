@@ -12,6 +12,7 @@
 // Invariant: every metric this file gives e is flat and inside the bounds.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "curvature/curvature.h"
@@ -22,7 +23,7 @@ namespace {
 
 // Measured on bff-input/kitten (V1, no cones; conformal start E 131.8, bench/RESULTS.md "Flat
 // descent"): with the SCP's proximal weight 3e-4 the steps lowered E by ~4% each (E 41 after
-// 30 steps); 3e-5 reached E 8.3 in 18; 1e-4 was slower from step 5 on. Without a residual
+// 30 steps); 3e-5 reached E 8.3 in 18; 1e-4 had E 30.7 against 21.4 at step 5. Without a residual
 // floor λ_l = 100·E/1e-12; 1e-3 rad is the λ of an SCP step at 1e-3 rad error.
 constexpr double kProximalWeight = 3e-5;
 constexpr double kResidualFloor = 1e-3;
@@ -31,15 +32,6 @@ constexpr int32_t kSlowSteps = 2;      // ... and two in a row end the descent
 constexpr int32_t kMaxHalvings = 10;   // trials s = 1 ... 2^-10 per step
 
 }  // namespace
-
-bool Loop::ensure_least_change() {
-  if (least_change) return true;
-  const auto& in = builder.input();
-  auto lc = flatten::LeastChange::create(topo, in.target_curvature, in.constrained);
-  if (!lc) return false;  // not expected: the builder validated the sizes
-  least_change.emplace(std::move(*lc));
-  return true;
-}
 
 void Loop::keep_conformal_start() {
   kernels::Timer t;
@@ -60,10 +52,8 @@ void Loop::keep_conformal_start() {
       rec.energy = builder.energy(res->e);
       const bool inside = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
       if (rec.curvature_error <= s.flat_tol_abs && inside) {
-        const bool lower = fallback_e.size() == 0 || rec.energy < sum.fallback_energy;
-        keep_fallback(res->e, rec.energy, rec.iteration, Finisher::kCetm);
-        if (lower) fallback_conformal = true;
-        outcome = lower ? "flat, kept" : "flat, but the fallback has a lower energy";
+        const bool kept = keep_fallback(res->e, rec.energy, rec.iteration, Finisher::kCetm, true);
+        outcome = kept ? "flat, kept" : "flat, but the fallback has a lower energy";
       } else {
         outcome = inside ? "not flat" : "leaves the bounds";
       }
@@ -75,7 +65,7 @@ void Loop::keep_conformal_start() {
   emit(std::move(rec));
 }
 
-bool Loop::flat_descent_step() {
+std::optional<double> Loop::flat_descent_step() {
   kernels::Timer t;
   IterationRecord rec;
   rec.iteration = ++sum.iterations;
@@ -101,22 +91,23 @@ bool Loop::flat_descent_step() {
   } else {
     rec.notes.push_back(res.error().message);
   }
-  if (res && usable(*res, is) && ensure_least_change()) {
+  rec.energy = energy_l;
+  if (res && usable(*res, is)) {
     const Eigen::VectorXd e_star = into_bounds(builder.edge_lengths(res->x), rec);
-    flatten::Settings fs = s.least_change;
-    fs.tol_abs = s.flat_tol_abs;
-    auto inside = [&](const Eigen::VectorXd& x) {
-      return builder.max_bound_violation(x) <= s.bound_tol_rel;
-    };
     double step_len = 1.0;
     for (int32_t k = 0; k <= kMaxHalvings && !accepted; ++k, step_len *= 0.5) {
       const Eigen::VectorXd trial = e + step_len * (e_star - e);
-      if (!curvature::check_metric(topo, trial) || !inside(trial)) continue;
-      auto r = least_change->flatten(trial, fs, inside);
+      if (!curvature::check_metric(topo, trial) ||
+          builder.max_bound_violation(trial) > s.bound_tol_rel) {
+        continue;
+      }
+      auto r = least_change_from(trial);  // its trials stay inside the bounds
       if (!r || !(r->error <= s.flat_tol_abs)) continue;
-      if (builder.energy(r->e) < energy_l) {
+      const double energy_r = builder.energy(r->e);
+      if (energy_r < energy_l) {
         e = r->e;
         err = r->error;
+        rec.energy = energy_r;
         rec.step = step_len;
         rec.halvings = k;
         accepted = true;
@@ -126,10 +117,11 @@ bool Loop::flat_descent_step() {
   }
   if (!accepted) rec.notes.emplace_back("no trial lowered the energy: descent ends");
   rec.curvature_error = err;
-  rec.energy = builder.energy(e);
   rec.seconds = t.seconds();
+  const double energy = rec.energy;
   emit(std::move(rec));
-  return accepted;
+  if (!accepted) return std::nullopt;
+  return energy;
 }
 
 void Loop::finish_not_flat() {
@@ -144,20 +136,22 @@ void Loop::finish_not_flat() {
   phase = Phase::kFlatDescent;
   if (!builder.set_step_weights(kProximalWeight, kResidualFloor)) return;
   const double energy_start = builder.energy(e);
+  double energy = energy_start;
   int32_t steps = 0, slow = 0;
   while (sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s &&
          !(s.should_stop && s.should_stop())) {
-    const double before = builder.energy(e);
-    if (!flat_descent_step()) break;
+    const std::optional<double> after = flat_descent_step();
+    if (!after) break;
     ++steps;
-    slow = builder.energy(e) > (1.0 - kSettledGain) * before ? slow + 1 : 0;
+    slow = *after > (1.0 - kSettledGain) * energy ? slow + 1 : 0;
+    energy = *after;
     if (slow >= kSlowSteps) break;
   }
   sum.flat_descent_steps = steps;
   if (steps == 0) return;
   sum.finisher = Finisher::kFlatDescent;
   sum.message += "; then " + std::to_string(steps) + " flat-descent steps: E " + fmt(energy_start) +
-                 " -> " + fmt(builder.energy(e));
+                 " -> " + fmt(energy);
 }
 
 }  // namespace bdflat::scp::detail

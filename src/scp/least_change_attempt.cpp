@@ -10,16 +10,25 @@
 
 namespace bdflat::scp::detail {
 
+Expected<flatten::Result> Loop::least_change_from(const Eigen::VectorXd& x) {
+  if (!least_change) {
+    const auto& in = builder.input();
+    auto lc = flatten::LeastChange::create(topo, in.target_curvature, in.constrained);
+    if (!lc) return lc.error();  // not expected: the builder validated the sizes
+    least_change.emplace(std::move(*lc));
+  }
+  flatten::Settings fs = s.least_change;
+  fs.tol_abs = s.flat_tol_abs;
+  auto inside = [&](const Eigen::VectorXd& y) {
+    return builder.max_bound_violation(y) <= s.bound_tol_rel;
+  };
+  return least_change->flatten(x, fs, inside);
+}
+
 bool Loop::try_least_change() {
   kernels::Timer t;
   ++sum.least_change_attempts;
-  flatten::Settings fs = s.least_change;
-  fs.tol_abs = s.flat_tol_abs;
-  auto inside = [&](const Eigen::VectorXd& x) {
-    return builder.max_bound_violation(x) <= s.bound_tol_rel;
-  };
-  Expected<flatten::Result> res = make_error(ErrorCode::kInternal, "no least-change system");
-  if (ensure_least_change()) res = least_change->flatten(e, fs, inside);
+  Expected<flatten::Result> res = least_change_from(e);
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kLeastChange;
@@ -31,7 +40,7 @@ bool Loop::try_least_change() {
     rec.energy = builder.energy(res->e);
     if (res->error > s.flat_tol_abs) {
       rec.notes.push_back(res->message);
-    } else {  // every trial was inside the bounds (`inside`)
+    } else {  // every trial was inside the bounds (least_change_from)
       accepted = judge_flat_candidate(res->e, res->error, builder.energy(e),
                                       s.least_change_max_energy_growth, rec);
     }

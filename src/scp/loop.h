@@ -101,7 +101,12 @@ struct Loop {
   // The last accepted SCP step lowered the energy by less than 0.1% (least_change_attempt.cpp).
   [[nodiscard]] bool energy_settled() const;
   // `from`: the finisher that made x (kCetm or kLeastChange), named in the run's message.
-  void keep_fallback(const Eigen::VectorXd& x, double energy, int32_t iteration, Finisher from);
+  // `conformal`: x is the conformal start (keep_conformal_start). True if x became the fallback.
+  bool keep_fallback(const Eigen::VectorXd& x,
+                     double energy,
+                     int32_t iteration,
+                     Finisher from,
+                     bool conformal = false);
   // At the end of a run that is not flat: e := the fallback, status flat (Summary::finisher
   // kCetmFallback), with the replaced iterate's energy in the summary and a progress record.
   void use_fallback_if_not_flat();
@@ -149,8 +154,10 @@ struct Loop {
   bool try_cetm();
   // One least-change flattening from e_l (least_change_attempt.cpp); true if accepted.
   bool try_least_change();
-  // The least-change system, created on first use (one symbolic analysis per run).
-  bool ensure_least_change();
+  // Least-change flattening from the valid metric x (flatten_status, e, error in the result):
+  // tol_abs = flat_tol_abs, every trial inside the bounds; the system is created on first use
+  // (one symbolic analysis per run).
+  Expected<flatten::Result> least_change_from(const Eigen::VectorXd& x);
 
   // The end of a run that is not flat (flat_descent.cpp): with Settings::flat_descent, the
   // conformal flat metric of e0 joins the fallback candidates (keep_conformal_start), the
@@ -160,8 +167,9 @@ struct Loop {
   // CETM from e0 at its best uniform scale, kept as the fallback if flat, inside the bounds and
   // of lower energy (a record either way).
   void keep_conformal_start();
-  // One descent step along flat metrics from the flat e (flat_descent.cpp); true if accepted.
-  bool flat_descent_step();
+  // One descent step along flat metrics from the flat e (flat_descent.cpp): E(e) after an
+  // accepted step, nothing if no trial lowered the energy.
+  std::optional<double> flat_descent_step();
   // Least-change flattening (if on), then CETM; true if either was accepted.
   bool try_flat_finishers();
 

@@ -272,7 +272,7 @@ std::string cetm_words(const scp::IterationRecord& r, double flat_tol) {
     return std::string("no valid flat metric (Newton: ") + cetm::to_string(r.cetm_status) + ")";
   }
   std::string reason = r.notes.front();
-  if (reason.rfind("conformal start", 0) == 0) return reason;  // flat_descent.cpp
+  if (reason.find("rejected") == std::string::npos) return reason;  // e.g. the conformal start
   if (auto at = reason.find(": rejected"); at != std::string::npos) reason.erase(at, 10);
   return std::string(r.curvature_error <= flat_tol ? "flat" : "not flat") +
          " but rejected: " + reason;
