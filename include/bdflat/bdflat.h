@@ -106,6 +106,11 @@ struct AutoConeOptions {
   // placement's angles. Unset: true without a quantum, false with one (quantized angles
   // cannot be optimized: true with a quantum is an error).
   std::optional<bool> optimize_angles;
+  // Cone pruning (`param --cone-prune`, README "Automatic cones"): place twice the cones, run
+  // with all their angles free, keep those whose angles end least flat, run again from that
+  // metric, down to the placed count; better positions for the same count at three more runs.
+  // Needs optimized angles. Result::report_json's "cone_placement"/"pruning" has the rounds.
+  bool prune = false;
 
   [[nodiscard]] bool optimizes_angles() const { return optimize_angles.value_or(quantum == 0); }
 };

@@ -77,7 +77,7 @@ def parametrize(V, F, theta=None, variant="v1", max_sigma=None, min_sigma=None, 
                 threads=0, time_limit=None, max_iterations=None,
                 progress: Optional[Callable[[dict], Any]] = None, auto_cones=False,
                 cone_sigma=2.0, max_cones=64, cone_quantum=None,
-                cone_angles=None) -> Result:
+                cone_angles=None, cone_prune=False) -> Result:
     """Bounded-distortion parametrization of (V, F) with per-vertex target angles `theta`
     (radians, NaN = free; None = interior flat, boundary free; a free interior vertex is a
     cone whose angle the optimization chooses, given in `final_targets`). `progress(record)`
@@ -87,12 +87,12 @@ def parametrize(V, F, theta=None, variant="v1", max_sigma=None, min_sigma=None, 
     the CLI's message; a run that fails later returns status "error".
     `auto_cones=True` places cones first, as `bdflat param --auto-cones --cone-sigma
     --max-cones --cone-quantum --cone-angles` (cone_angles "optimized", the default without a
-    quantum, or "placed"); `placed_cones` lists them."""
+    quantum, or "placed"; cone_prune=True as --cone-prune); `placed_cones` lists them."""
     theta = np.zeros(0) if theta is None else np.asarray(theta, dtype=float)
     quantum = 0.0 if cone_quantum is None else float(cone_quantum)
     d = _bdflat.parametrize(np.asarray(V, dtype=float), np.asarray(F, dtype=np.int32), theta,
                             variant, max_sigma, min_sigma, max_k, threads, time_limit,
                             max_iterations, progress, auto_cones, cone_sigma, max_cones,
-                            quantum, cone_angles)
+                            quantum, cone_angles, bool(cone_prune))
     d["report"] = json.loads(d.pop("report_json"))
     return Result(**d)

@@ -125,8 +125,10 @@ py::dict parametrize(const Eigen::MatrixXd& V,
                      double cone_sigma,
                      int max_cones,
                      double cone_quantum,
-                     const std::optional<std::string>& cone_angles) {
+                     const std::optional<std::string>& cone_angles,
+                     bool cone_prune) {
   bdflat::Options o;
+  o.auto_cones.prune = cone_prune;
   o.auto_cones.enabled = auto_cones;
   o.auto_cones.cone_sigma = cone_sigma;
   o.auto_cones.max_cones = max_cones;
@@ -231,7 +233,7 @@ PYBIND11_MODULE(_bdflat, m) {
         py::arg("variant"), py::arg("max_sigma"), py::arg("min_sigma"), py::arg("max_k"),
         py::arg("threads"), py::arg("time_limit"), py::arg("max_iterations"), py::arg("progress"),
         py::arg("auto_cones"), py::arg("cone_sigma"), py::arg("max_cones"), py::arg("cone_quantum"),
-        py::arg("cone_angles"));
+        py::arg("cone_angles"), py::arg("cone_prune"));
   m.def("read_mesh", &read_mesh, py::arg("path"));
   m.def("read_cones", &read_cones, py::arg("path"), py::arg("V"), py::arg("F"),
         py::arg("one_based"), py::arg("curvature"), py::arg("renormalize"));

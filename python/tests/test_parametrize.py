@@ -64,6 +64,24 @@ def test_auto_cones_match_the_cli(tmp_path, cli):
         bdflat.parametrize(V, F, auto_cones=True, cone_angles="free")
 
 
+def test_cone_prune_matches_the_cli(tmp_path, cli):
+    mesh = DATA / "cube_grid.obj"
+    cli_out = tmp_path / "cli.obj"
+    subprocess.run([cli, "param", str(mesh), "--auto-cones", "--cone-prune", "-o", str(cli_out),
+                    "--quiet"], check=True)
+    V, F = bdflat.read_mesh(mesh)[:2]
+    r = bdflat.parametrize(V, F, auto_cones=True, cone_prune=True)
+    assert r.status == "flat", r.message
+    pruning = r.report["cone_placement"]["pruning"]
+    assert pruning["stop"] == "done" and len(pruning["rounds"]) >= 2
+    assert len(r.placed_cones) == r.report["cone_placement"]["num_cones"]
+    py_out = tmp_path / "py.obj"
+    bdflat.write_uv_obj(py_out, V, F, r.uv, r.fuv)
+    assert py_out.read_bytes() == cli_out.read_bytes()
+    with pytest.raises(ValueError, match="prune"):
+        bdflat.parametrize(V, F, auto_cones=True, cone_prune=True, cone_angles="placed")
+
+
 def cli_error(cli, tmp_path, mesh):
     p = subprocess.run([cli, "param", str(mesh), "-o", str(tmp_path / "x.obj"), "--quiet"],
                        capture_output=True, text=True)

@@ -144,6 +144,9 @@ bdflat::Status Options::validate() const {
           "auto_cones: optimize_angles must be false with a quantum (quantized angles stay "
           "placed)");
     }
+    if (auto_cones.prune && !auto_cones.optimizes_angles()) {
+      return bad("auto_cones: prune needs optimized angles (optimize_angles, no quantum)");
+    }
   }
   pipeline::Settings s;
   return detail::to_settings(*this, -1, &s);

@@ -2,6 +2,7 @@
 // and defaults of `bdflat param` (build_topology's validation, io::flat_targets for an empty
 // theta_hat) and the report of pipeline::report_json, so both give the same result and the
 // same messages. Invariant: no exception leaves (bad_alloc included): status kError instead.
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <new>
@@ -16,6 +17,7 @@
 #include "mesh/topology.h"
 #include "metric/triangle_metric.h"
 #include "pipeline/auto_cones.h"
+#include "pipeline/cone_pruning.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/report_json.h"
 
@@ -158,9 +160,10 @@ Result run(const Eigen::MatrixXd& V,
     theta = std::move(checked->theta_hat);
   }
   pipeline::AutoConeOutcome placed;
+  const std::vector<double> given = theta;
+  const cone_placement::Settings placement = detail::to_placement_settings(options.auto_cones);
   if (place) {
-    auto p = pipeline::place_auto_cones(*m, *topo, theta,
-                                        detail::to_placement_settings(options.auto_cones),
+    auto p = pipeline::place_auto_cones(*m, *topo, theta, placement,
                                         options.auto_cones.optimizes_angles());
     if (!p) return error_result(p.error().message);
     placed = std::move(*p);
@@ -174,6 +177,14 @@ Result run(const Eigen::MatrixXd& V,
   auto progress = [&stop, &options](const scp::IterationRecord& r) {
     if (options.progress && !options.progress(to_public(r))) stop = true;
   };
+  if (place && options.auto_cones.prune) {
+    auto pruned = pipeline::prune_auto_cones(*m, *topo, given, placement, placed, s, progress);
+    if (!pruned) return error_result(pruned.error().message);
+    placed = std::move(pruned->placed);
+    theta = placed.theta_hat;
+    if (pruned->initial_metric.size() != 0) s.scp.initial_metric = pruned->initial_metric;
+    s.scp.time_limit_s = std::max(1e-3, s.scp.time_limit_s - pruned->seconds);
+  }
   auto rep = pipeline::parametrize(*m, *topo, theta, s, progress);
   if (!rep) {
     // Setup errors of the stages (bounds, reference map, ...) are about the input too, except

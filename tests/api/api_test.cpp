@@ -203,7 +203,17 @@ TEST_CASE("api.auto_cones") {
     CHECK(c.final_angle == c.placed_angle);
     CHECK(std::remainder(c.placed_angle, M_PI / 2) == doctest::Approx(0).epsilon(1e-12));
   }
+  o.auto_cones.prune = true;  // pruning keeps the optimized angles of the variant
+  const bdflat::Result qprune = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
+  CHECK(qprune.bad_input);
+  CHECK(qprune.message.find("prune") != std::string::npos);
   o.auto_cones.quantum = 0;
+  const bdflat::Result pr = bdflat::parametrize(m.V, m.F, Eigen::VectorXd(), o);
+  INFO(pr.message);
+  REQUIRE(pr.status == bdflat::Outcome::kFlat);
+  CHECK(pr.placed_cones.size() == r.placed_cones.size());  // the plain placement's count
+  CHECK(pr.report_json.find("\"pruning\"") != std::string::npos);
+  o.auto_cones.prune = false;
   o.auto_cones.cone_sigma = 0.5;
   o.auto_cones.enabled = false;  // not checked while off
   CHECK(o.validate());

@@ -208,4 +208,43 @@ TEST_CASE("cli.cones.usage_errors") {
             " --auto-cones --cone-quantum pi/2 --cone-angles optimized") == 2);
   CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-angles placed") == 2);
   CHECK(run(kExe + " cones --help") == 0);
+  // --cone-prune: param only, with --auto-cones and optimized angles.
+  CHECK(run(kExe + " cones " + mesh + " -o " + out + " --cone-prune") == 2);
+  CHECK(run(kExe + " param " + mesh + " -o " + out + " --cone-prune") == 2);
+  CHECK(run(kExe + " param " + mesh + " -o " + out + " --auto-cones --cone-prune --cone-angles " +
+            "placed") == 2);
+  CHECK(run(kExe + " param " + mesh + " -o " + out + " --auto-cones --cone-prune --cone-quantum " +
+            "pi/2") == 2);
+}
+
+// --cone-prune: the report's rounds (C <= 2N candidates, then round(C (N/C)^(1/3)), ...), the same
+// number of cones as the plain placement, flat and verified against the map's own angles.
+TEST_CASE("cli.cones.cone_prune") {
+  const std::string mesh = kData + "/cube_grid.obj";
+  const std::string o = scratch_file("prune.obj"), rep = scratch_file("prune.json");
+  const std::string fc = scratch_file("prune.cones");
+  REQUIRE(run(kExe + " param " + mesh + " --auto-cones --cone-prune -o " + o + " --report " + rep +
+              " --save-cones " + fc + " --quiet") == 0);
+  auto j = nlohmann::json::parse(slurp(rep));
+  CHECK(j["status"] == "flat");
+  const auto& cp = j["cone_placement"];
+  const auto n = cp["num_cones"].get<size_t>();
+  CHECK(cp["cones"].size() == n);
+  CHECK(cp["final_angles"].size() == n);
+  CHECK(j["targets"].size() <= n);
+  const auto& pr = cp["pruning"];
+  CHECK(pr["stop"] == "done");
+  const auto c = pr["candidates"].get<size_t>();  // 2N, or fewer when they flatten it exactly
+  CHECK(c <= 2 * n);
+  CHECK(c > n);
+  REQUIRE(pr["rounds"].size() >= 2);
+  CHECK(pr["rounds"][0]["cones"].get<size_t>() == c);
+  CHECK(pr["rounds"][1]["cones"].get<size_t>() ==
+        static_cast<size_t>(std::lround(double(c) * std::cbrt(double(n) / double(c)))));
+  for (const auto& r : pr["rounds"]) CHECK(r["cones"].get<size_t>() > n);
+  if (!have_verifier()) {
+    MESSAGE("verify_uv.py not found at " << kVerify << ": independent check skipped");
+    return;
+  }
+  CHECK(run("python3 " + kVerify + " " + mesh + " " + o + " --angle-tol 1e-8 --cones " + fc) == 0);
 }

@@ -22,6 +22,9 @@ const char* const kConeAngleUsage =
     "                        by the variant's optimization with the metric (the report's\n"
     "                        targets give them); placed: fixed at the placement's angles\n"
     "                        (always so with --cone-quantum)\n"
+    "  --cone-prune          better positions for the same count, at three more runs: place\n"
+    "                        twice the cones, keep those whose optimized angles are least\n"
+    "                        flat, run again from that metric, down to the placed count\n"
     "  --save-cones FILE     the map's cones in the sparse format (optimized angles included),\n"
     "                        for --cones in a later run; written also when not flat\n";
 
@@ -30,7 +33,10 @@ void add_auto_cone_options(ArgSpec* spec) {
   spec->options.insert({"--cone-sigma", "--max-cones", "--cone-quantum"});
 }
 
-void add_cone_angle_option(ArgSpec* spec) { spec->options.insert("--cone-angles"); }
+void add_cone_angle_option(ArgSpec* spec) {
+  spec->options.insert("--cone-angles");
+  spec->flags.insert("--cone-prune");
+}
 
 std::optional<double> parse_angle(const std::string& text) {
   const double pi = std::acos(-1.0);
@@ -77,6 +83,11 @@ std::string read_auto_cone_options(const Args& args, AutoConeOptions* out) {
     }
   } else if (out->settings.quantum != 0) {
     out->optimize_angles = false;
+  }
+  out->prune = args.has("--cone-prune");
+  if (out->prune && (!out->enabled || !out->optimize_angles)) {
+    return "--cone-prune needs --auto-cones with optimized cone angles (not --cone-angles placed "
+           "or --cone-quantum)";
   }
   if (auto v = out->settings.validate(); !v) {
     return "cone placement: " + v.error().message + " (--cone-sigma, --max-cones, --cone-quantum)";

@@ -18,6 +18,9 @@ struct AutoConeOptions {
   // parametrization, so the variant's optimization chooses them with the metric (the
   // default), or fixed at the placement's conformal angles (always so with a quantum).
   bool optimize_angles = true;
+  // param --cone-prune: place twice the cones and keep the least flat of the variant's
+  // angles over two more runs (pipeline/cone_pruning.h); needs optimized angles.
+  bool prune = false;
 };
 
 // Help lines for the four options (for the subcommands' usage text), and param's
@@ -28,7 +31,7 @@ extern const char* const kConeAngleUsage;
 // Adds --auto-cones (flag) and --cone-sigma, --max-cones, --cone-quantum (values) to spec.
 void add_auto_cone_options(ArgSpec* spec);
 
-// Adds param's --cone-angles (value).
+// Adds param's --cone-angles (value) and --cone-prune (flag).
 void add_cone_angle_option(ArgSpec* spec);
 
 // Fills *out; returns "" or the usage error. --cone-quantum takes a number (radians) or

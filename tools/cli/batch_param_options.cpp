@@ -37,7 +37,8 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--cone-sigma", true},
                                              {"--max-cones", true},
                                              {"--cone-quantum", true},
-                                             {"--cone-angles", true}};
+                                             {"--cone-angles", true},
+                                             {"--cone-prune", false}};
   return opts;
 }
 

@@ -6,6 +6,7 @@
 // written for it too (status "error"). Exit codes: 0 flat and verified, 1 not flat / failed
 // stage / unreadable input, 2 usage error (one line, see usage.h), 128 + signal after SIGINT /
 // SIGTERM (the run stops at its next safe point and writes what it reached, interrupt.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -27,6 +28,7 @@
 #include "layout/uv_normalize.h"
 #include "output_check.h"
 #include "pipeline/auto_cones.h"
+#include "pipeline/cone_pruning.h"
 #include "pipeline/face_bounds_file.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/report_json.h"
@@ -391,6 +393,7 @@ class ParamRun {
       theta = std::move(*t);
     }
     if (auto_cones_.enabled) {
+      inputs_theta_ = theta;
       auto placed = pipeline::place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings,
                                                auto_cones_.optimize_angles);
       if (!placed) return input_error(placed.error().message);
@@ -442,6 +445,23 @@ class ParamRun {
     // Ctrl-C / SIGTERM: stop at the next IPM iteration or SCP step and keep what was reached.
     const InterruptScope signals;
     s_.scp.should_stop = [] { return interrupted(); };
+    if (auto_cones_.prune) {
+      auto note = [this](const std::string& line) {
+        if (!quiet_) std::fprintf(stderr, "%s\n", line.c_str());
+      };
+      auto pruned = pipeline::prune_auto_cones(loaded->mesh, topo, inputs_theta_,
+                                               auto_cones_.settings, placed_, s_, progress, note);
+      if (!pruned) return input_error(pruned.error().message);
+      placed_ = std::move(pruned->placed);
+      theta = placed_.theta_hat;
+      if (pruned->initial_metric.size() != 0) s_.scp.initial_metric = pruned->initial_metric;
+      s_.scp.time_limit_s = std::max(1e-3, s_.scp.time_limit_s - pruned->seconds);
+      if (!quiet_) {
+        std::fprintf(stderr, "cone pruning: %s; the run with %zu cones:\n",
+                     placed_.report["pruning"].value("stop", std::string("?")).c_str(),
+                     placed_.cones.size());
+      }
+    }
     auto rep = pipeline::parametrize(loaded->mesh, topo, theta, s_, progress);
     if (!rep) return input_error(option_words(rep.error().message));
     return finish(*loaded, *rep);
@@ -512,6 +532,7 @@ class ParamRun {
   pipeline::Settings s_;
   pipeline::RunInputs inputs_;
   AutoConeOptions auto_cones_;
+  std::vector<double> inputs_theta_;  // the targets before the placement (cone pruning)
   pipeline::AutoConeOutcome placed_;  // --auto-cones: the placed cones and their report
   bool quiet_ = false;
 };
