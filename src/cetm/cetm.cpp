@@ -29,6 +29,8 @@ const char* to_string(Status s) noexcept {
       return "triangle inequality";
     case Status::kFactorizationFailed:
       return "factorization failed";
+    case Status::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -339,6 +341,14 @@ bool out_of_iterations(const Settings& st, double raw, int it, Summary& s) {
   return true;
 }
 
+bool stop_requested(const Settings& st, double raw, int it, Summary& s) {
+  if (!st.should_stop || !st.should_stop()) return false;
+  s.status = Status::kStopped;
+  s.message = "stopped by should_stop at iteration " + std::to_string(it) + ", max angle error " +
+              std::to_string(raw);
+  return true;
+}
+
 bool factorization_failed(kernels::FactorStatus fs, int it, Summary& s) {
   if (fs == kernels::FactorStatus::kOk) return false;
   s.status = Status::kFactorizationFailed;
@@ -385,7 +395,8 @@ Expected<Summary> solve(const mesh::Topology& topo,
     sum.history.push_back({it, raw, F, ls.step, ls.backtracks});
     sum.iterations = it;
     sum.max_angle_error = raw;
-    if (converged(p, settings, err, raw, it, sum) || out_of_iterations(settings, raw, it, sum)) {
+    if (converged(p, settings, err, raw, it, sum) || out_of_iterations(settings, raw, it, sum) ||
+        stop_requested(settings, raw, it, sum)) {
       break;
     }
     if (factorization_failed(newton_direction(p, chol, e, g, delta), it, sum)) break;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ enum class Status {
   kTriangleInequality,   // every step s >= min_step that was tried broke a triangle inequality
                          // (the Newton path runs into degenerate triangles; metric left valid)
   kFactorizationFailed,  // CHOLMOD could not factor the Hessian
+  kStopped,              // Settings::should_stop said so (a time limit, a cancel)
 };
 const char* to_string(Status s) noexcept;
 
@@ -42,6 +44,9 @@ struct Settings {
   double step_shrink = 0.5;      // backtracking factor for s
   int max_backtracks = 60;       // cap on the number of step reductions per iteration
   double min_step = 1e-6;  // stop (kTriangleInequality / kLineSearchFailed) if only s < this works
+  // Asked before each Newton step; true ends the solve (kStopped, the metric reached so far).
+  // The SCP passes its time limit and cancel hook (a CETM on 100K triangles takes 10-30 s).
+  std::function<bool()> should_stop;
   [[nodiscard]] bdflat::Status validate() const;
 };
 

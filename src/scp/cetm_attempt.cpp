@@ -20,11 +20,19 @@ Eigen::VectorXd Loop::cetm_angle_targets() const {
   return theta;
 }
 
+cetm::Settings Loop::cetm_settings() const {
+  cetm::Settings c = s.cetm;
+  c.should_stop = [this] {
+    return timer.seconds() >= s.time_limit_s || (s.should_stop && s.should_stop());
+  };
+  return c;
+}
+
 // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
 bool Loop::try_cetm() {
   kernels::Timer t;
   ++sum.cetm_attempts;
-  auto res = cetm::solve(topo, e, cetm_angle_targets(), s.cetm);
+  auto res = cetm::solve(topo, e, cetm_angle_targets(), cetm_settings());
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kCetm;

@@ -36,7 +36,7 @@ constexpr int32_t kMaxHalvings = 10;   // trials s = 1 ... 2^-10 per step
 void Loop::keep_conformal_start() {
   kernels::Timer t;
   ++sum.cetm_attempts;
-  auto res = cetm::solve(topo, builder.input().e0, cetm_angle_targets(), s.cetm);
+  auto res = cetm::solve(topo, builder.input().e0, cetm_angle_targets(), cetm_settings());
   IterationRecord rec;
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kCetm;

@@ -150,6 +150,8 @@ struct Loop {
 
   // CETM's target angle sums [§8.2]: 2π − K0 at the constrained vertices, NaN (free) elsewhere.
   Eigen::VectorXd cetm_angle_targets() const;
+  // Settings::cetm with should_stop = the run's time limit or its cancel hook.
+  cetm::Settings cetm_settings() const;
   // One CETM attempt from e_l [§8.2]; true if its flat metric was accepted.
   bool try_cetm();
   // One least-change flattening from e_l (least_change_attempt.cpp); true if accepted.

@@ -124,6 +124,34 @@ TEST_CASE("cetm.converges_closed_random_targets") {
   }
 }
 
+// Settings::should_stop is asked before every Newton step: stopping after k steps returns the
+// iterate of step k (the same as max_iterations = k would, but kStopped).
+TEST_CASE("cetm.should_stop_ends_the_solve_where_it_is") {
+  std::mt19937 rng(7u);
+  const Fixture fx = make(testmesh::torus(12, 8));
+  const Eigen::VectorXd theta = curvature::angle_sums(
+      fx.topo, scaled_metric(fx.topo, fx.e0, random_u(fx.topo.num_vertices, rng, 0.3)));
+  for (int k : {0, 2}) {
+    CAPTURE(k);
+    int asked = 0;
+    Settings st;
+    st.should_stop = [&asked, k] { return asked++ >= k; };
+    auto stopped = solve(fx.topo, fx.e0, theta, st);
+    REQUIRE(stopped);
+    CHECK(stopped->status == Status::kStopped);
+    CHECK(std::string(to_string(stopped->status)) == "stopped");
+    CHECK(stopped->iterations == k);
+    CHECK(asked == k + 1);
+    Settings cap;
+    cap.max_iterations = k;
+    auto capped = solve(fx.topo, fx.e0, theta, cap);
+    REQUIRE(capped);
+    CHECK(capped->status == Status::kMaxIterations);
+    CHECK(stopped->e == capped->e);
+    CHECK(stopped->max_angle_error > 1e-6);  // not converged yet
+  }
+}
+
 TEST_CASE("cetm.two_components_and_unreferenced_vertex") {
   // An octahedron (fully targeted: gauge pin) + a disk (boundary free) + an unreferenced
   // vertex, in one mesh.
