@@ -129,10 +129,12 @@ Expected<PrunedCones> prune_auto_cones(const mesh::Mesh& mesh,
   Eigen::VectorXd start = settings.scp.initial_metric;
   nlohmann::json rounds = nlohmann::json::array();
   for (size_t k = 0; k < counts.size(); ++k) {
-    const double left = settings.scp.time_limit_s - timer.seconds();
+    // The rounds may spend half of the time limit; the last run keeps the rest.
+    const double left = kPruneTimeShare * settings.scp.time_limit_s - timer.seconds();
     if (!(left > 0)) {
       pruning["rounds"] = rounds;
-      return finish("time limit before round " + std::to_string(k + 1));
+      return finish("half the time limit spent before round " + std::to_string(k + 1) +
+                    "; the plain placement is used");
     }
     if (note) {
       note("cone pruning: round " + std::to_string(k + 1) + " of " + std::to_string(counts.size()) +

@@ -31,6 +31,10 @@ namespace bdflat::pipeline {
 // vertices).
 inline constexpr int32_t kPruneCandidateFactor = 2;
 inline constexpr int32_t kPruneRounds = 3;  // rounds before the caller's run
+// The rounds stop once they have used this share of Settings::scp.time_limit_s (the plain
+// placement is then used), so the last run keeps the rest: penner focal-octa spent its whole
+// 300 s in two rounds of 236 and 187 free cones and ended not flat.
+inline constexpr double kPruneTimeShare = 0.5;
 
 struct PrunedCones {
   // The outcome for the last run: theta_hat with the N kept cones free, cones = the kept
@@ -45,10 +49,10 @@ struct PrunedCones {
 using PruneNote = std::function<void(const std::string&)>;
 
 // first: the plain placement (place_auto_cones with optimize_angles; its count is N).
-// settings: the run's settings (its time limit covers the rounds; the returned seconds are
-// to be taken off it for the last run). With N = 0 or no more eligible vertices, first is
-// returned as it is. A round that fails (an error, not a non-flat result) ends the
-// pruning: first is returned, the report says why. Errors: only from the placement.
+// settings: the run's settings (the rounds use at most kPruneTimeShare of its time limit; the
+// returned seconds are to be taken off it for the last run). With N = 0 or no more eligible
+// vertices, first is returned as it is. A round that fails (an error, not a non-flat result) ends
+// the pruning: first is returned, the report says why. Errors: only from the placement.
 [[nodiscard]] Expected<PrunedCones> prune_auto_cones(const mesh::Mesh& mesh,
                                                      const mesh::Topology& topo,
                                                      const std::vector<double>& given_theta,

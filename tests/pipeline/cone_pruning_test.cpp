@@ -143,3 +143,32 @@ TEST_CASE("pipeline.cone_pruning_rounds_on_a_closed_mesh") {
   CHECK(rep->num_free_cones <= static_cast<int32_t>(n));
   CHECK(rep->flips == 0);
 }
+
+// The rounds may use half of the time limit: with a limit far below one round the plain
+// placement is kept, without a warm start, and the report says why.
+TEST_CASE("pipeline.cone_pruning_keeps_the_plain_placement_out_of_time") {
+  auto m = io::load_mesh(kPruneData + "/cube_grid.obj");
+  REQUIRE(m);
+  const std::vector<double> given = io::flat_interior_targets(m->topology);
+  cone_placement::Settings placement;
+  auto first = pipeline::place_auto_cones(m->mesh, m->topology, given, placement, true);
+  REQUIRE(first);
+  pipeline::Settings s;
+  s.scp.time_limit_s = 1e-9;
+  auto pruned = pipeline::prune_auto_cones(m->mesh, m->topology, given, placement, *first, s);
+  REQUIRE(pruned);
+  const nlohmann::json& pr = pruned->placed.report.at("pruning");
+  INFO(pr.dump());
+  CHECK(pr.at("stop").get<std::string>().find("half the time limit") != std::string::npos);
+  CHECK(pr.at("rounds").empty());
+  CHECK(pruned->initial_metric.size() == 0);
+  REQUIRE(pruned->placed.theta_hat.size() == first->theta_hat.size());
+  for (size_t v = 0; v < first->theta_hat.size(); ++v) {  // NaN = free: the placed cones
+    const double a = pruned->placed.theta_hat[v], b = first->theta_hat[v];
+    CHECK(((std::isnan(a) && std::isnan(b)) || a == b));
+  }
+  REQUIRE(pruned->placed.cones.size() == first->cones.size());
+  for (size_t i = 0; i < first->cones.size(); ++i) {
+    CHECK(pruned->placed.cones[i].vertex == first->cones[i].vertex);
+  }
+}
