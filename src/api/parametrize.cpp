@@ -2,7 +2,6 @@
 // and defaults of `bdflat param` (build_topology's validation, io::flat_targets for an empty
 // theta_hat) and the report of pipeline::report_json, so both give the same result and the
 // same messages. Invariant: no exception leaves (bad_alloc included): status kError instead.
-#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <new>
@@ -182,8 +181,7 @@ Result run(const Eigen::MatrixXd& V,
     if (!pruned) return error_result(pruned.error().message);
     placed = std::move(pruned->placed);
     theta = placed.theta_hat;
-    if (pruned->initial_metric.size() != 0) s.scp.initial_metric = pruned->initial_metric;
-    s.scp.time_limit_s = std::max(1e-3, s.scp.time_limit_s - pruned->seconds);
+    pipeline::use_pruned_start(*pruned, &s);
   }
   auto rep = pipeline::parametrize(*m, *topo, theta, s, progress);
   if (!rep) {

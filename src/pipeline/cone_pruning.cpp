@@ -51,6 +51,11 @@ std::vector<mesh::Index> keep_least_flat(const mesh::Topology& topo,
   return kept;
 }
 
+void use_pruned_start(const PrunedCones& pruned, Settings* settings) {
+  if (pruned.initial_metric.size() != 0) settings->scp.initial_metric = pruned.initial_metric;
+  settings->scp.time_limit_s = std::max(1e-3, settings->scp.time_limit_s - pruned.seconds);
+}
+
 namespace {
 
 // The outcome with only `kept` of the candidates' cones: the others back to their given

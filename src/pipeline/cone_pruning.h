@@ -62,6 +62,11 @@ using PruneNote = std::function<void(const std::string&)>;
                                                      const scp::ProgressCallback& progress = {},
                                                      const PruneNote& note = {});
 
+// The last run's settings after pruning: its warm start (when the rounds left one) and the
+// time limit less the pruning's seconds (at least 1 ms, a valid limit: that run then stops at
+// once, not flat). The CLI and the library both call this.
+void use_pruned_start(const PrunedCones& pruned, Settings* settings);
+
 // The `keep` of `candidates` whose angles in final_targets are farthest from flat (ties: the
 // earlier candidate), at least one per mesh component that has candidates, in the order of
 // `candidates`. Exposed for the tests.

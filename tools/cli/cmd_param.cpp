@@ -6,7 +6,6 @@
 // written for it too (status "error"). Exit codes: 0 flat and verified, 1 not flat / failed
 // stage / unreadable input, 2 usage error (one line, see usage.h), 128 + signal after SIGINT /
 // SIGTERM (the run stops at its next safe point and writes what it reached, interrupt.h).
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -454,8 +453,7 @@ class ParamRun {
       if (!pruned) return input_error(pruned.error().message);
       placed_ = std::move(pruned->placed);
       theta = placed_.theta_hat;
-      if (pruned->initial_metric.size() != 0) s_.scp.initial_metric = pruned->initial_metric;
-      s_.scp.time_limit_s = std::max(1e-3, s_.scp.time_limit_s - pruned->seconds);
+      pipeline::use_pruned_start(*pruned, &s_);
       if (!quiet_) {
         std::fprintf(stderr, "cone pruning: %s; the run with %zu cones:\n",
                      placed_.report["pruning"].value("stop", std::string("?")).c_str(),
