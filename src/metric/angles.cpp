@@ -84,30 +84,6 @@ std::array<std::array<double, 3>, 3> angle_gradients(const Sq3& l) {
   return d;
 }
 
-AngleHessians angle_hessians(const Sq3& l) {
-  const double t = std::sqrt(std::max(t_squared(l), 0.0));
-  const double t3 = t * t * t;
-  std::array<double, 3> n;
-  for (int k = 0; k < 3; ++k) n[k] = cos_numerator(l, k);
-  AngleHessians h{};
-  for (int k = 0; k < 3; ++k) {
-    for (int j = 0; j < 3; ++j) {
-      for (int m = 0; m < 3; ++m) {
-        if (j == k) {
-          h[k][j][m] = -n[m] / t3;  // ∂/∂l_m of ∂α_k/∂l_k = 1/T
-          continue;
-        }
-        const int i = 3 - k - j;  // ∂α_k/∂l_j = −N_i/(2 l_j T)
-        const double dn = m == i ? -1.0 : 1.0;
-        double v = -dn / (2.0 * l[j] * t) + n[i] * n[m] / (2.0 * l[j] * t3);
-        if (m == j) v += n[i] / (2.0 * l[j] * l[j] * t);
-        h[k][j][m] = v;
-      }
-    }
-  }
-  return h;
-}
-
 AngleData angle_data(const Sq3& l) {
   const double four_area = std::sqrt(std::max(t_squared(l), 0.0));
   AngleData r;

@@ -37,15 +37,6 @@ const char* to_string(TriangleCheck c) noexcept;
 // Columns sum to zero (Σ_k α_k = π) and D·l = 0 (scale invariance).
 [[nodiscard]] std::array<std::array<double, 3>, 3> angle_gradients(const Sq3& l);
 
-// H[k][j][m] = ∂²α_k/∂l_j∂l_m (symmetric in j, m), the derivative of angle_gradients: with
-// T = 4·Area, N_i = l_j + l_k − l_i (T² = Σ_i<j N_i N_j, ∂T/∂l_m = N_m/T),
-//   ∂/∂l_m (1/T) = −N_m/T³,
-//   ∂/∂l_m (−N_i/(2 l_j T)) = −∂N_i/∂l_m/(2 l_j T) + N_i δ_jm/(2 l_j² T) + N_i N_m/(2 l_j T³),
-// ∂N_i/∂l_m = −1 (m = i) or +1. For the curvature Hessian of the SCP's second-order model
-// (variants::BuilderSettings::curvature_hessian). Valid triangles only.
-using AngleHessians = std::array<std::array<std::array<double, 3>, 3>, 3>;
-[[nodiscard]] AngleHessians angle_hessians(const Sq3& l);
-
 // Angles, cotangents and D = ∂α/∂l of one triangle in a single pass (one T² evaluation);
 // the same values as corner_angles / corner_cotangents / angle_gradients.
 struct AngleData {

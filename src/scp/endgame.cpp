@@ -22,7 +22,6 @@ void Loop::maybe_start_endgame() {
     bs.hard_curvature = false;
     bs.min_change = true;
     bs.proximal_weight = 0.0;  // the min-change objective has its own change term
-    bs.curvature_hessian = 0.0;
     auto b = variants::ProblemBuilder::create(builder.input(), bs);
     if (!b || !b->has_min_change()) {  // no constrained vertex: nothing to finish
       phase = Phase::kScpAfterEndgame;

@@ -187,14 +187,6 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
     const Eigen::VectorXd raw = b.edge_lengths(res->x);
     const Eigen::VectorXd e_star = into_bounds(raw, rec);
     rec.model_error = b.model_error(e_star);
-    // The second-order term of the next subproblems (BuilderSettings::curvature_hessian) uses
-    // this solution's curvature multipliers where the linear model is met (u = 0: y are the
-    // Lagrange multipliers of K_lin = K0; with u > 0 they are the penalty's, Σ|y| = λ).
-    if (&b == &builder && b.settings().curvature_hessian > 0) {
-      Eigen::VectorXd y;
-      if (rec.model_error <= 1e-2 * err) y = b.curvature_multipliers(res->z);
-      if (auto st = b.set_curvature_multipliers(std::move(y)); !st) return st.error();
-    }
     const bool trusted =
         !loose || rec.pulled_to_bounds == 0.0 || trusted_pull(b.model_error(raw), rec.model_error);
     accepted = trusted && line_search(e_star, rec);

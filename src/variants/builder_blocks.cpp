@@ -170,7 +170,6 @@ void ProblemBuilder::add_objective() {
   if (settings_.proximal_weight > 0) {  // the pattern of the proximal term
     for (int32_t e = 0; e < layout_.num_edges; ++e) ptrip.emplace_back(e, e, 0.0);
   }
-  add_curvature_hessian_pattern(&ptrip);
   problem_.P.resize(n, n);
   problem_.P.setFromTriplets(ptrip.begin(), ptrip.end());
   problem_.P.makeCompressed();

@@ -49,14 +49,6 @@ Status BuilderSettings::validate() const {
     return make_error(ErrorCode::kInvalidArgument,
                       "BuilderSettings.min_change excludes hard_curvature and proximal_weight");
   }
-  if (!(curvature_hessian >= 0.0) || !std::isfinite(curvature_hessian)) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "BuilderSettings.curvature_hessian must be >= 0 and finite");
-  }
-  if (curvature_hessian > 0.0 && (min_change || hard_curvature)) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "BuilderSettings.curvature_hessian excludes min_change and hard_curvature");
-  }
   if (!(proximal_weight >= 0.0) || !std::isfinite(proximal_weight)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "BuilderSettings.proximal_weight must be >= 0 and finite");
@@ -281,7 +273,7 @@ void ProblemBuilder::assemble() {
       change_slots_.push_back(detail::find_entry(problem_.G, change_first_row_ + r, L.s));
     }
   }
-  if (L.d >= 0 || settings_.proximal_weight > 0 || settings_.curvature_hessian > 0) {
+  if (L.d >= 0 || settings_.proximal_weight > 0) {
     q_energy_ = problem_.q;
     p_energy_ = Eigen::Map<const Eigen::VectorXd>(problem_.P.valuePtr(), problem_.P.nonZeros());
     offset_energy_ = problem_.objective_offset;
@@ -292,13 +284,6 @@ void ProblemBuilder::assemble() {
       prox_slots_.push_back(detail::find_entry(problem_.P, e, e));
     }
   }
-  map_curvature_hessian();
-}
-
-void ProblemBuilder::restore_energy_objective() {
-  problem_.q = q_energy_;
-  Eigen::Map<Eigen::VectorXd>(problem_.P.valuePtr(), problem_.P.nonZeros()) = p_energy_;
-  problem_.objective_offset = offset_energy_;
 }
 
 // Proximal term (BuilderSettings::proximal_weight) at x_l:
@@ -308,7 +293,9 @@ void ProblemBuilder::restore_energy_objective() {
 // offset += ½ w_e x_l,e².
 void ProblemBuilder::write_proximal_terms(double energy_l) {
   const double rho = settings_.proximal_weight * std::max(energy_l, 0.0);
+  problem_.q = q_energy_;  // q_u (λ_l) is written after this by linearize()
   Eigen::Map<Eigen::VectorXd> pv(problem_.P.valuePtr(), problem_.P.nonZeros());
+  pv = p_energy_;
   double offset = 0.0;
   for (int32_t e = 0; e < layout_.num_edges; ++e) {
     const double xl = x_l_[e], m = std::max(xl, kProximalFloor), w = rho / (m * m);
@@ -316,7 +303,7 @@ void ProblemBuilder::write_proximal_terms(double energy_l) {
     problem_.q[e] -= w * xl;
     offset += 0.5 * w * xl * xl;
   }
-  problem_.objective_offset += offset;
+  problem_.objective_offset = offset_energy_ + offset;
 }
 
 void ProblemBuilder::map_jacobian() {
@@ -367,10 +354,7 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
   lin.residual_inf = num_constrained_ > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
   x_l_ = x;
   r_l_ = r;
-  // The energy's objective, then the proximal and second-order terms; q_u = λ_l below.
-  if (!prox_slots_.empty() || !hess_slots_.empty()) restore_energy_objective();
-  if (!prox_slots_.empty()) write_proximal_terms(lin.energy);
-  if (!hess_slots_.empty()) write_curvature_hessian();
+  if (!prox_slots_.empty()) write_proximal_terms(lin.energy);  // before q_u = λ_l below
   const bool hard = problem_.A.rows() > 0;
   double* gv = problem_.G.valuePtr();
   double* av = problem_.A.valuePtr();

@@ -57,13 +57,6 @@ struct BuilderSettings {
   // λ_l's residual floor (rad): λ_l = lambda_factor·max(E_l, energy_floor)/max(‖r_l‖∞, this).
   // At a flat e_l (scp's flat descent, ‖r_l‖∞ ~ 1e-12) the paper's rule would give λ ~ 1e14·E.
   double lambda_residual_floor = 1e-14;
-  // Second-order model (ours, not in [CLW16]; soft mode, not with min_change): w > 0 adds
-  //   ½ w (x − x_l)ᵀ H₊ (x − x_l),  H = Σ_v y_v ∇²K_v(x_l) = −Σ_f Σ_k y_{v(f,k)} ∇²α_{f,k},
-  // the curvature part of the Lagrangian's Hessian (an SQP step; the energy's part is exact in
-  // the cones), with y the curvature multipliers of the previous subproblem
-  // (ProblemBuilder::set_curvature_multipliers) and H₊ each face's 3×3 block projected onto
-  // the PSD cone (clamped eigenvalues), so the subproblem stays convex. 0: off.
-  double curvature_hessian = 0;
 
   [[nodiscard]] Status validate() const;
 };
@@ -162,13 +155,6 @@ class ProblemBuilder {
   // its entries) and lambda_residual_floor; both validated as in BuilderSettings.
   [[nodiscard]] Status set_step_weights(double proximal_weight, double lambda_residual_floor);
   [[nodiscard]] const BuilderInput& input() const { return input_; }
-  // The curvature multipliers y_v (one per constrained vertex, in num_constrained() order) of
-  // a solution of this builder's soft subproblem: y = z_+ − z_− of its two rows per vertex
-  // (the Lagrangian's curvature term is Σ_v y_v K_v(x)). Empty without the soft term.
-  [[nodiscard]] Eigen::VectorXd curvature_multipliers(const Eigen::VectorXd& z) const;
-  // The y of BuilderSettings::curvature_hessian for later linearize() calls (empty: no
-  // second-order term until set again). Errors if the size is not num_constrained().
-  [[nodiscard]] Status set_curvature_multipliers(Eigen::VectorXd y);
 
  private:
   ProblemBuilder() = default;
@@ -205,17 +191,7 @@ class ProblemBuilder {
   double offset_energy_ = 0.0;
   void write_change_rows(double energy_l);
   std::vector<int32_t> prox_slots_;  // proximal term: per edge, its diagonal slot in P
-  void restore_energy_objective();   // q, P, offset := the energy's (q_energy_, ...)
   void write_proximal_terms(double energy_l);
-  // curvature_hessian: per face the 9 slots in P of its local (j, m) edge pairs (upper
-  // triangle: (j, m) and (m, j) share one), the multipliers, and the writer
-  // (curvature_hessian.cpp).
-  std::vector<int32_t> hess_slots_;
-  Eigen::VectorXd curv_y_;
-  std::vector<int32_t> constrained_index_;  // per vertex: its index c, -1 if unconstrained
-  void add_curvature_hessian_pattern(std::vector<Eigen::Triplet<double, int32_t>>* ptrip) const;
-  void map_curvature_hessian();
-  void write_curvature_hessian();
   Eigen::VectorXd x_l_;             // e_l / scale of the last linearize() (empty before)
   Eigen::VectorXd r_l_;             // r_l = K0 − K(e_l) per constrained vertex
   std::vector<int32_t> jac_plus_;   // per nonzero of J: value slot in G (or A), -1 if unused

@@ -99,43 +99,6 @@ TEST_CASE("metric.angles.gradients_fd_and_identities") {
   }
 }
 
-TEST_CASE("metric.angles.hessians_fd_and_identities") {
-  std::mt19937 rng(23u);
-  for (int trial = 0; trial < 500; ++trial) {
-    const Sq3 l = testing::squared_lengths(testing::random_triangle(rng, 0.1));
-    const AngleHessians hs = angle_hessians(l);
-    const auto d = angle_gradients(l);
-    for (int m = 0; m < 3; ++m) {
-      const double h = 1e-6 * l[m];
-      Sq3 lp = l, lm = l;
-      lp[m] += h;
-      lm[m] -= h;
-      const auto dp = angle_gradients(lp), dm = angle_gradients(lm);
-      for (int k = 0; k < 3; ++k) {
-        for (int j = 0; j < 3; ++j) {
-          const double fd = (dp[k][j] - dm[k][j]) / (2 * h);
-          const double mag = std::abs(d[k][j]) / l[m] + 1.0 / (l[j] * l[m]);
-          CHECK(std::abs(fd - hs[k][j][m]) < 1e-6 * mag);
-        }
-      }
-    }
-    for (int k = 0; k < 3; ++k) {
-      for (int j = 0; j < 3; ++j) {
-        const double mag = 1.0 / (l[j] * std::min({l[0], l[1], l[2]}));
-        double euler = d[k][j];  // ∂α/∂l is homogeneous of degree −1: H_kj·l = −D_kj
-        double sum = 0.0;        // Σ_k α_k = π: Σ_k H_k = 0
-        for (int m = 0; m < 3; ++m) {
-          CHECK(hs[k][j][m] == doctest::Approx(hs[k][m][j]).epsilon(1e-9).scale(mag));
-          euler += hs[k][j][m] * l[m];
-          sum += hs[m][j][k];
-        }
-        CHECK(std::abs(euler) < 1e-9 * mag * l[j]);
-        CHECK(std::abs(sum) < 1e-9 * mag);
-      }
-    }
-  }
-}
-
 TEST_CASE("metric.angles.triangle_check") {
   CHECK(check_triangle({1, 1, 1}) == TriangleCheck::kValid);
   CHECK(check_triangle({1, 1, 4}) == TriangleCheck::kDegenerate);

@@ -99,8 +99,6 @@ constexpr const char* kExpertUsage =
     "                        than --stall-fraction F (defaults 3, 0.01; K = 0: off)\n"
     "  --proximal-weight W   weight of the proximal term 1/2 W E(e_l) sum_e ((e - e_l)/e_l)^2\n"
     "                        in each SCP subproblem (default 3e-4; 0: the [CLW16] subproblem)\n"
-    "  --curvature-hessian W second-order model: W times the curvature part of the\n"
-    "                        Lagrangian's Hessian in each SCP subproblem (default 0: off)\n"
     "  --subproblem-tol X    loosest IPM tolerance of an SCP step (default 1e-4; 1e-8: exact)\n"
     "  --subproblem-tol-factor F  step l uses clamp(F * error, 1e-8, X) (default 1e-4)\n"
     "  --subproblem-max-iter N    IPM iteration cap per SCP step (default: none)\n"
@@ -134,7 +132,6 @@ std::string option_words(std::string msg) {
       {"scp.endgame_stall_steps", "--stall-steps"},
       {"scp.endgame_stall_fraction", "--stall-fraction"},
       {"BuilderSettings.proximal_weight", "--proximal-weight"},
-      {"BuilderSettings.curvature_hessian must", "--curvature-hessian must"},
       {"num_threads", "--threads"},
       {"bounds: max sigma_a^2", "--max-sigma"},
       {"bounds: min sigma_b^2", "--min-sigma"},
@@ -192,7 +189,6 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   }
   if (auto x = a.get_double("--cetm-max-energy-growth", &err)) s->scp.cetm_max_energy_growth = *x;
   if (auto x = a.get_double("--proximal-weight", &err)) s->scp.builder.proximal_weight = *x;
-  if (auto x = a.get_double("--curvature-hessian", &err)) s->scp.builder.curvature_hessian = *x;
   if (auto x = a.get_double("--least-change-max-energy-growth", &err)) {
     s->scp.least_change_max_energy_growth = *x;
   }
@@ -250,7 +246,6 @@ ArgSpec param_spec() {
                   "--min-change-below",
                   "--min-change-curvature-weight",
                   "--proximal-weight",
-                  "--curvature-hessian",
                   "--least-change-max-energy-growth",
                   "--cetm-max-energy-growth",
                   "--stall-steps",
