@@ -120,7 +120,32 @@ bool Solver::Impl::initialize() {
   shift_into_cones();
   it.tau = 1.0;
   it.kappa = 1.0;
+  if (warm) blend_warm_start();
   return it.x.allFinite() && it.s.allFinite() && it.z.allFinite() && it.y.allFinite();
+}
+
+// Solver::set_warm_start: the previous point in the equilibrated units (x~ = x/D, s~ = E s,
+// z~ = c z/E, y~ = c y/F at τ = 1), blended with the cold start it; kept cold if the blend
+// leaves the cones or the sizes differ. Used once.
+void Solver::Impl::blend_warm_start() {
+  const Iterate w = std::move(*warm);
+  warm.reset();
+  const Equilibration& eq = sp.eq;
+  if (w.x.size() != it.x.size() || w.s.size() != it.s.size() || w.z.size() != it.z.size() ||
+      w.y.size() != it.y.size()) {
+    return;
+  }
+  const double a = warm_weight, b = 1.0 - warm_weight;
+  Iterate n = it;
+  n.x = a * w.x.cwiseQuotient(eq.D) + b * it.x;
+  n.s = a * w.s.cwiseProduct(eq.E) + b * it.s;
+  n.z = a * eq.c * w.z.cwiseQuotient(eq.E) + b * it.z;
+  n.y = a * eq.c * w.y.cwiseQuotient(eq.F) + b * it.y;
+  n.tau = 1.0;
+  n.kappa = b * it.kappa;
+  if (K.rows() > 0 && (K.min_margin(n.s) <= 0.0 || K.min_margin(n.z) <= 0.0)) return;
+  if (!n.x.allFinite() || !n.s.allFinite() || !n.z.allFinite() || !n.y.allFinite()) return;
+  it = std::move(n);
 }
 
 bool Solver::Impl::scale_cones() {

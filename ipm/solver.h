@@ -44,6 +44,14 @@ class Solver {
   [[nodiscard]] ::bdflat::Status set_stopping_rules(const Settings& s);
 
   [[nodiscard]] const Settings& settings() const noexcept;
+  // A warm start for the next solve() only: its initial point becomes
+  //   w·(x, s, y, z, τ = 1, κ = 0) + (1 − w)·(the cold start point, τ = κ = 1),
+  // (Skajaa, Andersen & Ye 2013, for the homogeneous embedding) with (x, s, y, z) in the
+  // problem's own units (a previous Result of a problem with the same shape). The cold point
+  // is interior and (s, z) in the closed cones, so the blend is interior for w < 1; if it
+  // is not (s or z outside their cones), the cold point is used. Error if w is not in
+  // (0, 1); the sizes are checked against the next problem (ignored if they differ).
+  [[nodiscard]] ::bdflat::Status set_warm_start(const Result& previous, double w);
   // Symbolic analyses done so far by this object (for reuse checks).
   [[nodiscard]] int32_t num_analyses() const noexcept;
 

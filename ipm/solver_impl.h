@@ -41,6 +41,10 @@ struct Solver::Impl {
   KktSystem kkt;
   int32_t total_analyses = 0;
 
+  std::optional<Iterate> warm;  // set_warm_start(): (x, s, y, z) in problem units
+  double warm_weight = 0.0;
+  void blend_warm_start();  // it := the blend of set_warm_start() (solver.cpp)
+
   // Per-solve state.
   ScaledProblem sp;
   Iterate it;

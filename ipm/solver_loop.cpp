@@ -178,6 +178,15 @@ void Solver::Impl::finalize(const Problem& problem, LoopState& st, Result& res) 
   res.factor_retries = st.total_retries;
 }
 
+::bdflat::Status Solver::set_warm_start(const Result& previous, double w) {
+  if (!(w > 0.0 && w < 1.0)) {
+    return make_error(ErrorCode::kInvalidArgument, "set_warm_start: w must be in (0, 1)");
+  }
+  impl_->warm = Iterate{previous.x, previous.y, previous.z, previous.s, 1.0, 0.0};
+  impl_->warm_weight = w;
+  return ::bdflat::ok();
+}
+
 Expected<Result> Solver::solve(const Problem& problem) {
   Impl& S = *impl_;
   if (auto v = S.settings.validate(); !v) return v.error();

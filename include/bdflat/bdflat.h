@@ -75,6 +75,7 @@ struct ScpOptions {
   std::optional<double> subproblem_tol_max;     // loosest IPM tolerance (1e-8 = exact)
   std::optional<double> subproblem_tol_factor;  // tolerance per radian of curvature error
   std::optional<int32_t> subproblem_max_iter;   // IPM iteration cap per SCP step (0: ipm's)
+  std::optional<double> ipm_warm_start;         // IPM warm-start weight in [0, 1) (0: cold)
   std::optional<bool> use_cetm;                 // CETM finisher [CLW16 §8.2]
   std::optional<bool> use_least_change;         // least-change flattening before each SCP step
   std::optional<double> least_change_max_energy_growth;  // accepted if E <= this × E(e_l)

@@ -66,6 +66,7 @@ void apply_scp(const ScpOptions& o, scp::Settings* s) {
   take(o.subproblem_tol_max, &s->subproblem_tol_max);
   take(o.subproblem_tol_factor, &s->subproblem_tol_factor);
   take(o.subproblem_max_iter, &s->subproblem_max_iter);
+  take(o.ipm_warm_start, &s->ipm_warm_start);
   take(o.use_cetm, &s->use_cetm);
   take(o.use_least_change, &s->use_least_change);
   take(o.least_change_max_energy_growth, &s->least_change_max_energy_growth);

@@ -86,6 +86,7 @@ nlohmann::json settings_json(const Settings& s) {
       {"subproblem_tol_max", c.subproblem_tol_max},
       {"subproblem_tol_factor", c.subproblem_tol_factor},
       {"subproblem_max_iter", c.subproblem_max_iter},
+      {"ipm_warm_start", c.ipm_warm_start},
       {"cetm_retry_factor", c.cetm_retry_factor},
       {"cetm_stall_step", c.cetm_stall_step},
       {"cetm_max_energy_growth", c.cetm_max_energy_growth},

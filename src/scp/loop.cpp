@@ -161,6 +161,9 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
                                       IterationRecord& rec,
                                       bool& use,
                                       bool& accepted) {
+  if (s.ipm_warm_start > 0 && warm && warm_builder == &b && warm_solver == &with) {
+    if (auto st = with.set_warm_start(*warm, s.ipm_warm_start); !st) return st.error();
+  }
   res = with.solve(b.problem());
   if (!res) {
     Error failure = res.error();
@@ -181,6 +184,11 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
   rec.ipm_tol = is.tol_gap_rel;
   rec.pulled_to_bounds = 0.0;
   use = usable(*res, is);
+  if (s.ipm_warm_start > 0 && use) {
+    warm = *res;
+    warm_builder = &b;
+    warm_solver = &with;
+  }
   const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
   accepted = false;
   if (use) {

@@ -58,6 +58,10 @@ struct Loop {
   std::optional<ipm::Solver> solver;  // one solver for the run: one symbolic analysis
   Eigen::VectorXd anchor;  // a point strictly inside the bounds (c·e0), empty if none known
   std::optional<ipm::Solver> fallback_solver;  // the other KKT path (Settings::kkt_fallback)
+  // Settings::ipm_warm_start: the last usable subproblem result, its builder and solver.
+  std::optional<ipm::Result> warm;
+  const variants::ProblemBuilder* warm_builder = nullptr;
+  const ipm::Solver* warm_solver = nullptr;
   double cetm_gate = 0.0;   // CETM below this error: min(1°, 5% of the initial) [§8.2]
   double stall_gate = 0.0;  // ... or below this once SCP stalls (Settings::cetm_stall_step)
   // Least-change flattening below this error (Settings::use_least_change): cetm_threshold_rel

@@ -135,6 +135,9 @@ struct Settings {
   double subproblem_tol_max = 1e-4;     // loosest IPM tolerance (1e-8 = exact solves)
   double subproblem_tol_factor = 1e-4;  // tol_l per radian of curvature error
   int32_t subproblem_max_iter = 0;      // IPM iteration cap per SCP step (0: ipm.max_iter)
+  // Warm start of each SCP subproblem from the previous one's solution (same builder and
+  // solver): ipm::Solver::set_warm_start with this weight; 0 = cold starts.
+  double ipm_warm_start = 0.0;
   // A loose point e* that was pulled into the bounds is used only if the pull kept this
   // fraction of the decrease the linear model [§7.1] predicts at the raw point:
   //   ‖r‖ − model(e*) >= keep·(‖r‖ − model(raw)),  model(e) = ‖r_l − J_l(e − e_l)‖∞;

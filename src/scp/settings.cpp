@@ -80,6 +80,9 @@ bdflat::Status Settings::validate() const {
     return bad("scp.subproblem_tol_factor must be >= 0 and finite");
   }
   if (subproblem_max_iter < 0) return bad("scp.subproblem_max_iter must be >= 0");
+  if (!(ipm_warm_start >= 0.0 && ipm_warm_start < 1.0)) {
+    return bad("scp.ipm_warm_start must be in [0, 1)");
+  }
   if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
   if (!(cetm_max_energy_growth > 0.0)) return bad("scp.cetm_max_energy_growth must be > 0");
   if (!(cetm_stall_step > 0.0 && cetm_stall_step <= 1.0)) {

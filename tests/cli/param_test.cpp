@@ -168,8 +168,14 @@ TEST_CASE("cli.param.subproblem_accuracy_options") {
   CHECK(loose["settings"]["subproblem_tol_max"].get<double>() == 1e-4);
   CHECK(loose["iterations"][0]["ipm_tol"].get<double>() > 1e-8);
   CHECK(loose["scp"]["ipm_iterations"].get<int>() > 0);
-  CHECK(run(base + "-o x.obj --subproblem-tol 0.5") == 2);         // > 0.1
-  CHECK(run(base + "-o x.obj --subproblem-max-iter -1") == 2);     // < 0
+  CHECK(run(base + "-o x.obj --subproblem-tol 0.5") == 2);      // > 0.1
+  CHECK(run(base + "-o x.obj --subproblem-max-iter -1") == 2);  // < 0
+  CHECK(run(base + "-o x.obj --ipm-warm-start 1") == 2);        // not below 1
+  REQUIRE(run(base + "-o " + scratch("warm.obj").string() + " --ipm-warm-start 0.9 --report " +
+              rep) == 0);
+  auto warm = nlohmann::json::parse(slurp(rep));
+  CHECK(warm["status"] == "flat");
+  CHECK(warm["settings"]["ipm_warm_start"].get<double>() == 0.9);
   CHECK(run(base + "-o x.obj --subproblem-tol-factor nan") == 2);  // not finite
 }
 

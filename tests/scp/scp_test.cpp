@@ -374,6 +374,38 @@ TEST_CASE("scp.iteration_cap_per_subproblem") {
   CHECK(capped);
 }
 
+TEST_CASE("scp.ipm_warm_start") {
+  // Settings::ipm_warm_start: each SCP step's IPM starts from the previous step's solution
+  // (the IPM iteration savings are tested in ipm.warm_start.*). On this disk the run stays
+  // flat at nearly the cold run's energy, and the later steps' IPM runs differ from the cold
+  // ones (the warm start reaches the solver); the first step is cold in both.
+  Disk d;
+  scp::Settings s;
+  for (double bad : {-0.1, 1.0, double(NAN)}) {
+    s.ipm_warm_start = bad;
+    CHECK(!s.validate());
+  }
+  s.ipm_warm_start = 0.0;
+  s.use_least_change = false;  // several SCP steps, so that some are warm-started
+  auto cold = scp::minimize(d.input(Variant::kV1), s);
+  s.ipm_warm_start = 0.99;
+  REQUIRE(s.validate());
+  auto warm = scp::minimize(d.input(Variant::kV1), s);
+  REQUIRE(cold);
+  REQUIRE(warm);
+  CHECK(cold->status == scp::Status::kFlat);
+  CHECK(warm->status == scp::Status::kFlat);
+  CHECK(warm->final_energy == doctest::Approx(cold->final_energy).epsilon(0.02));
+  REQUIRE(cold->history.size() > 2);
+  REQUIRE(warm->history.size() > 2);
+  CHECK(warm->history[0].ipm_iterations == cold->history[0].ipm_iterations);
+  bool differs = false;
+  for (size_t k = 1; k < std::min(cold->history.size(), warm->history.size()); ++k) {
+    differs = differs || warm->history[k].ipm_iterations != cold->history[k].ipm_iterations;
+  }
+  CHECK(differs);
+}
+
 TEST_CASE("scp.kkt_fallback_on_ipm_failure") {
   // A cap of 2 IPM iterations makes every subproblem unusable (no point near feasibility):
   // without the fallback the run stops on a solver failure, with it the other KKT path solves

@@ -16,6 +16,7 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--subproblem-tol", true},
                                              {"--subproblem-tol-factor", true},
                                              {"--subproblem-max-iter", true},
+                                             {"--ipm-warm-start", true},
                                              {"--cetm-threshold", true},
                                              {"--endgame-threshold", true},
                                              {"--endgame-lambda", true},

@@ -102,6 +102,8 @@ constexpr const char* kExpertUsage =
     "  --subproblem-tol X    loosest IPM tolerance of an SCP step (default 1e-4; 1e-8: exact)\n"
     "  --subproblem-tol-factor F  step l uses clamp(F * error, 1e-8, X) (default 1e-4)\n"
     "  --subproblem-max-iter N    IPM iteration cap per SCP step (default: none)\n"
+    "  --ipm-warm-start W    start each SCP step's IPM at W x the previous step's solution +\n"
+    "                        (1 - W) x the cold start (0 <= W < 1; default 0: cold)\n"
     "  --dump-socp PREFIX    write SCP subproblem l as PREFIX<l>.cbf (replay: bdflat socp)\n";
 
 constexpr const char* kCommand = "param";
@@ -127,6 +129,7 @@ std::string option_words(std::string msg) {
       {"scp.subproblem_tol_max", "--subproblem-tol"},
       {"scp.subproblem_tol_factor", "--subproblem-tol-factor"},
       {"scp.subproblem_max_iter", "--subproblem-max-iter"},
+      {"scp.ipm_warm_start", "--ipm-warm-start"},
       {"scp.cetm_max_energy_growth", "--cetm-max-energy-growth"},
       {"scp.endgame_threshold", "--min-change-below"},
       {"scp.endgame_stall_steps", "--stall-steps"},
@@ -189,6 +192,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   }
   if (auto x = a.get_double("--cetm-max-energy-growth", &err)) s->scp.cetm_max_energy_growth = *x;
   if (auto x = a.get_double("--proximal-weight", &err)) s->scp.builder.proximal_weight = *x;
+  if (auto x = a.get_double("--ipm-warm-start", &err)) s->scp.ipm_warm_start = *x;
   if (auto x = a.get_double("--least-change-max-energy-growth", &err)) {
     s->scp.least_change_max_energy_growth = *x;
   }
@@ -245,6 +249,7 @@ ArgSpec param_spec() {
                   "--cetm-below",
                   "--min-change-below",
                   "--min-change-curvature-weight",
+                  "--ipm-warm-start",
                   "--proximal-weight",
                   "--least-change-max-energy-growth",
                   "--cetm-max-energy-growth",
