@@ -44,7 +44,8 @@ class Solver {
   [[nodiscard]] ::bdflat::Status set_stopping_rules(const Settings& s);
 
   [[nodiscard]] const Settings& settings() const noexcept;
-  // A warm start for the next solve() only: its initial point becomes
+  // A warm start for the next solve() that reaches its first iterate (one that fails its
+  // validation keeps it for the one after): its initial point becomes
   //   w·(x, s, y, z, τ = 1, κ = 0) + (1 − w)·(the cold start point, τ = κ = 1),
   // (Skajaa, Andersen & Ye 2013, for the homogeneous embedding) with (x, s, y, z) in the
   // problem's own units (a previous Result of a problem with the same shape). The cold point

@@ -42,6 +42,11 @@ void Loop::leave_endgame() {
   phase = Phase::kScpAfterEndgame;  // for the rest of the run: its solver and builder are freed
   end_solver.reset();
   end_builder.reset();
+  // A warm start kept from an endgame subproblem must not outlive its builder and solver
+  // (a later object at the same address would take it).
+  warm.reset();
+  warm_builder = nullptr;
+  warm_solver = nullptr;
 }
 
 void Loop::stop_endgame(IterationRecord& rec) {
