@@ -305,10 +305,36 @@ Status free_angles_have_room(const mesh::Topology& topo,
   return ok();
 }
 
+// Each triangle's angle at v is below π, so no metric on this triangulation reaches a target
+// angle of π·(faces around v) or more (e.g. an 11π cone needs at least 12 triangles around it).
+// The error names the vertex and, when the file listed it, its line.
+Status angles_fit_their_triangles(const mesh::Topology& topo,
+                                  const std::string& source,
+                                  const ConeTargets& c) {
+  std::vector<Index> faces_at(static_cast<size_t>(topo.num_vertices), 0);
+  for (const auto& f : topo.faces) {
+    for (Index v : f) ++faces_at[static_cast<size_t>(v)];
+  }
+  for (size_t v = 0; v < c.theta_hat.size(); ++v) {
+    const double most = M_PI * static_cast<double>(faces_at[v]);
+    if (c.prescribed[v] == 0 || c.theta_hat[v] < most) continue;
+    const size_t line = v < c.source_line.size() ? c.source_line[v] : 0;
+    const std::string what =
+        "vertex " + std::to_string(c.one_based ? v + 1 : v) + ": target angle " +
+        angle_text(c.theta_hat[v]) + " but only " + std::to_string(faces_at[v]) +
+        " triangles around it, each contributing less than pi: no flat metric on this "
+        "triangulation has it (lower the angle or refine the mesh around the vertex)";
+    if (line != 0) return cone_error(source, line, what);
+    return make_error(ErrorCode::kInvalidCones, source + ": " + what);
+  }
+  return ok();
+}
+
 Status finish_gauss_bonnet(const mesh::Topology& topo,
                            const ConeReadOptions& opt,
                            const std::string& source,
                            ConeTargets* out) {
+  if (auto s = angles_fit_their_triangles(topo, source, *out); !s) return s;
   std::vector<double> res = gauss_bonnet_residuals(topo, out->theta_hat);
   if (!opt.check_gauss_bonnet) {
     out->gauss_bonnet_checked = false;
@@ -530,9 +556,9 @@ Expected<ConeTargets> parse_cones(std::string_view text,
     out.warnings.push_back(source + ": " + std::to_string(unreferenced_given) +
                            " listed vertices are not referenced by any face (ignored)");
   }
+  out.source_line = std::move(given_line);
   if (auto s = finish_gauss_bonnet(topo, opt, source, &out); !s)
     return with_hints(s.error(), hints);
-  out.source_line = std::move(given_line);
   for (const std::string& h : hints) out.warnings.push_back(source + ": " + h);
   return out;
 }

@@ -281,13 +281,27 @@ Expected<bool> Loop::step() {
     sum.reason = StopReason::kNoProgress;
     sum.message = "SCP iteration " + std::to_string(sum.iterations) + ": " +
                   std::to_string(s.max_halvings) + " halvings did not lower the curvature error " +
-                  fmt(err) + " rad (IPM " + ipm::to_string(res->status) +
-                  "): the distortion bounds are likely too tight for these cones (no metric "
-                  "inside them is closer to the cone angles; try looser --max-sigma, "
-                  "--min-sigma, --max-k or another --variant)";
+                  fmt(err) + " rad (IPM " + ipm::to_string(res->status) + "): ";
+    // Only a bounded run can blame its bounds (V1 without user bounds has none, e.g.
+    // penner-closed-myles/helmet's 11π cone stops here at 3.9°).
+    sum.message +=
+        any_bound()
+            ? "the distortion bounds are likely too tight for these cones (no metric "
+              "inside them is closer to the cone angles; try looser --max-sigma, "
+              "--min-sigma, --max-k or another --variant)"
+            : "no distortion bound applies, so these cone angles are likely out of reach of "
+              "valid edge lengths on this triangulation (try other cones, --auto-cones, or "
+              "a finer mesh)";
     return false;
   }
   return stalled ? on_stall() : true;
+}
+
+bool Loop::any_bound() const {
+  const auto& bounds = builder.input().bounds;
+  return std::any_of(bounds.begin(), bounds.end(), [](const variants::FaceBounds& b) {
+    return b.has_sigma_a() || b.has_sigma_b() || b.has_k();
+  });
 }
 
 // c·e0 strictly inside every bound, c from the uniform-scale range of e0 [§7.1]; empty

@@ -216,6 +216,8 @@ struct Loop {
   // c·e0 strictly inside every bound, c from the uniform-scale range of e0 [§7.1]; empty
   // if there is none (e.g. per-face bounds that no single scale satisfies).
   void find_anchor();
+  // Whether any face has a distortion bound (the variant's or the user's).
+  [[nodiscard]] bool any_bound() const;
   // Every iterate is bounded distortion [§7.2]: a start outside the bounds (e.g. a max σ
   // below 1 for the input metric) becomes the uniform scale of it nearest to 1 inside them,
   // which has the same curvature [§7.1] (Summary::start_scale). No-op if e is inside or no

@@ -112,9 +112,10 @@ TEST_CASE("io.cones.free_keyword") {
   const ConeTargets b = parse_ok(pi + "\nfree\n" + pi + "\n" + pi + "\n", t);
   CHECK(std::isnan(b.theta_hat[1]));
   CHECK(b.num_free == 1);
-  // Two free corners with the other two at 3.5pi (curvature -1.5pi each): by Gauss-Bonnet
-  // the free ones carry curvature 4pi + 3pi = 7pi, more than their 2 * 2pi: an error.
-  const std::string big = num(3.5 * M_PI);
+  // Two free corners with the other two at 2.5pi (curvature -0.5pi each; below the 3pi
+  // their three triangles allow): by Gauss-Bonnet the free ones carry curvature 4pi + pi =
+  // 5pi, more than their 2 * 2pi: an error.
+  const std::string big = num(2.5 * M_PI);
   const std::string e = parse_err("0 " + big + "\n1 " + big + "\n2 free\n3 free\n", t);
   CHECK(e.find("free interior vertices") != std::string::npos);
   CHECK(parse_err("0 fre\n1 " + pi + "\n2 " + pi + "\n3 " + pi + "\n", t).find("non-numeric") !=
@@ -199,6 +200,32 @@ TEST_CASE("io.cones.errors") {
   th.format = ConeFormat::kThHat;
   CHECK(contains(parse_err("0 1\n1 1\n2 1\n3 1\n", t, th),
                  "mem.cones:1: Th_hat line must hold exactly one value"));
+}
+
+TEST_CASE("io.cones.angle_beyond_its_triangles") {
+  // Every vertex of the tetrahedron has 3 triangles, each contributing an angle below pi, so
+  // 3 pi there is out of reach of any metric; Gauss-Bonnet holds (the rest share pi).
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  const std::string rest = num(M_PI / 3);
+  const std::string msg =
+      parse_err("0 " + num(3 * M_PI) + "\n1 " + rest + "\n2 " + rest + "\n3 " + rest + "\n", t);
+  CHECK(contains(msg, "mem.cones:1: vertex 0: target angle 540 deg = 3 pi but only 3 triangles"));
+  CHECK(contains(msg, "lower the angle or refine the mesh around the vertex"));
+  ConeReadOptions one;
+  one.one_based = true;
+  CHECK(contains(
+      parse_err("2 " + rest + "\n1 " + rest + "\n3 " + rest + "\n4 " + num(3 * M_PI) + "\n", t,
+                one),
+      "mem.cones:4: vertex 4: target angle 540 deg"));
+  // Just below the limit it is accepted (2.9 pi and 1.1 pi / 3).
+  const std::string r2 = num(1.1 * M_PI / 3);
+  const ConeTargets ok =
+      parse_ok("0 " + num(2.9 * M_PI) + "\n1 " + r2 + "\n2 " + r2 + "\n3 " + r2 + "\n", t);
+  CHECK(ok.theta_hat[0] == doctest::Approx(2.9 * M_PI));
+  // The same check on targets given in memory (no file line to name).
+  auto c = check_targets({3 * M_PI, M_PI / 3, M_PI / 3, M_PI / 3}, "targets", t, {});
+  REQUIRE_FALSE(c.has_value());
+  CHECK(contains(c.error().message, "targets: vertex 0: target angle 540 deg"));
 }
 
 TEST_CASE("io.cones.bad_files") {

@@ -547,3 +547,24 @@ TEST_CASE("scp.energy_growth_guard") {
   bad.max_energy_growth = 1.0;
   CHECK(!bad.validate());
 }
+TEST_CASE("scp.no_progress_without_bounds_blames_the_triangulation") {
+  // V1 has no built-in bounds: an interior vertex of the bumpy disk asked for more angle than
+  // its triangles can hold (pi per triangle) stops the line search; the message must not
+  // blame distortion bounds that do not exist, while a bounded run names them.
+  testing::ScpDisk d;
+  auto in = d.input(variants::Variant::kV1);
+  mesh::Index v = 0;
+  while (d.topo.vertex_on_boundary[static_cast<size_t>(v)] != 0) ++v;
+  int faces = 0;
+  for (const auto& f : d.topo.faces) faces += (f[0] == v || f[1] == v || f[2] == v) ? 1 : 0;
+  in.target_curvature[v] = 2 * M_PI - (faces + 0.5) * M_PI;
+  scp::Settings s;
+  s.max_iterations = 100;
+  auto r = scp::minimize(in, s);
+  REQUIRE(r);
+  INFO(r->message);
+  CHECK(r->status == scp::Status::kNotFlat);
+  CHECK(r->reason == scp::StopReason::kNoProgress);
+  CHECK(r->message.find("no distortion bound applies") != std::string::npos);
+  CHECK(r->message.find("bounds are likely too tight") == std::string::npos);
+}
