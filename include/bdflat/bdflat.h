@@ -82,6 +82,7 @@ struct ScpOptions {
   std::optional<double> cetm_threshold;                  // radians
   std::optional<bool> cetm_fallback;                     // keep a flat CETM metric rejected for E
   std::optional<bool> flat_descent;  // not flat: descend along flat metrics from the best one
+  std::optional<bool> polish;        // flat: descend along flat metrics from the result too
   std::optional<double> cetm_max_energy_growth;  // CETM accepted if E <= this × E(e_l)
   std::optional<double> endgame_threshold;       // radians (0: no endgame)
   std::optional<int32_t> endgame_stall_steps;    // 0: no stall rule

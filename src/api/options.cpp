@@ -73,6 +73,7 @@ void apply_scp(const ScpOptions& o, scp::Settings* s) {
   take(o.cetm_threshold, &s->cetm_threshold);
   take(o.cetm_fallback, &s->cetm_fallback);
   take(o.flat_descent, &s->flat_descent);
+  take(o.polish, &s->polish);
   take(o.cetm_max_energy_growth, &s->cetm_max_energy_growth);
   take(o.endgame_threshold, &s->endgame_threshold);
   take(o.endgame_stall_steps, &s->endgame_stall_steps);

@@ -100,6 +100,7 @@ nlohmann::json settings_json(const Settings& s) {
       {"endgame_stall_fraction", c.endgame_stall_fraction},
       {"cetm_fallback", c.cetm_fallback},
       {"flat_descent", c.flat_descent},
+      {"polish", c.polish},
       {"layout_tol_length_rel", s.layout.tol_length_rel},
       {"variant_default_bounds", bound_json(variants::default_bounds(c.builder.variant))},
       {"user_bounds", bound_json(s.bounds.global)},

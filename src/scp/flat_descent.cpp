@@ -125,11 +125,18 @@ std::optional<double> Loop::flat_descent_step() {
 }
 
 void Loop::finish_not_flat() {
-  if (sum.status == Status::kFlat || sum.reason == StopReason::kStopped) return;
+  if (sum.reason == StopReason::kStopped) return;
+  if (sum.status == Status::kFlat) {
+    if (s.polish) descend_along_flat();
+    return;
+  }
   const bool budget = sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s;
   if (s.flat_descent && budget) keep_conformal_start();
   use_fallback_if_not_flat();
-  if (!s.flat_descent || sum.status != Status::kFlat) return;
+  if (s.flat_descent && sum.status == Status::kFlat) descend_along_flat();
+}
+
+void Loop::descend_along_flat() {
   // The SCP subproblems are done: free the endgame's solver; the [CLW16] builder takes the
   // descent's weights (same pattern, so the run's solver and its analysis serve it).
   leave_endgame();

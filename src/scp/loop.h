@@ -176,6 +176,8 @@ struct Loop {
   // One descent step along flat metrics from the flat e (flat_descent.cpp): E(e) after an
   // accepted step, nothing if no trial lowered the energy.
   std::optional<double> flat_descent_step();
+  // Flat-descent steps from the flat e until they settle or the limits (flat_descent.cpp).
+  void descend_along_flat();
   // Least-change flattening (if on), then CETM; true if either was accepted.
   bool try_flat_finishers();
 

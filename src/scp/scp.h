@@ -110,6 +110,12 @@ struct Settings {
   // conformal start (√τ 11.5) and 23 descent steps give 2.86. bff-input/punctured-torus:
   // 2.276 -> 1.590. Runs that end flat are unchanged.
   bool flat_descent = true;
+  // Polish (ours): a run that ends flat also takes the flat-descent steps above from its flat
+  // result (same rules and limits), so a finisher that stopped above the flat optimum is
+  // lowered; its steps count as SCP iterations. Measured (bench/RESULTS.md, "Polish"), 41
+  // flat shared models, V1: max √τ median −0.15%, up to −10.8% (cid moai), never higher, at a
+  // median 1.73x the run time and 2 more iterations (26 on cowhead): off by default.
+  bool polish = false;
   // Least-change flattening (flatten/least_change.h), ours: before an SCP step, once the
   // error is below cetm_threshold_rel × the initial one and the last SCP step lowered the
   // energy by less than 0.1% (Loop::energy_settled), and again only from a lower error than a

@@ -25,10 +25,14 @@ using namespace bdflat::cli_test;  // kExe, kData, kShared, kVerify, run, scratc
 bool have_verifier() { return fs::exists(kVerify) && run("python3 --version") == 0; }
 
 // Runs param on MESH (+ Th_hat), expects exit 0 and a verify_uv.py pass.
-void param_and_verify(const std::string& mesh, const std::string& th_hat, const std::string& tag) {
+void param_and_verify(const std::string& mesh,
+                      const std::string& th_hat,
+                      const std::string& tag,
+                      const std::string& extra = "") {
   const std::string out = scratch(tag + ".obj").string();
   const std::string rep = scratch(tag + ".json").string();
-  std::string cmd = kExe + " param " + mesh + " -o " + out + " --report " + rep + " --quiet";
+  std::string cmd =
+      kExe + " param " + mesh + " -o " + out + " --report " + rep + " --quiet" + extra;
   if (!th_hat.empty()) cmd += " --cones " + th_hat;
   REQUIRE(run(cmd) == 0);
   auto j = nlohmann::json::parse(slurp(rep));
@@ -49,6 +53,23 @@ void param_and_verify(const std::string& mesh, const std::string& th_hat, const 
 
 TEST_CASE("cli.param.cube_with_cones_verified") {
   param_and_verify(kData + "/cube.obj", kData + "/cube_Th_hat", "cube");
+}
+
+TEST_CASE("cli.param.polish_lowers_the_distortion") {
+  // --polish: the flat result (CETM on the cube) is lowered by descent steps along flat
+  // metrics; the output is still flat and verified, its max sqrt(tau) below the plain run's.
+  param_and_verify(kData + "/cube.obj", kData + "/cube_Th_hat", "cube_plain");
+  param_and_verify(kData + "/cube.obj", kData + "/cube_Th_hat", "cube_polish", " --polish");
+  auto plain = nlohmann::json::parse(slurp(scratch("cube_plain.json").string()));
+  auto polished = nlohmann::json::parse(slurp(scratch("cube_polish.json").string()));
+  CHECK_FALSE(plain["settings"]["polish"].get<bool>());
+  CHECK(polished["settings"]["polish"].get<bool>());
+  CHECK(plain["summary"]["finisher"] != "flat_descent");
+  CHECK(polished["summary"]["finisher"] == "flat_descent");
+  CHECK(polished["summary"]["max_sqrt_tau"].get<double>() <
+        plain["summary"]["max_sqrt_tau"].get<double>());
+  CHECK(polished["summary"]["scp_iterations"].get<int>() >
+        plain["summary"]["scp_iterations"].get<int>());
 }
 
 TEST_CASE("cli.param.torus2_with_cones_verified") {

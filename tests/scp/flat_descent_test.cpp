@@ -32,6 +32,37 @@ scp::Settings stalls_not_flat() {
   return s;
 }
 
+// Checks the descent records history[first, end) of r, which start from energy `from`: each
+// is a flat-descent record at a flat metric, each accepted one lowers the energy; then the
+// result from scratch: flat, inside σb ≥ 1, its energy the last accepted record's and below
+// `from`. Returns the number of accepted steps.
+int32_t check_descent(const testing::ScpDisk& d,
+                      const variants::BuilderInput& in,
+                      const scp::Summary& r,
+                      size_t first,
+                      double from) {
+  int32_t accepted = 0;
+  double energy = from;
+  for (size_t j = first; j < r.history.size(); ++j) {
+    const scp::IterationRecord& h = r.history[j];
+    CAPTURE(j);
+    CHECK(h.kind == scp::Finisher::kFlatDescent);
+    CHECK(h.curvature_error <= 1e-10);
+    if (h.step > 0.0) {
+      CHECK(h.energy < energy);
+      energy = h.energy;
+      ++accepted;
+    }
+  }
+  CHECK(scp::curvature_error(d.topo, r.e, in.target_curvature, in.constrained) <= 1e-10);
+  const testing::V4Check c = v4_check(d, r.e);
+  CHECK(c.violation <= 1e-6);
+  CHECK(c.energy == doctest::Approx(r.final_energy).epsilon(1e-9));
+  CHECK(r.final_energy == doctest::Approx(energy).epsilon(1e-12));
+  CHECK(r.final_energy < from);
+  return accepted;
+}
+
 }  // namespace
 
 TEST_CASE("scp.flat_descent_from_the_conformal_start") {
@@ -58,34 +89,14 @@ TEST_CASE("scp.flat_descent_from_the_conformal_start") {
   REQUIRE(on->history.size() >= k + 3);
   const auto tried = static_cast<int32_t>(on->history.size() - k - 2);
   CHECK(on->iterations == off->iterations + tried);
-  int32_t accepted = 0;
   const scp::IterationRecord& start = on->history[k];
   CHECK(start.kind == scp::Finisher::kCetm);
   CHECK(start.status_text().find("conformal start from e0: flat, kept") != std::string::npos);
   CHECK(start.curvature_error <= 1e-10);
   CHECK(on->history[k + 1].kind == scp::Finisher::kCetmFallback);
-  double energy = start.energy;
-  for (size_t j = k + 2; j < on->history.size(); ++j) {
-    const scp::IterationRecord& h = on->history[j];
-    CAPTURE(j);
-    CHECK(h.kind == scp::Finisher::kFlatDescent);
-    CHECK(h.curvature_error <= 1e-10);
-    if (h.step > 0.0) {
-      CHECK(h.energy < energy);
-      energy = h.energy;
-      ++accepted;
-    }
-  }
+  const int32_t accepted = check_descent(d, in, *on, k + 2, start.energy);
   CHECK(accepted == on->flat_descent_steps);
   CHECK(tried - accepted <= 1);
-  // The result, checked from scratch: flat, inside σb ≥ 1, its energy the last record's and
-  // below the conformal start's.
-  CHECK(scp::curvature_error(d.topo, on->e, in.target_curvature, in.constrained) <= 1e-10);
-  const testing::V4Check c = v4_check(d, on->e);
-  CHECK(c.violation <= 1e-6);
-  CHECK(c.energy == doctest::Approx(on->final_energy).epsilon(1e-9));
-  CHECK(on->final_energy == doctest::Approx(energy).epsilon(1e-12));
-  CHECK(on->final_energy < start.energy);
 }
 
 TEST_CASE("scp.flat_descent_needs_an_iteration_left") {
@@ -102,4 +113,40 @@ TEST_CASE("scp.flat_descent_needs_an_iteration_left") {
   CHECK(r->status == scp::Status::kNotFlat);
   CHECK(r->flat_descent_steps == 0);
   for (const auto& h : r->history) CHECK(h.kind != scp::Finisher::kFlatDescent);
+}
+
+TEST_CASE("scp.polish_after_a_flat_finish") {
+  // Settings::polish: a run that ends flat takes flat-descent steps from its result. CETM is
+  // made to finish at once (any error, any energy), so the flat result sits well above the
+  // flat optimum; the polished run has the same SCP part, then steps that are each flat,
+  // inside the bounds and lower in energy, checked from scratch.
+  testing::ScpDisk d;
+  const auto in = d.input(Variant::kV4);
+  scp::Settings s;
+  s.builder.variant = Variant::kV4;
+  s.cetm_threshold = s.cetm_threshold_rel = 10.0;
+  s.cetm_min_iterations = 0;
+  s.cetm_max_energy_growth = 1e6;
+  s.use_least_change = false;
+  REQUIRE(s.validate());
+  auto plain = scp::minimize(in, s);
+  s.polish = true;
+  auto polished = scp::minimize(in, s);
+  REQUIRE(plain);
+  REQUIRE(polished);
+  INFO(polished->message);
+  REQUIRE(plain->status == scp::Status::kFlat);
+  CHECK(plain->finisher == scp::Finisher::kCetm);
+  CHECK(plain->flat_descent_steps == 0);
+  REQUIRE(polished->status == scp::Status::kFlat);
+  CHECK(polished->finisher == scp::Finisher::kFlatDescent);
+  REQUIRE(polished->flat_descent_steps >= 1);
+  const size_t k = plain->history.size();
+  REQUIRE(polished->history.size() > k);
+  for (size_t j = 0; j < k; ++j) {
+    CHECK(polished->history[j].energy == plain->history[j].energy);  // the same run up to here
+  }
+  CHECK(check_descent(d, in, *polished, k, plain->final_energy) == polished->flat_descent_steps);
+  // Off by default: the plain run is what the defaults give.
+  CHECK_FALSE(scp::Settings{}.polish);
 }

@@ -25,6 +25,7 @@ const std::vector<ParamOption>& forwarded_param_options() {
                                              {"--cetm-max-energy-growth", true},
                                              {"--no-cetm-fallback", false},
                                              {"--no-flat-descent", false},
+                                             {"--polish", false},
                                              {"--curvature-equality", false},
                                              {"--cetm-below", true},
                                              {"--min-change-below", true},
