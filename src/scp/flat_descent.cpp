@@ -1,5 +1,6 @@
 // Flat descent (ours, not [CLW16]'s; detail::Loop, loop.h): the end of a run that did not
-// become flat. Its flat candidates are the fallback (a flat CETM or least-change metric
+// become flat, and with Settings::polish also of one that did (from its flat result). The
+// not-flat end's flat candidates are the fallback (a flat CETM or least-change metric
 // rejected for its energy, cetm_fallback.cpp) and the conformal flat metric of e0 (CETM from
 // the start [SSP08], at its best uniform scale); the lower-energy one is returned, after
 // descent steps along flat metrics that lower its energy:

@@ -20,7 +20,8 @@ std::string fmt(double x);  // "%.3g"
 
 // The phase of the outer loop. SCP steps solve the [CLW16] subproblem except in kEndgame (the
 // minimal-change one, endgame.cpp); the finishers (CETM, least change) are tried before a step
-// in every SCP phase; kFlatDescent follows a run that ended not flat (flat_descent.cpp).
+// in every SCP phase; kFlatDescent follows a run that ended not flat, or with Settings::polish
+// a flat one (flat_descent.cpp).
 enum class Phase {
   kScp,              // [CLW16] steps; the endgame may start (maybe_start_endgame)
   kEndgame,          // minimal-change steps, watched by the stall rule
@@ -168,7 +169,8 @@ struct Loop {
   // The end of a run that is not flat (flat_descent.cpp): with Settings::flat_descent, the
   // conformal flat metric of e0 joins the fallback candidates (keep_conformal_start), the
   // lowest-energy one is returned (use_fallback_if_not_flat) and flat-descent steps lower its
-  // energy; without it, only the fallback. No-op for a flat or cancelled run.
+  // energy; without it, only the fallback. A flat run only descends, with Settings::polish;
+  // a cancelled run is left as it is.
   void finish_not_flat();
   // CETM from e0 at its best uniform scale, kept as the fallback if flat, inside the bounds and
   // of lower energy (a record either way).
