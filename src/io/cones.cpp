@@ -311,17 +311,14 @@ Status free_angles_have_room(const mesh::Topology& topo,
 Status angles_fit_their_triangles(const mesh::Topology& topo,
                                   const std::string& source,
                                   const ConeTargets& c) {
-  std::vector<Index> faces_at(static_cast<size_t>(topo.num_vertices), 0);
-  for (const auto& f : topo.faces) {
-    for (Index v : f) ++faces_at[static_cast<size_t>(v)];
-  }
   for (size_t v = 0; v < c.theta_hat.size(); ++v) {
-    const double most = M_PI * static_cast<double>(faces_at[v]);
-    if (c.prescribed[v] == 0 || c.theta_hat[v] < most) continue;
+    if (c.prescribed[v] == 0 || c.theta_hat[v] < M_PI) continue;  // below π: any vertex holds it
+    const size_t faces = mesh::vertex_faces(topo, static_cast<Index>(v)).size();
+    if (c.theta_hat[v] < M_PI * static_cast<double>(faces)) continue;
     const size_t line = v < c.source_line.size() ? c.source_line[v] : 0;
     const std::string what =
         "vertex " + std::to_string(c.one_based ? v + 1 : v) + ": target angle " +
-        angle_text(c.theta_hat[v]) + " but only " + std::to_string(faces_at[v]) +
+        angle_text(c.theta_hat[v]) + " but only " + std::to_string(faces) +
         " triangles around it, each contributing less than pi: no flat metric on this "
         "triangulation has it (lower the angle or refine the mesh around the vertex)";
     if (line != 0) return cone_error(source, line, what);

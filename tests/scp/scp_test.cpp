@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mesh/topology.h"
 #include "metric/triangle_metric.h"
 #include "scp/bumpy_disk.h"
 #include "variants/test_meshes.h"
@@ -555,8 +556,7 @@ TEST_CASE("scp.no_progress_without_bounds_blames_the_triangulation") {
   auto in = d.input(variants::Variant::kV1);
   mesh::Index v = 0;
   while (d.topo.vertex_on_boundary[static_cast<size_t>(v)] != 0) ++v;
-  int faces = 0;
-  for (const auto& f : d.topo.faces) faces += (f[0] == v || f[1] == v || f[2] == v) ? 1 : 0;
+  const auto faces = static_cast<double>(mesh::vertex_faces(d.topo, v).size());
   in.target_curvature[v] = 2 * M_PI - (faces + 0.5) * M_PI;
   scp::Settings s;
   s.max_iterations = 100;
