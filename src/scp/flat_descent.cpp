@@ -142,6 +142,7 @@ void Loop::descend_along_flat() {
   // descent's weights (same pattern, so the run's solver and its analysis serve it).
   leave_endgame();
   phase = Phase::kFlatDescent;
+  (void)builder.set_edge_proximal_scale({});  // the SCP's local damping ends here (all 1)
   if (!builder.set_step_weights(kProximalWeight, kResidualFloor)) return;
   const double energy_start = builder.energy(e);
   double energy = energy_start;

@@ -197,7 +197,9 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
     rec.model_error = b.model_error(e_star);
     const bool trusted =
         !loose || rec.pulled_to_bounds == 0.0 || trusted_pull(b.model_error(raw), rec.model_error);
+    const double err_l = err;
     accepted = trusted && line_search(e_star, rec);
+    if (&b == &builder) update_local_damping(err_l, e_star, accepted, rec);  // not the endgame's
   }
   return ok();
 }

@@ -78,6 +78,8 @@ struct Loop {
                                     // its energy and iteration: sum.fallback_energy / _iteration
   int32_t slow_steps = 0;           // consecutive slow steps (Settings::endgame_stall_steps)
   Finisher last_step = Finisher::kStart;  // what produced e so far
+  Eigen::VectorXd damping;  // per-edge proximal multipliers c_e (local_damping.h; empty: 1)
+  int32_t short_steps = 0;  // accepted [CLW16] steps in a row <= kShortStep (local_damping.h)
 
   // Switches the endgame on if its gate holds (endgame.cpp): error below
   // Settings::endgame_threshold and CETM rejected (or CETM off).
@@ -213,6 +215,14 @@ struct Loop {
                                   IterationRecord& rec,
                                   bool& use,
                                   bool& accepted);
+
+  // After a [CLW16] subproblem's point e_star from an iterate with error err_l and its line
+  // search (rec.step if accepted): the local damping update (local_damping.h) of the builder's
+  // proximal weights, once the steps have become short.
+  void update_local_damping(double err_l,
+                            const Eigen::VectorXd& e_star,
+                            bool accepted,
+                            const IterationRecord& rec);
 
   // One SCP iteration. Returns false with sum.reason / message set when it cannot go on.
   Expected<bool> step();

@@ -291,6 +291,23 @@ void ProblemBuilder::assemble() {
 //   ρ = proximal_weight·E(e_l) (no floor: V3–V5 energies near 0 would be swamped by it),
 // added to the energy's q, P and offset (w_e = ρ/m_e²): P_ee += w_e, q_e −= w_e x_l,e, and
 // offset += ½ w_e x_l,e².
+Status ProblemBuilder::set_edge_proximal_scale(Eigen::VectorXd scale) {
+  if (scale.size() != 0 && scale.size() != layout_.num_edges) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "edge proximal scale: " + std::to_string(scale.size()) + " values for " +
+                          std::to_string(layout_.num_edges) + " edges");
+  }
+  for (Eigen::Index e = 0; e < scale.size(); ++e) {
+    if (!std::isfinite(scale[e]) || !(scale[e] >= 1.0)) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        "edge proximal scale: edge " + std::to_string(e) + " has " +
+                            std::to_string(scale[e]) + " (must be finite and >= 1)");
+    }
+  }
+  prox_edge_scale_ = std::move(scale);
+  return ok();
+}
+
 void ProblemBuilder::write_proximal_terms(double energy_l) {
   const double rho = settings_.proximal_weight * std::max(energy_l, 0.0);
   problem_.q = q_energy_;  // q_u (λ_l) is written after this by linearize()
@@ -298,7 +315,9 @@ void ProblemBuilder::write_proximal_terms(double energy_l) {
   pv = p_energy_;
   double offset = 0.0;
   for (int32_t e = 0; e < layout_.num_edges; ++e) {
-    const double xl = x_l_[e], m = std::max(xl, kProximalFloor), w = rho / (m * m);
+    const double xl = x_l_[e], m = std::max(xl, kProximalFloor);
+    const double c = prox_edge_scale_.size() > 0 ? prox_edge_scale_[e] : 1.0;
+    const double w = c * rho / (m * m);
     pv[prox_slots_[static_cast<size_t>(e)]] += w;
     problem_.q[e] -= w * xl;
     offset += 0.5 * w * xl * xl;

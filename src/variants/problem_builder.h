@@ -154,6 +154,12 @@ class ProblemBuilder {
   // is kept): proximal_weight (used only if the builder was created with one > 0, which made
   // its entries) and lambda_residual_floor; both validated as in BuilderSettings.
   [[nodiscard]] Status set_step_weights(double proximal_weight, double lambda_residual_floor);
+  // Per-edge multipliers c_e of the proximal term, ½ρ Σ_e c_e ((x_e − x_l,e)/m_e)², for later
+  // linearize() calls (the pattern is unchanged): the SCP loop's local damping
+  // (scp/local_damping.h). Empty: all 1. Errors (kInvalidArgument, the builder unchanged) for
+  // a size other than the edge count or a value that is not finite and >= 1; a no-op on a
+  // builder created without a proximal term.
+  [[nodiscard]] Status set_edge_proximal_scale(Eigen::VectorXd scale);
   [[nodiscard]] const BuilderInput& input() const { return input_; }
 
  private:
@@ -192,10 +198,11 @@ class ProblemBuilder {
   void write_change_rows(double energy_l);
   std::vector<int32_t> prox_slots_;  // proximal term: per edge, its diagonal slot in P
   void write_proximal_terms(double energy_l);
-  Eigen::VectorXd x_l_;             // e_l / scale of the last linearize() (empty before)
-  Eigen::VectorXd r_l_;             // r_l = K0 − K(e_l) per constrained vertex
-  std::vector<int32_t> jac_plus_;   // per nonzero of J: value slot in G (or A), -1 if unused
-  std::vector<int32_t> jac_minus_;  // per nonzero of J: value slot of the "−" row in G
+  Eigen::VectorXd prox_edge_scale_;  // c_e of set_edge_proximal_scale (empty: all 1)
+  Eigen::VectorXd x_l_;              // e_l / scale of the last linearize() (empty before)
+  Eigen::VectorXd r_l_;              // r_l = K0 − K(e_l) per constrained vertex
+  std::vector<int32_t> jac_plus_;    // per nonzero of J: value slot in G (or A), -1 if unused
+  std::vector<int32_t> jac_minus_;   // per nonzero of J: value slot of the "−" row in G
   ipm::Problem problem_;
 };
 

@@ -96,3 +96,46 @@ TEST_CASE("variants.proximal.dominant_weight_gives_the_minimum_norm_change") {
   CHECK(a.dot(y) / (a.norm() * y.norm()) > 0.999);      // y ∥ a: the minimum-norm change
   CHECK(y.norm() == doctest::Approx(r / a.norm()).epsilon(2e-3));
 }
+
+// set_edge_proximal_scale (the SCP loop's local damping): the term becomes
+// ½ρ Σ_e c_e ((x_e − x_l,e)/m_e)², checked like the plain term above; bad scales are refused
+// and leave the builder as it was.
+TEST_CASE("variants.proximal.per_edge_scale") {
+  testing::BumpyDisk d(0.4);
+  const auto in = testing::builder_input(d.topo, d.e0, Variant::kV1, {}, {1.0, 0.0, 0.0});
+  auto plain = variants::ProblemBuilder::create(in, {.variant = Variant::kV1});
+  auto prox =
+      variants::ProblemBuilder::create(in, {.variant = Variant::kV1, .proximal_weight = 0.25});
+  REQUIRE(plain);
+  REQUIRE(prox);
+  const Eigen::Index n = d.e0.size();
+  CHECK(!prox->set_edge_proximal_scale(Eigen::VectorXd::Ones(n - 1)));
+  Eigen::VectorXd bad = Eigen::VectorXd::Ones(n);
+  bad[3] = 0.5;
+  CHECK(!prox->set_edge_proximal_scale(bad));
+  bad[3] = NAN;
+  CHECK(!prox->set_edge_proximal_scale(bad));
+  Eigen::VectorXd c(n);
+  for (Eigen::Index k = 0; k < n; ++k) c[k] = 1.0 + double(k % 5) * 7.5;
+  REQUIRE(prox->set_edge_proximal_scale(c));
+  Eigen::VectorXd e_l = d.e0;
+  for (Eigen::Index k = 0; k < n; k += 3) e_l[k] *= 1.02;
+  auto lp = plain->linearize(e_l);
+  auto lx = prox->linearize(e_l);
+  REQUIRE(lp);
+  REQUIRE(lx);
+  const double rho = 0.25 * lx->energy;
+  const Eigen::VectorXd x_l = e_l / prox->scale();
+  Eigen::VectorXd x = prox->point_at(1.1 * e_l);
+  for (Eigen::Index k = 0; k < n; k += 2) x[k] *= 1.0 + 0.01 * double(k % 7);
+  double expect = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double y = (x[k] - x_l[k]) / std::max(x_l[k], variants::kProximalFloor);
+    expect += 0.5 * c[k] * rho * y * y;
+  }
+  CHECK(objective(prox->problem(), x) - objective(plain->problem(), x) ==
+        doctest::Approx(expect).epsilon(1e-10));
+  // Back to all 1 (empty): the plain term again.
+  REQUIRE(prox->set_edge_proximal_scale({}));
+  check_term(*plain, *prox, e_l);
+}
