@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "curvature/curvature.h"
+#include "metric/triangle_metric.h"
 #include "scp/loop.h"
 
 namespace bdflat::scp::detail {
@@ -24,10 +25,8 @@ Eigen::VectorXd overshoot_growth(const mesh::Topology& topo,
   if (!(err_l > 0.0)) return g;
   if (!curvature::check_metric(topo, e_star)) {  // no curvature there: damp the broken faces
     for (mesh::Index f = 0; f < topo.num_faces; ++f) {
-      const auto l = curvature::face_squared_lengths(topo, e_star, f);
-      const double a = std::sqrt(l[0]), b = std::sqrt(l[1]), c = std::sqrt(l[2]);
-      if (!(a + b > c && b + c > a && a + c > b)) {
-        raise_face(f, kGrowthCap);
+      if (!metric::is_valid_triangle(curvature::face_squared_lengths(topo, e_star, f))) {
+        raise_face(f, kGrowthCap);  // the faces check_metric rejects
       }
     }
     return g;

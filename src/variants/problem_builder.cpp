@@ -286,11 +286,6 @@ void ProblemBuilder::assemble() {
   }
 }
 
-// Proximal term (BuilderSettings::proximal_weight) at x_l:
-//   ½ ρ Σ_e ((x_e − x_l,e)/m_e)²,  m_e = max(x_l,e, kProximalFloor),
-//   ρ = proximal_weight·E(e_l) (no floor: V3–V5 energies near 0 would be swamped by it),
-// added to the energy's q, P and offset (w_e = ρ/m_e²): P_ee += w_e, q_e −= w_e x_l,e, and
-// offset += ½ w_e x_l,e².
 Status ProblemBuilder::set_edge_proximal_scale(Eigen::VectorXd scale) {
   if (scale.size() != 0 && scale.size() != layout_.num_edges) {
     return make_error(ErrorCode::kInvalidArgument,
@@ -308,6 +303,11 @@ Status ProblemBuilder::set_edge_proximal_scale(Eigen::VectorXd scale) {
   return ok();
 }
 
+// Proximal term (BuilderSettings::proximal_weight) at x_l:
+//   ½ ρ Σ_e ((x_e − x_l,e)/m_e)²,  m_e = max(x_l,e, kProximalFloor),
+//   ρ = proximal_weight·E(e_l) (no floor: V3–V5 energies near 0 would be swamped by it),
+// added to the energy's q, P and offset (w_e = c_e·ρ/m_e², c_e of set_edge_proximal_scale or 1):
+// P_ee += w_e, q_e −= w_e x_l,e, and offset += ½ w_e x_l,e².
 void ProblemBuilder::write_proximal_terms(double energy_l) {
   const double rho = settings_.proximal_weight * std::max(energy_l, 0.0);
   problem_.q = q_energy_;  // q_u (λ_l) is written after this by linearize()
