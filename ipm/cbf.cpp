@@ -18,6 +18,8 @@
 namespace bdflat::ipm {
 namespace {
 
+using RowMajor = Eigen::SparseMatrix<double, Eigen::RowMajor, int32_t>;
+
 enum class ConeKind { kFree, kNonneg, kNonpos, kZero, kQuad, kRotQuad };
 
 struct ConeSpec {
@@ -340,8 +342,92 @@ Selection select_rows(const std::vector<ConeSpec>& cones, int64_t ext_rows) {
   return out;
 }
 
+// A rotated cone (α·w, β, z) ∈ QR (rows: α·w exactly, the constant β > 0, z = A_z x + b_z)
+// whose variable w is free, appears in no other row and costs c > 0 in the minimized
+// objective: 2αβ·w >= ||z||² is tight at every optimum, so the cone and w are the epigraph
+// of the convex quadratic c/(2αβ)·||z||² (what format_cbf writes for P != 0).
+struct Epigraph {
+  size_t cone = 0;   // index in raw.con_cones
+  int32_t w = 0;     // the epigraph variable
+  double kappa = 0;  // c/(αβ): the term is ½κ||z||²
+};
+
+std::vector<Epigraph> find_epigraphs(const RawCbf& raw,
+                                     const SparseMatrix& Aext,
+                                     const Vector& bext,
+                                     const Vector& q) {
+  std::vector<Epigraph> found;
+  const RowMajor rows = Aext;  // only the constraint rows (< m) are read
+  auto free_variable = [&](int64_t j) {
+    for (const ConeSpec& c : raw.var_cones) {
+      if (j >= c.first_row && j < c.first_row + c.dim) return c.kind == ConeKind::kFree;
+    }
+    return true;  // VAR cones cover every variable (parse_raw); not reached
+  };
+  std::vector<char> taken(static_cast<size_t>(raw.n), 0);
+  for (size_t k = 0; k < raw.con_cones.size(); ++k) {
+    const ConeSpec& c = raw.con_cones[k];
+    if (c.kind != ConeKind::kRotQuad || c.dim < 3) continue;
+    const int64_t r0 = c.first_row, r1 = r0 + 1;
+    if (rows.outerIndexPtr()[r0 + 1] - rows.outerIndexPtr()[r0] != 1 ||
+        rows.outerIndexPtr()[r1 + 1] != rows.outerIndexPtr()[r1] || bext[r0] != 0 ||
+        !(bext[r1] > 0)) {
+      continue;
+    }
+    const int32_t w = rows.innerIndexPtr()[rows.outerIndexPtr()[r0]];
+    const double alpha = rows.valuePtr()[rows.outerIndexPtr()[r0]];
+    if (!(alpha > 0) || !(q[w] > 0) || taken[static_cast<size_t>(w)] != 0 || !free_variable(w) ||
+        Aext.outerIndexPtr()[w + 1] - Aext.outerIndexPtr()[w] != 1) {
+      continue;  // w is also in another row (its column has one entry: row r0's)
+    }
+    taken[static_cast<size_t>(w)] = 1;
+    found.push_back({k, w, q[w] / (alpha * bext[r1])});
+  }
+  return found;
+}
+
+// Replaces the epigraphs by P, q and the offset and deletes their variables (cbf.h).
+void recover_quadratic(const std::vector<Epigraph>& epi,
+                       const RawCbf& raw,
+                       const SparseMatrix& Aext,
+                       const Vector& bext,
+                       Problem* p) {
+  using Trip = Eigen::Triplet<double, int32_t>;
+  std::vector<Trip> zt;
+  int32_t zr = 0;
+  std::vector<char> drop(static_cast<size_t>(raw.n), 0);
+  for (const Epigraph& e : epi) {
+    const ConeSpec& c = raw.con_cones[e.cone];
+    for (int64_t r = 2; r < c.dim; ++r) {
+      zt.emplace_back(zr++, static_cast<int32_t>(c.first_row + r), std::sqrt(e.kappa));
+    }
+    drop[static_cast<size_t>(e.w)] = 1;
+  }
+  SparseMatrix Z(zr, Aext.rows());
+  Z.setFromTriplets(zt.begin(), zt.end());
+  const SparseMatrix Az = Z * Aext;  // √κ (A_z), the constant √κ b_z
+  const Vector bz = Z * bext;
+  std::vector<Trip> kt;  // keep: n x n' selection of the remaining variables
+  int32_t kept = 0;
+  for (int32_t j = 0; j < raw.n; ++j) {
+    if (drop[static_cast<size_t>(j)] == 0) kt.emplace_back(j, kept++, 1.0);
+  }
+  SparseMatrix keep(static_cast<int32_t>(raw.n), kept);
+  keep.setFromTriplets(kt.begin(), kt.end());
+  const SparseMatrix Azk = Az * keep;
+  const SparseMatrix Pfull = SparseMatrix(Azk.transpose()) * Azk;
+  p->P = Pfull.triangularView<Eigen::Upper>();
+  p->q = keep.transpose() * p->q + Azk.transpose() * bz;
+  p->objective_offset += 0.5 * bz.squaredNorm();
+  p->G = p->G * keep;
+  p->A = p->A * keep;
+  p->P.makeCompressed();
+  p->G.makeCompressed();
+  p->A.makeCompressed();
+}
+
 // Maps the raw cones onto Problem rows (see file header).
-Problem build_problem(const RawCbf& raw, CbfInfo* info) {
+Problem build_problem(const RawCbf& raw, const CbfReadOptions& options, CbfInfo* info) {
   const int64_t m = raw.m, n = raw.n;
   std::vector<Eigen::Triplet<double, int32_t>> ext = raw.acoord;
   Vector bext = Vector::Zero(m + n);
@@ -356,18 +442,28 @@ Problem build_problem(const RawCbf& raw, CbfInfo* info) {
                        static_cast<int32_t>(c.first_row + r - m), 1.0);
     }
   }
-  cones.insert(cones.end(), raw.con_cones.begin(), raw.con_cones.end());
   SparseMatrix Aext(m + n, n);
   Aext.setFromTriplets(ext.begin(), ext.end());
+  Vector q = Vector::Zero(n);
+  for (const auto& [j, v] : raw.obja) q[j] += v;
+  if (raw.maximize) q = -q;
+  const std::vector<Epigraph> epi = options.recover_quadratic_objective
+                                        ? find_epigraphs(raw, Aext, bext, q)
+                                        : std::vector<Epigraph>{};
+  for (size_t k = 0, e = 0; k < raw.con_cones.size(); ++k) {
+    if (e < epi.size() && epi[e].cone == k) {
+      ++e;  // replaced by P (recover_quadratic)
+    } else {
+      cones.push_back(raw.con_cones[k]);
+    }
+  }
 
   const Selection sel = select_rows(cones, m + n);
 
   Problem p;
   p.P.resize(n, n);
-  p.q = Vector::Zero(n);
-  for (const auto& [j, v] : raw.obja) p.q[j] += v;
-  p.objective_offset = raw.objb;
-  if (raw.maximize) p.q = -p.q, p.objective_offset = -p.objective_offset;
+  p.q = q;
+  p.objective_offset = raw.maximize ? -raw.objb : raw.objb;
   p.G = sel.S * Aext;
   p.h = -(sel.S * bext);
   p.A = sel.E * Aext;
@@ -376,12 +472,16 @@ Problem build_problem(const RawCbf& raw, CbfInfo* info) {
   p.A.makeCompressed();
   p.cones.nonneg = sel.nonneg;
   p.cones.soc = sel.soc;
+  if (!epi.empty()) recover_quadratic(epi, raw, Aext, bext, &p);
   if (info != nullptr) {
     info->version = raw.version;
     info->maximize = raw.maximize;
     info->num_variables = n;
     info->num_constraints = m;
     info->num_rotated = sel.rotated;
+    info->epigraph_variables.clear();
+    for (const Epigraph& e : epi) info->epigraph_variables.push_back(e.w);
+    std::sort(info->epigraph_variables.begin(), info->epigraph_variables.end());
   }
   return p;
 }
@@ -569,7 +669,10 @@ Expected<std::string> format_cbf(const Problem& problem) {
   return ok();
 }
 
-Expected<Problem> parse_cbf(std::string_view text, const std::string& source_name, CbfInfo* info) {
+Expected<Problem> parse_cbf(std::string_view text,
+                            const std::string& source_name,
+                            CbfInfo* info,
+                            const CbfReadOptions& options) {
   RawCbf raw;
   if (::bdflat::Status s = parse_raw(text, source_name, &raw); !s) return s.error();
   for (auto* list : {&raw.var_cones, &raw.con_cones}) {
@@ -577,14 +680,14 @@ Expected<Problem> parse_cbf(std::string_view text, const std::string& source_nam
       if (c.kind == ConeKind::kQuad && c.dim == 1) c.kind = ConeKind::kNonneg;
     }
   }
-  Problem p = build_problem(raw, info);
+  Problem p = build_problem(raw, options, info);
   if (::bdflat::Status s = p.validate(); !s) {
     return make_error(ErrorCode::kParse, source_name + ": " + s.error().message);
   }
   return p;
 }
 
-Expected<Problem> read_cbf(const std::string& path, CbfInfo* info) {
+Expected<Problem> read_cbf(const std::string& path, CbfInfo* info, const CbfReadOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     return make_error(ErrorCode::kIo, path + ": is a directory, not a file");
@@ -598,7 +701,7 @@ Expected<Problem> read_cbf(const std::string& path, CbfInfo* info) {
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) return make_error(ErrorCode::kIo, path + ": read error");
-  return parse_cbf(text, path, info);
+  return parse_cbf(text, path, info, options);
 }
 
 }  // namespace bdflat::ipm

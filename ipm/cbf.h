@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ipm/problem.h"
 #include "kernels/expected.h"
@@ -20,7 +21,23 @@ struct CbfInfo {
   bool maximize = false;        // OBJSENSE MAX: the Problem minimizes -g_obj (q, offset negated)
   int64_t num_variables = 0;    // scalar CBF variables (== Problem::num_variables())
   int64_t num_constraints = 0;  // scalar CBF constraint rows (before mapping)
-  int32_t num_rotated = 0;      // QR cones mapped onto Q (see read_cbf)
+  int32_t num_rotated = 0;      // QR cones mapped onto Q (see read_cbf; not those read as P)
+  // Variables of the file (0-based, ascending) that were epigraphs of a quadratic objective
+  // and are not in the Problem (CbfReadOptions::recover_quadratic_objective); the Problem's
+  // variables are the file's others, in order. Empty: the Problem has the file's variables.
+  std::vector<int64_t> epigraph_variables;
+};
+
+struct CbfReadOptions {
+  // Recognize the epigraph of a convex quadratic — a QR cone (α·w, β, z), α, β > 0, over a
+  // free variable w that appears in no other row and has a positive cost c — and read it as
+  // the objective term c/(2αβ)·||z||² (into P, q and the offset) without w and the cone.
+  // Exact at every optimum (the cone is tight there); the form write_cbf gives P != 0, so
+  // write -> read returns P (to rounding of its factor) and the IPM solves the problem the
+  // writer had: our normal-equation blocks are dense per cone, and the epigraph cone of a
+  // quadratic over all n variables would need n² of them (an SCP subproblem at 100K faces:
+  // 145K edges). false: the epigraph problem as written (n + 1 variables, P = 0).
+  bool recover_quadratic_objective = true;
 };
 
 // Writes `problem` as CBF v3: VAR "F n"; CON lists the nonnegative rows of G as one L+
@@ -30,8 +47,9 @@ struct CbfInfo {
 // (index n), objective w + q'x, and  ½x'Px <= w  as the rotated cone
 // (w, 1, F'x) ∈ QR^{r+2} (2·w·1 >= ||F'x||²) with P = F F' (sparse Cholesky on the
 // variables with P_jj != 0, dense pivoted LDL' fallback for singular PSD P up to 4000
-// such variables). Reading that file back gives the epigraph problem: n+1 variables,
-// P = 0, same optimal value. Fails (kInvalidArgument) if P is not PSD or the problem
+// such variables). Reading that file back gives P again (CbfReadOptions), or with
+// recover_quadratic_objective off the epigraph problem: n+1 variables, P = 0, same optimal
+// value. Fails (kInvalidArgument) if P is not PSD or the problem
 // is invalid, (kIo) if the file cannot be written.
 ::bdflat::Status write_cbf(const Problem& problem, const std::string& path);
 [[nodiscard]] Expected<std::string> format_cbf(const Problem& problem);
@@ -47,12 +65,16 @@ struct CbfInfo {
 //  * row order in the Problem: all nonnegative rows first, then the SOC blocks; each
 //    group in file order, variable cones before constraint cones.
 //  * duplicate coordinates are summed. MAX negates q and the offset.
+//  * epigraphs of convex quadratics become P (CbfReadOptions), their variables removed.
 // Errors (kParse) name "<source>:<line>": unknown or unsupported keyword, duplicate
 // keyword, bad cone name or dimension, counts or dims that do not sum, indices out of
 // range, malformed numbers, truncated file; (kIo) when the file cannot be read.
-[[nodiscard]] Expected<Problem> read_cbf(const std::string& path, CbfInfo* info = nullptr);
+[[nodiscard]] Expected<Problem> read_cbf(const std::string& path,
+                                         CbfInfo* info = nullptr,
+                                         const CbfReadOptions& options = {});
 [[nodiscard]] Expected<Problem> parse_cbf(std::string_view text,
                                           const std::string& source_name,
-                                          CbfInfo* info = nullptr);
+                                          CbfInfo* info = nullptr,
+                                          const CbfReadOptions& options = {});
 
 }  // namespace bdflat::ipm

@@ -65,7 +65,7 @@ void KktSystem::split_variables(const Problem& p) {
 }
 
 // Blocks: one per orthant row, one per SOC, each with the sorted columns its rows touch.
-void KktSystem::build_blocks(const Problem& p) {
+::bdflat::Status KktSystem::build_blocks(const Problem& p) {
   blocks_.clear();
   block_of_row_.assign(static_cast<size_t>(m_), -1);  // -1: unreduced row (qd_)
   for (int32_t i = 0; i < K_.nonneg(); ++i) {
@@ -90,11 +90,34 @@ void KktSystem::build_blocks(const Problem& p) {
     B.ncols = static_cast<int32_t>(static_cast<int64_t>(cols_.size()) - B.col0);
     B.g0 = g0;
     B.c0 = c0;
-    g0 += static_cast<int64_t>(B.rows) * B.ncols;
-    c0 += static_cast<int64_t>(B.ncols) * (B.ncols + 1) / 2;
+    const int64_t g = static_cast<int64_t>(B.rows) * B.ncols,
+                  c = static_cast<int64_t>(B.ncols) * (B.ncols + 1) / 2;
+    // Each block holds its rows of G densely over the variables they touch, and adds all
+    // their pairs to H (a pattern pair of 8 bytes, a gather target of 8, a value of 8):
+    // checked before any of it is allocated, like the border (Settings::max_dense_border_mib).
+    if (const double mib =
+            (8.0 * static_cast<double>(g) + 24.0 * static_cast<double>(c)) / (1024.0 * 1024.0);
+        mib > settings_.max_dense_border_mib) {
+      return make_error(
+          ErrorCode::kInvalidArgument,
+          (B.soc >= 0
+               ? "second-order cone " + std::to_string(B.soc) + " (rows " + std::to_string(B.row0) +
+                     "..., dimension " + std::to_string(B.rows) + ")"
+               : std::string("a nonnegative row")) +
+              " couples " + std::to_string(B.ncols) +
+              " variables: its dense block of the KKT "
+              "matrix needs " +
+              std::to_string(static_cast<int64_t>(mib)) + " MiB (limit max_dense_border_mib " +
+              std::to_string(static_cast<int64_t>(settings_.max_dense_border_mib)) +
+              "); the IPM forms each cone's block densely, so pose a large cone such as the "
+              "epigraph of a quadratic objective through P");
+    }
+    g0 += g;
+    c0 += c;
   }
   gloc_.assign(static_cast<size_t>(g0), 0.0);
   num_block_contrib_ = c0;
+  return ::bdflat::ok();
 }
 
 // Pattern of H_ss: sparse-sparse pairs of every block and of P.
@@ -174,7 +197,7 @@ void KktSystem::build_gather_map(const Problem& p) {
             std::to_string(static_cast<int64_t>(s.max_dense_border_mib)) +
             "): the IPM keeps equality rows dense, pose most of them as inequalities");
   }
-  build_blocks(p);
+  if (::bdflat::Status st = build_blocks(p); !st) return st;
   build_pattern(p);
   build_gather_map(p);
   if (qd_) build_quasidefinite_pattern();

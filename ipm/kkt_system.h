@@ -96,9 +96,9 @@ class KktSystem {
     int64_t g0;  // into gloc_ (rows x ncols, column-major)
     int64_t c0;  // into contrib_ (ncols (ncols+1)/2 upper pairs)
   };
-  int64_t target_of(int32_t ja, int32_t jc) const;  // ja <= jc global columns
-  void split_variables(const Problem& p);           // dense-column detection
-  void build_blocks(const Problem& p);
+  int64_t target_of(int32_t ja, int32_t jc) const;                // ja <= jc global columns
+  void split_variables(const Problem& p);                         // dense-column detection
+  [[nodiscard]] ::bdflat::Status build_blocks(const Problem& p);  // refuses too large blocks
   void build_pattern(const Problem& p);
   void build_gather_map(const Problem& p);
   bool choose_quasidefinite() const;  // resolves settings_.kkt_method

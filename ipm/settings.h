@@ -105,6 +105,9 @@ struct Settings {
   // refuses a problem whose border needs more than this many MiB with a clear error instead
   // of failing inside an allocation (an SCP subproblem with one curvature equality per vertex,
   // variants::BuilderSettings::hard_curvature: 63 GiB at 106K faces, 53K rows of A).
+  // The same limit holds for each cone's dense block (kkt_setup.cpp, build_blocks): a cone
+  // of d rows over c variables needs about 8·(d·c + 1.5·c²) bytes (a QR cone over the
+  // 145K edges of a 100K-face mesh: 400 GiB).
   double max_dense_border_mib = 4096;
   // --- data scaling ---
   // Ruiz passes on [P A' G'; A; G] (0 = off). Off by default: measured on SCP subproblem

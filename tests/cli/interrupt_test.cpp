@@ -141,10 +141,8 @@ TEST_CASE("cli.interrupt.socp_stops_at_the_next_ipm_iteration") {
   const fs::path mesh = scratch("socp_torus.obj");
   write_torus(mesh, 160, 80);
   const std::string prefix = scratch("socp_sub").string();
-  // Without the proximal term: CBF has no quadratic objective, so a dump with one writes its P
-  // as a rotated cone of dimension |E| + 2, which the replay needs minutes to start on.
   REQUIRE(run(kExe + " param " + mesh.string() + " -o " + scratch("socp_uv.obj").string() +
-              " --max-iterations 1 --quiet --proximal-weight 0 --dump-socp " + prefix) != -1);
+              " --max-iterations 1 --quiet --dump-socp " + prefix) != -1);
   const std::string cbf = prefix + "1.cbf";
   REQUIRE(fs::exists(cbf));
   const std::string log = scratch("socp_int.log").string();

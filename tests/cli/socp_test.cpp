@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/cli_support.h"
+
 namespace {
 
 struct Run {
@@ -101,4 +103,29 @@ TEST_CASE("cli.socp.usage_errors") {
   const Run help = run_socp("--help");
   CHECK(help.exit_code == 0);
   CHECK(help.out.find("usage: bdflat socp") != std::string::npos);
+}
+
+TEST_CASE("cli.socp.replays_a_dump_with_the_proximal_term") {
+  // param --dump-socp writes the default subproblem's proximal term ½ρ·Σ c_e y_e² as the
+  // epigraph QR cone over all edges; the replay reads it back as P (one epigraph, P != 0) and
+  // solves it, with the variables of the dump without the term (--proximal-weight 0).
+  namespace ct = bdflat::cli_test;
+  const std::string mesh = ct::scratch_file("socp_torus.obj");
+  ct::write_torus(mesh, 30, 15);  // not flat at the start: SCP iteration 1 is dumped
+  auto dump = [&](const std::string& name, const std::string& extra) {
+    const std::string prefix = ct::scratch_file(name);
+    REQUIRE(ct::run(ct::kExe + " param " + mesh + " -o " + ct::scratch_file(name + ".obj") +
+                    " --max-iterations 1 --quiet " + extra + " --dump-socp " + prefix) != -1);
+    const Run r = run_socp(prefix + "1.cbf --json");
+    REQUIRE_MESSAGE(r.exit_code == 0, r.out);
+    return nlohmann::json::parse(r.out);
+  };
+  const nlohmann::json with = dump("prox", ""), without = dump("noprox", "--proximal-weight 0");
+  CHECK(with["status"] == "solved");
+  CHECK(with["size"]["quadratic_epigraphs_read_as_P"] == 1);
+  CHECK(with["size"]["nnz_P"].get<int64_t>() > 0);
+  CHECK(without["size"]["quadratic_epigraphs_read_as_P"] == 0);
+  CHECK(without["size"]["nnz_P"] == 0);
+  CHECK(with["size"]["n"] == without["size"]["n"]);
+  CHECK(with["size"]["soc"] == without["size"]["soc"]);
 }

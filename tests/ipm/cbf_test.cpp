@@ -175,6 +175,7 @@ TEST_CASE("ipm.cbf.hand_written_mapping") {
   REQUIRE_MESSAGE(p.has_value(), p.error().message);
   CHECK(info.maximize);
   CHECK(info.num_rotated == 1);
+  CHECK(info.epigraph_variables.empty());        // y is also in the L= row: no epigraph
   CHECK(p->q == Eigen::Vector4d(-1, -1, 0, 0));  // MAX negates
   CHECK(p->objective_offset == -3.0);
   // Nonnegative rows: z >= 0 (variable cone first), then the L- row negated.
@@ -239,8 +240,10 @@ TEST_CASE("ipm.cbf.epigraph_of_quadratic_objective") {
     const ipm::Problem p = random_problem(seed, /*with_quadratic=*/true);
     auto text = ipm::format_cbf(p);
     REQUIRE_MESSAGE(text.has_value(), text.error().message);
-    auto back = ipm::parse_cbf(*text, "epi.cbf");
+    ipm::CbfInfo info;
+    auto back = ipm::parse_cbf(*text, "epi.cbf", &info, {.recover_quadratic_objective = false});
     REQUIRE_MESSAGE(back.has_value(), back.error().message);
+    CHECK(info.epigraph_variables.empty());
     const int32_t n = p.num_variables();
     REQUIRE(back->num_variables() == n + 1);
     CHECK(back->q.head(n) == p.q);
@@ -260,6 +263,33 @@ TEST_CASE("ipm.cbf.epigraph_of_quadratic_objective") {
     CHECK(c[0] * c[0] - c.tail(d - 1).squaredNorm() ==
           doctest::Approx(0).epsilon(1e-12).scale(1 + c[0] * c[0]));
     CHECK(c[0] >= 0);
+  }
+}
+
+TEST_CASE("ipm.cbf.quadratic_objective_read_back_as_p") {
+  // write -> read with the default options: P comes back (to the rounding of its factor F,
+  // P = F F'), everything else bit for bit, and the epigraph variable w = n is reported.
+  for (uint32_t seed = 40; seed < 46; ++seed) {
+    CAPTURE(seed);
+    const ipm::Problem p = random_problem(seed, /*with_quadratic=*/true);
+    ipm::CbfInfo info;
+    auto back = ipm::parse_cbf(*ipm::format_cbf(p), "epi.cbf", &info);
+    REQUIRE_MESSAGE(back.has_value(), back.error().message);
+    const int32_t n = p.num_variables();
+    REQUIRE(back->num_variables() == n);
+    CHECK(info.epigraph_variables == std::vector<int64_t>{n});
+    CHECK(info.num_rotated == 0);  // the QR cone became P, not an SOC
+    const Eigen::MatrixXd P0(p.P), P1(back->P);
+    CHECK(P1.triangularView<Eigen::StrictlyLower>().toDenseMatrix().isZero(0));
+    CHECK((P1 - P0).cwiseAbs().maxCoeff() <= 1e-13 * P0.cwiseAbs().maxCoeff());
+    CHECK(back->q == p.q);
+    CHECK(back->h == p.h);
+    CHECK(back->b == p.b);
+    CHECK(back->cones.nonneg == p.cones.nonneg);
+    CHECK(back->cones.soc == p.cones.soc);
+    CHECK(back->objective_offset == p.objective_offset);
+    CHECK(Eigen::MatrixXd(back->G) == Eigen::MatrixXd(p.G));
+    CHECK(Eigen::MatrixXd(back->A) == Eigen::MatrixXd(p.A));
   }
 }
 
@@ -498,4 +528,44 @@ TEST_CASE("ipm.cbf.epigraph_problem_has_the_same_optimum") {
     // x is unique (P >= 0.1 I); the tolerance allows reduced-accuracy (almost solved) exits.
     CHECK((b.x.head(n) - a.x).norm() <= 2e-3 * (1 + a.x.norm()));
   }
+}
+
+// min x0 + c·w  s.t.  (2w, 0.5, x0 - 1, x1 + 2) ∈ QR (2·2w·0.5 >= (x0-1)² + (x1+2)²),
+// x1 >= 0; the variables x0, w, x1 (w in the middle). With c = 3 the epigraph is the term
+// 3/(2·2·0.5)·||z||² = 1.5·((x0-1)² + (x1+2)²): P = 3 I, q = (1 - 3, 6), offset 7.5 on
+// (x0, x1), optimum x = (2/3, 0), value 2/3 + 1.5·(1/9 + 4) = 41/6.
+std::string general_epigraph(double c) {
+  return "VER\n3\nOBJSENSE\nMIN\nVAR\n3 2\nF 2\nL+ 1\nCON\n4 1\nQR 4\n"
+         "OBJACOORD\n2\n0 1\n1 " +
+         std::to_string(c) + "\nACOORD\n3\n0 1 2\n2 0 1\n3 2 1\nBCOORD\n3\n1 0.5\n2 -1\n3 2\n";
+}
+
+TEST_CASE("ipm.cbf.general_epigraph_is_recovered") {
+  ipm::CbfInfo info;
+  auto p = ipm::parse_cbf(general_epigraph(3), "general.cbf", &info);
+  REQUIRE_MESSAGE(p.has_value(), p.error().message);
+  CHECK(info.epigraph_variables == std::vector<int64_t>{1});
+  REQUIRE(p->num_variables() == 2);
+  CHECK(Eigen::MatrixXd(p->P).isApprox(3.0 * Eigen::Matrix2d::Identity(), 1e-15));
+  CHECK((p->q - Eigen::Vector2d(-2, 6)).norm() <= 1e-14);
+  CHECK(p->objective_offset == doctest::Approx(7.5).epsilon(1e-15));
+  CHECK(p->cones.nonneg == 1);  // x1 >= 0 is all that is left
+  CHECK(p->cones.soc.empty());
+  const ipm::Result a = solve(*p);
+  CHECK(a.pcost + p->objective_offset == doctest::Approx(41.0 / 6).epsilon(1e-7));
+  CHECK(a.x[0] == doctest::Approx(2.0 / 3).epsilon(1e-6));
+  // The epigraph form as written has the same optimum (an independent path: a QR cone).
+  auto e = ipm::parse_cbf(general_epigraph(3), "general.cbf", nullptr,
+                          {.recover_quadratic_objective = false});
+  REQUIRE(e.has_value());
+  REQUIRE(e->num_variables() == 3);
+  const ipm::Result b = solve(*e);
+  CHECK(b.pcost + e->objective_offset == doctest::Approx(41.0 / 6).epsilon(1e-7));
+  // A cost <= 0 on w is no epigraph (w would not sit on the cone boundary): left as written.
+  ipm::CbfInfo info2;
+  auto neg = ipm::parse_cbf(general_epigraph(-3), "neg.cbf", &info2);
+  REQUIRE(neg.has_value());
+  CHECK(info2.epigraph_variables.empty());
+  CHECK(neg->num_variables() == 3);
+  CHECK(neg->cones.soc == std::vector<int32_t>{4});
 }

@@ -246,6 +246,27 @@ TEST_CASE("ipm.dense_border_limit_is_a_clear_error") {
   CHECK_FALSE(s.validate().has_value());
 }
 
+TEST_CASE("ipm.large_cone_block_is_a_clear_error") {
+  // One SOC of dimension 400 over 400 variables: its dense block needs 8·(400·400 +
+  // 3·400·401/2) bytes (~3 MiB); with a 1 MiB limit setup() names the cone and the setting
+  // instead of allocating it, and with the default limit the same problem is solved.
+  std::mt19937 rng(11);
+  const Problem p = test::random_socp(400, 0, {400}, 0, false, 1.0, rng);
+  Settings s;
+  s.max_dense_border_mib = 1;
+  Solver small(s);
+  auto r = small.solve(p);
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error().code == bdflat::ErrorCode::kInvalidArgument);
+  CHECK(r.error().message.find("second-order cone 0") != std::string::npos);
+  CHECK(r.error().message.find("couples 400 variables") != std::string::npos);
+  CHECK(r.error().message.find("max_dense_border_mib") != std::string::npos);
+  Solver solver;
+  auto ok = solver.solve(p);
+  REQUIRE(ok);
+  CHECK(ok->status == Status::kSolved);
+}
+
 TEST_CASE("ipm.should_stop_ends_the_solve") {
   // The LP of ipm.known.lp; the hook is asked once per iteration and answers true on its
   // third call: the solve ends there as kMaxTime with the hook named, not solved.

@@ -22,7 +22,8 @@ constexpr const char* kUsage =
     "usage: bdflat socp FILE.cbf [--json] [--tol X] [--max-iter N] [--threads N] [--kkt M]\n"
     "       [--equilibrate N] [--verbose]\n"
     "  Solves the conic program in FILE.cbf (CBF v1-3: F, L+, L-, L=, Q, QR cones) with the\n"
-    "  bdflat interior-point solver.\n"
+    "  bdflat interior-point solver. A QR cone that is the epigraph of a convex quadratic\n"
+    "  objective (as param --dump-socp writes the proximal term) is solved as that quadratic.\n"
     "  --json        print one JSON object (status, pcost, dcost, objective, iterations,\n"
     "                seconds, residuals, timings, per-iteration log) instead of text\n"
     "  --tol X       feasibility and gap tolerances (abs and rel), default 1e-8\n"
@@ -90,10 +91,16 @@ nlohmann::json to_json(const std::string& path,
   j["iterations"] = r.iterations;
   j["seconds"] = r.timings.total_s;
   j["residuals"] = {{"pres", r.pres}, {"dres", r.dres}, {"gap", r.gap}};
-  j["size"] = {{"n", p.num_variables()},    {"m", p.G.rows()},
-               {"p", p.A.rows()},           {"nonneg", p.cones.nonneg},
-               {"soc", p.cones.soc.size()}, {"nnz_G", p.G.nonZeros()},
-               {"nnz_A", p.A.nonZeros()},   {"rotated_cones_mapped", info.num_rotated}};
+  j["size"] = {{"n", p.num_variables()},
+               {"m", p.G.rows()},
+               {"p", p.A.rows()},
+               {"nonneg", p.cones.nonneg},
+               {"soc", p.cones.soc.size()},
+               {"nnz_G", p.G.nonZeros()},
+               {"nnz_A", p.A.nonZeros()},
+               {"rotated_cones_mapped", info.num_rotated},
+               {"nnz_P", p.P.nonZeros()},
+               {"quadratic_epigraphs_read_as_P", info.epigraph_variables.size()}};
   const ipm::Timings& t = r.timings;
   j["timings"] = {{"setup_s", t.setup_s},
                   {"analyze_s", t.analyze_s},
@@ -138,6 +145,10 @@ void print_text(const std::string& path,
   std::printf("size        n = %d, m = %lld (%d orthant rows, %zu SOCs), p = %lld\n",
               p.num_variables(), static_cast<long long>(p.G.rows()), p.cones.nonneg,
               p.cones.soc.size(), static_cast<long long>(p.A.rows()));
+  if (!info.epigraph_variables.empty()) {
+    std::printf("quadratic   %zu epigraph cone(s) read as P (%lld nonzeros)\n",
+                info.epigraph_variables.size(), static_cast<long long>(p.P.nonZeros()));
+  }
   std::printf("status      %s\n", ipm::to_string(r.status));
   std::printf("objective   %.10g (%s)\n", info.maximize ? -(r.pcost + off) : r.pcost + off,
               info.maximize ? "MAX" : "MIN");
