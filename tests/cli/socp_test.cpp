@@ -52,6 +52,24 @@ TEST_CASE("cli.socp.feasible_json_objective") {
   CHECK(j["size"]["rotated_cones_mapped"] == 1);
 }
 
+TEST_CASE("cli.socp.quadratic_epigraph_known_optimum") {
+  // The QR cone over w is read back as the quadratic 1.5((x0 - 1)² + (x1 + 2)²): n = 2,
+  // P = 3 I, and the optimum 41/6 of the file (tests/data/cbf/README.md).
+  const Run r = run_socp(data("quadratic_epigraph.cbf") + " --json");
+  CAPTURE(r.out);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["status"] == "solved");
+  CHECK(j["objective"].get<double>() == doctest::Approx(41.0 / 6).epsilon(1e-7));
+  CHECK(j["size"]["n"] == 2);
+  CHECK(j["size"]["nnz_P"] == 2);
+  CHECK(j["size"]["soc"] == 0);
+  CHECK(j["size"]["quadratic_epigraphs_read_as_P"] == 1);
+  CHECK(j["size"]["rotated_cones_mapped"] == 0);
+  const Run text = run_socp(data("quadratic_epigraph.cbf"));
+  CHECK(text.out.find("1 epigraph cone(s) read as P (2 nonzeros)") != std::string::npos);
+}
+
 TEST_CASE("cli.socp.minimal_text_output") {
   const Run r = run_socp(data("minimal.cbf") + " --tol 1e-9 --max-iter 50");
   CAPTURE(r.out);
