@@ -150,8 +150,7 @@ std::vector<int32_t> KktSystem::solve_many(const std::vector<KktVectors>& rhs,
     std::vector<size_t> cols;
     std::vector<const KktVectors*> er;
     for (size_t c = 0; c < k; ++c) {
-      if (active[c] && steps[c] < limit[c] &&
-          err[c] > settings_.refine_abstol + settings_.refine_reltol * rnorm[c]) {
+      if (active[c] && steps[c] < limit[c] && err[c] > refine_abstol_ + refine_reltol_ * rnorm[c]) {
         cols.push_back(c);
         er.push_back(&err_v[c]);
       } else {

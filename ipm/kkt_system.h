@@ -66,6 +66,12 @@ class KktSystem {
                                   std::vector<KktVectors>& sol,
                                   const std::vector<int32_t>& max_refine,
                                   Timings& t);
+  // The refinement stopping test of the next solves: ||res|| <= abstol + reltol ||rhs||
+  // (Settings::refine_tol_factor: the solver loosens it for loose stopping rules).
+  void set_refine_tolerance(double reltol, double abstol) {
+    refine_reltol_ = reltol;
+    refine_abstol_ = abstol;
+  }
 
   [[nodiscard]] int32_t num_dense_columns() const noexcept {
     return static_cast<int32_t>(dense_.size());
@@ -137,6 +143,7 @@ class KktSystem {
                 KktVectors& e) const;
 
   Settings settings_;
+  double refine_reltol_ = 1e-10, refine_abstol_ = 1e-10;  // set_refine_tolerance
   ConeSet K_;
   int32_t n_ = 0, m_ = 0, p_ = 0, ns_ = 0;
   bool qd_ = false;                    // quasidefinite variant

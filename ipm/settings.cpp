@@ -94,6 +94,8 @@ const char* to_string(StartPoint p) noexcept {
   if (!(refine_reltol >= 0.0) || !(refine_abstol >= 0.0))
     return bad("refine_reltol/refine_abstol", "must be >= 0");
   if (!(refine_stop_ratio >= 1.0)) return bad("refine_stop_ratio", "must be >= 1");
+  if (!(refine_tol_factor >= 0.0) || !std::isfinite(refine_tol_factor))
+    return bad("refine_tol_factor", "must be >= 0 and finite");
   if (max_iter < 1) return bad("max_iter", "must be >= 1");
   if (max_factor_retries < 0) return bad("max_factor_retries", "must be >= 0");
   if (refine_max_iter < 0) return bad("refine_max_iter", "must be >= 0");

@@ -83,12 +83,20 @@ struct Settings {
   double dynamic_shift_growth = 100.0;  // beta *= growth on each further failure
   int32_t max_factor_retries = 6;       // refactorizations with larger shift before kNumericalError
   int32_t refine_max_iter = 10;         // iterative refinement steps on the unreduced KKT residual
-  bool refine_affine = true;       // refine the predictor direction too (false saves ~1 solve per
-                                   //   iteration; one seeded random test then ends kAlmostSolved)
-  double refine_reltol = 1e-10;    // stop when ||res|| <= reltol * ||rhs|| (+ abstol); 1e-13
-                                   //   cost 30% more solves for the same iterates (V1, 10K-30K)
-  double refine_abstol = 1e-10;    // absolute part of the refinement stopping test
-  double refine_stop_ratio = 5.0;  // stop when the residual falls by less than this factor
+  bool refine_affine = true;     // refine the predictor direction too (false saves ~1 solve per
+                                 //   iteration; one seeded random test then ends kAlmostSolved)
+  double refine_reltol = 1e-10;  // stop when ||res|| <= reltol * ||rhs|| (+ abstol); 1e-13
+                                 //   cost 30% more solves for the same iterates (V1, 10K-30K)
+  double refine_abstol = 1e-10;  // absolute part of the refinement stopping test
+  // Both are raised to refine_tol_factor x min(tol_gap_rel, tol_feas) when that is larger: a
+  // solve to 1e-4 (an early SCP subproblem) needs its directions to ~1e-8, not 1e-10. Measured
+  // (bench/RESULTS.md, "Session 20"): horse.ply's 100K subproblems at 1e-4, sparse solves
+  // 234 -> 179 and 365 -> 265 at the same IPM iterations; its whole run (2 threads) 85.7-89.3 s
+  // -> 71.9-72.4 s, SCP iterations median 5.7-6.0 -> 5.0 s, same 13 iterations and max √τ; the
+  // 44 shared models (V1) within -1.9%..+0.7% of max √τ. 0: the fixed tolerances above. Solves
+  // at the default 1e-8 are unchanged.
+  double refine_tol_factor = 1e-4;
+  double refine_stop_ratio = 5.0;           // stop when the residual falls by less than this factor
   KktMethod kkt_method = KktMethod::kAuto;  // KKT factorization (kAuto: kkt_quasidefinite.cpp)
   int32_t unreduced_row_min_nnz = 4;        // quasidefinite: orthant rows with >= this many
                                             // sparse entries stay unreduced (grouped)

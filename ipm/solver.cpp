@@ -56,6 +56,11 @@ namespace bdflat::ipm {
       return make_error(ErrorCode::kInternal, "KKT row grouping does not hold for its own data");
     }
   }
+  // The stopping rules may have changed since the setup (set_stopping_rules).
+  const double loose =
+      settings.refine_tol_factor * std::min(settings.tol_gap_rel, settings.tol_feas);
+  kkt.set_refine_tolerance(std::max(settings.refine_reltol, loose),
+                           std::max(settings.refine_abstol, loose));
   timings->setup_s += timer.seconds() - (analyzed ? timings->analyze_s : 0.0);
   return ::bdflat::ok();
 }

@@ -67,6 +67,39 @@ TEST_CASE("ipm.synthetic.centrality_correctors_shorten_the_run") {
   CHECK(r1->iterations < r0->iterations);
 }
 
+// At tolerance 1e-4 the refinement stops at 1e-8 (Settings::refine_tol_factor 1e-4) instead of
+// the fixed 1e-10: fewer sparse solves, and the result still meets the 1e-4 rules by an
+// independent KKT check of the returned point.
+TEST_CASE("ipm.synthetic.refinement_follows_loose_stopping_rules") {
+  bench::SyntheticSettings ss;
+  ss.triangles = 2000;
+  const Problem p = bench::make_synthetic_socp(ss);
+  Settings loose;
+  loose.tol_gap_abs = loose.tol_gap_rel = loose.tol_feas = 1e-4;
+  Settings fixed = loose;
+  fixed.refine_tol_factor = 0;
+  auto ra = Solver(loose).solve(p);
+  auto rb = Solver(fixed).solve(p);
+  REQUIRE(ra.has_value());
+  REQUIRE(rb.has_value());
+  REQUIRE(ra->status == Status::kSolved);
+  REQUIRE(rb->status == Status::kSolved);
+  MESSAGE("sparse solves: fixed " << rb->timings.sparse_solves << ", loose "
+                                  << ra->timings.sparse_solves);
+  CHECK(ra->timings.sparse_solves < rb->timings.sparse_solves);
+  const auto k = test::check_kkt(p, *ra);
+  const double scale = 1.0 + ra->x.lpNorm<Eigen::Infinity>() + ra->z.lpNorm<Eigen::Infinity>();
+  CHECK(k.pres <= 1e-4 * scale);
+  CHECK(k.dres <= 1e-4 * scale);
+  CHECK(k.cone_s <= 1e-12);
+  CHECK(k.cone_z <= 1e-12);
+  CHECK(k.gap <= 1e-4 * (1.0 + std::abs(k.pcost)));
+  CHECK(ra->pcost == doctest::Approx(rb->pcost).epsilon(1e-3));
+  Settings bad;
+  bad.refine_tol_factor = -1;
+  CHECK_FALSE(bad.validate().has_value());
+}
+
 TEST_CASE("ipm.synthetic.dense_column_with_equalities") {
   const Settings kkt = test::kkt_method_subcase();
   // min t + q'x  s.t. (t + 2, x_i - x_{i+1} - d_i, x_i) in Q^3 for all i,  sum x = 1, x_0 = x_5.
