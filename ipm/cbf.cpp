@@ -357,6 +357,10 @@ std::vector<Epigraph> find_epigraphs(const RawCbf& raw,
                                      const Vector& bext,
                                      const Vector& q) {
   std::vector<Epigraph> found;
+  if (std::none_of(raw.con_cones.begin(), raw.con_cones.end(),
+                   [](const ConeSpec& c) { return c.kind == ConeKind::kRotQuad && c.dim >= 3; })) {
+    return found;  // no candidate: no row-major copy of A
+  }
   const RowMajor rows = Aext;  // only the constraint rows (< m) are read
   auto free_variable = [&](int64_t j) {
     for (const ConeSpec& c : raw.var_cones) {

@@ -172,6 +172,7 @@ void KktSystem::build_gather_map(const Problem& p) {
                                   const Settings& s,
                                   Timings& t) {
   settings_ = s;
+  set_refine_tolerance(s.refine_reltol, s.refine_abstol);
   K_ = K;
   n_ = p.num_variables();
   m_ = static_cast<int32_t>(p.G.rows());

@@ -143,7 +143,7 @@ class KktSystem {
                 KktVectors& e) const;
 
   Settings settings_;
-  double refine_reltol_ = 1e-10, refine_abstol_ = 1e-10;  // set_refine_tolerance
+  double refine_reltol_ = 0, refine_abstol_ = 0;  // setup(): the Settings'; set_refine_tolerance
   ConeSet K_;
   int32_t n_ = 0, m_ = 0, p_ = 0, ns_ = 0;
   bool qd_ = false;                    // quasidefinite variant
