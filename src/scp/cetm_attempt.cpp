@@ -71,13 +71,11 @@ bool Loop::try_finishers() {
   const IterationRecord* last = sum.history.empty() ? nullptr : &sum.history.back();
   const bool stalled =
       last != nullptr && !last->is_cetm() && last->step > 0.0 && last->step <= s.cetm_stall_step;
-  if (s.use_least_change && err < least_change_gate && sum.iterations >= s.cetm_min_iterations &&
-      energy_settled()) {
+  if (s.use_least_change && err < least_change_gate && energy_settled()) {
     if (try_least_change()) return true;
     least_change_gate = err;  // again once an SCP step has lowered the error
   }
-  if (s.use_cetm && (err < cetm_gate || (stalled && err < stall_gate)) &&
-      sum.iterations >= s.cetm_min_iterations) {
+  if (s.use_cetm && (err < cetm_gate || (stalled && err < stall_gate))) {
     if (try_cetm()) return true;
     cetm_gate = stall_gate = err * s.cetm_retry_factor;
   }

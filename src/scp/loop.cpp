@@ -116,22 +116,11 @@ bool Loop::usable(const ipm::Result& r, const ipm::Settings& is) {
          (converged || near) && r.x.allFinite();
 }
 
-// A loose point e* that had to be pulled into the bounds is a search direction only if
-// the pull kept loose_pull_keep_min of the decrease the linear model predicts at the raw
-// point: err − model(e*) >= keep·(err − model(raw)) (Settings::loose_pull_keep_min);
-// otherwise the subproblem is solved exactly. NaN (no model) fails.
-bool Loop::trusted_pull(double model_raw, double model_pulled) const {
-  if (s.loose_pull_keep_min == -std::numeric_limits<double>::infinity()) return true;
-  return err - model_pulled >= s.loose_pull_keep_min * (err - model_raw) && model_raw < err;
-}
-
 // Halving line search [§7.2]: e_l + s(e* − e_l), s = 1, ½, ¼, …, the first trial that is a
 // metric inside the bounds and lowers ‖K − K0‖∞. Returns whether a step was accepted.
 // (Measured and dropped: halving on while the error falls and taking the best s gives
 // 2x fewer SCP iterations but up to 2% higher max √τ: the slow phase is where E drops.)
-// A trial whose energy exceeds max_energy_growth·max(E(e_l), energy_floor) is rejected.
 bool Loop::line_search(const Eigen::VectorXd& e_star, IterationRecord& rec) {
-  const double energy_l = std::max(builder.energy(e), builder.settings().energy_floor);
   double step_len = 1.0;
   for (int32_t k = 0; k <= s.max_halvings; ++k, step_len *= 0.5) {
     const Eigen::VectorXd trial = e + step_len * (e_star - e);
@@ -140,7 +129,7 @@ bool Loop::line_search(const Eigen::VectorXd& e_star, IterationRecord& rec) {
       continue;
     }
     const double err_t = error_of(trial);
-    if (err_t < err && !(builder.energy(trial) > s.max_energy_growth * energy_l)) {
+    if (err_t < err) {
       e = trial;
       err = err_t;
       rec.step = step_len;
@@ -189,16 +178,13 @@ bdflat::Status Loop::solve_and_search(ipm::Solver& with,
     warm_builder = &b;
     warm_solver = &with;
   }
-  const bool loose = is.tol_gap_rel > s.ipm.tol_gap_rel || is.tol_feas > s.ipm.tol_feas;
   accepted = false;
   if (use) {
     const Eigen::VectorXd raw = b.edge_lengths(res->x);
     const Eigen::VectorXd e_star = into_bounds(raw, rec);
     rec.model_error = b.model_error(e_star);
-    const bool trusted =
-        !loose || rec.pulled_to_bounds == 0.0 || trusted_pull(b.model_error(raw), rec.model_error);
     const double err_l = err;
-    accepted = trusted && line_search(e_star, rec);
+    accepted = line_search(e_star, rec);
     if (&b == &builder) update_local_damping(err_l, e_star, accepted, rec);  // not the endgame's
   }
   return ok();
@@ -291,9 +277,10 @@ Expected<bool> Loop::step() {
             ? "the distortion bounds are likely too tight for these cones (no metric "
               "inside them is closer to the cone angles; try looser --max-sigma, "
               "--min-sigma, --max-k or another --variant)"
-            : "no distortion bound applies, so these cone angles are likely out of reach of "
-              "valid edge lengths on this triangulation (try other cones, --auto-cones, or "
-              "a finer mesh)";
+            : "no distortion bound applies, so what fails is the subproblem's linear model of "
+              "the curvature [CLW16 §7.1] (often near-degenerate triangles); a flat metric "
+              "with these angles may still exist on this triangulation (try other cones, "
+              "--auto-cones, or a finer mesh)";
     return false;
   }
   return stalled ? on_stall() : true;

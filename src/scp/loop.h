@@ -193,17 +193,10 @@ struct Loop {
   // (else it may be far outside the cones: garbage).
   static bool usable(const ipm::Result& r, const ipm::Settings& is);
 
-  // A loose point e* that had to be pulled into the bounds is a search direction only if
-  // the pull kept loose_pull_keep_min of the decrease the linear model predicts at the raw
-  // point: err − model(e*) >= keep·(err − model(raw)) (Settings::loose_pull_keep_min);
-  // otherwise the subproblem is solved exactly. NaN (no model) fails.
-  bool trusted_pull(double model_raw, double model_pulled) const;
-
   // Halving line search [§7.2]: e_l + s(e* − e_l), s = 1, ½, ¼, …, the first trial that is a
   // metric inside the bounds and lowers ‖K − K0‖∞. Returns whether a step was accepted.
   // (Measured and dropped: halving on while the error falls and taking the best s gives
   // 2x fewer SCP iterations but up to 2% higher max √τ: the slow phase is where E drops.)
-  // A trial whose energy exceeds max_energy_growth·max(E(e_l), energy_floor) is rejected.
   bool line_search(const Eigen::VectorXd& e_star, IterationRecord& rec);
 
   // Solves subproblem b with `solver` at settings `is` and, if the result is usable, runs the

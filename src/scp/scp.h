@@ -81,8 +81,9 @@ struct Settings {
   double cetm_threshold = 0.017453292519943295;  // 1° in radians [§8.2]
   double cetm_threshold_rel = 0.05;   // and only once the error < this × the error at e0: on
                                       // fine meshes the per-vertex error of e0 is often < 1°
-                                      // already, and CETM alone would skip the optimization
-  int32_t cetm_min_iterations = 1;    // SCP iterations before CETM may run (same reason)
+                                      // already, and CETM alone would skip the optimization.
+                                      // From e0 this gate also keeps CETM out of iteration 0;
+                                      // from an initial_metric below it CETM may run at once
   double cetm_retry_factor = 0.1;     // after a failed CETM, retry once the error < factor × then
   double cetm_stall_step = 1.0 / 16;  // also try CETM below cetm_threshold once an accepted SCP
                                       // step is <= this (SCP stalls: bff-input/maze starts at
@@ -144,27 +145,10 @@ struct Settings {
   // Warm start of each SCP subproblem from the previous one's solution (same builder and
   // solver): ipm::Solver::set_warm_start with this weight; 0 = cold starts.
   double ipm_warm_start = 0.0;
-  // A loose point e* that was pulled into the bounds is used only if the pull kept this
-  // fraction of the decrease the linear model [§7.1] predicts at the raw point:
-  //   ‖r‖ − model(e*) >= keep·(‖r‖ − model(raw)),  model(e) = ‖r_l − J_l(e − e_l)‖∞;
-  // otherwise the subproblem is solved exactly first. Measured on penner-closed-myles/helmet
-  // (V1, 11π cone): from SCP step 8 on (error < 1.4 rad, max τ ~ 1e4, min σb² ~ 1e-4 ~ the
-  // loose feasibility tolerance) loose e* had invalid triangles, the pull toward c·e0 moved
-  // them 1-20% of the way to e0, and the model predicted 1.3-22× the current error at the
-  // pulled point (0.1-0.25× at the raw one; exact solves ~1e-4×): the halving line search
-  // crept (steps 1e-2 ... 1.9e-9, 14 iterations at 0.43 rad). -inf: the previous rule
-  // (exact re-solve only when no step lowers the error).
-  double loose_pull_keep_min = 0.5;
-  // The line search also rejects a trial with E > max_energy_growth·max(E(e_l), floor).
-  // Measured on helmet (V1, trust region on): an IPM "numerical_error" point gave a trial
-  // with E = 3.4e15 from E(e_l) = 1.7e4 (one triangle almost degenerate) that lowered the
-  // curvature error; the next λ = 3.4e18 broke the IPM (SCP error). Accepted steps grew E by
-  // at most 6x per step elsewhere on helmet and the regression set.
   bool kkt_fallback = true;  // an unusable subproblem (IPM failure, not the time limit) is solved
                              // once more, exactly, by the other KKT path (normal equations <->
                              // quasidefinite; their failure modes differ: V4 on bff-input/face
                              // stopped on 'IPM max_iterations, gap 22.8' at SCP step 7)
-  double max_energy_growth = 1e3;
   // Endgame (endgame.cpp): once ‖K − K0‖∞ < endgame_threshold and a CETM result was rejected
   // (it left the bounds or grew E; with CETM off: at once), the
   // subproblem becomes the minimal-change one (variants::BuilderSettings::min_change): the

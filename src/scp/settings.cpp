@@ -83,16 +83,11 @@ bdflat::Status Settings::validate() const {
   if (!(ipm_warm_start >= 0.0 && ipm_warm_start < 1.0)) {
     return bad("scp.ipm_warm_start must be in [0, 1)");
   }
-  if (cetm_min_iterations < 0) return bad("scp.cetm_min_iterations must be >= 0");
   if (!(cetm_max_energy_growth > 0.0)) return bad("scp.cetm_max_energy_growth must be > 0");
   if (!(cetm_stall_step > 0.0 && cetm_stall_step <= 1.0)) {
     return bad("scp.cetm_stall_step must be in (0, 1]");
   }
   if (!(cetm_threshold_rel > 0.0)) return bad("scp.cetm_threshold_rel must be > 0");
-  if (!(max_energy_growth > 1.0)) return bad("scp.max_energy_growth must be > 1 (+inf: off)");
-  if (!(loose_pull_keep_min <= 1.0)) {
-    return bad("scp.loose_pull_keep_min must be <= 1 (-inf: trust every pulled loose point)");
-  }
   if (!(endgame_threshold >= 0.0)) return bad("scp.endgame_threshold must be >= 0 (0: off)");
   if (endgame_stall_steps < 0) return bad("scp.endgame_stall_steps must be >= 0 (0: off)");
   if (!(endgame_stall_fraction > 0.0 && endgame_stall_fraction < 1.0)) {

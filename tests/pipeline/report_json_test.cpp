@@ -21,8 +21,6 @@ TEST_CASE("pipeline.report_json_echoes_scp_settings_and_iteration_model") {
   pipeline::Settings s;
   s.scp.max_iterations = 2;
   s.scp.use_cetm = false;
-  s.scp.loose_pull_keep_min = 0.25;
-  s.scp.max_energy_growth = 77.0;
   s.scp.cetm_max_energy_growth = 3.0;
   s.scp.kkt_fallback = false;
   s.scp.least_change_max_energy_growth = 1.02;
@@ -32,8 +30,8 @@ TEST_CASE("pipeline.report_json_echoes_scp_settings_and_iteration_model") {
   const nlohmann::json& c = j.at("settings");
   CHECK_FALSE(c.contains("trust_region"));
   CHECK(c.at("least_change_max_energy_growth") == 1.02);
-  CHECK(c.at("loose_pull_keep_min") == 0.25);
-  CHECK(c.at("max_energy_growth") == 77.0);
+  CHECK_FALSE(c.contains("loose_pull_keep_min"));
+  CHECK_FALSE(c.contains("max_energy_growth"));
   CHECK(c.at("cetm_max_energy_growth") == 3.0);
   CHECK(c.at("kkt_fallback") == false);
   const nlohmann::json& it = j.at("iterations");

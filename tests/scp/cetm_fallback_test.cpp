@@ -27,7 +27,6 @@ scp::Settings gated() {
   scp::Settings s;
   s.builder.variant = Variant::kV4;
   s.cetm_threshold = s.cetm_threshold_rel = 10.0;
-  s.cetm_min_iterations = 0;
   s.cetm_max_energy_growth = 1e-6;
   s.use_least_change = false;  // CETM's fallback (least_change_fallback_test covers its own)
   s.endgame_threshold = 0.0;

@@ -22,7 +22,6 @@ scp::Settings stalls_not_flat() {
   scp::Settings s;
   s.builder.variant = Variant::kV4;
   s.cetm_threshold = s.cetm_threshold_rel = 10.0;
-  s.cetm_min_iterations = 0;
   s.cetm_max_energy_growth = 1e-6;  // every CETM result rejected ...
   s.cetm_fallback = false;          // ... and none kept
   s.use_least_change = false;
@@ -125,7 +124,6 @@ TEST_CASE("scp.polish_after_a_flat_finish") {
   scp::Settings s;
   s.builder.variant = Variant::kV4;
   s.cetm_threshold = s.cetm_threshold_rel = 10.0;
-  s.cetm_min_iterations = 0;
   s.cetm_max_energy_growth = 1e6;
   s.use_least_change = false;
   REQUIRE(s.validate());

@@ -215,7 +215,6 @@ TEST_CASE("scp.cetm_gate") {
   scp::Settings open;
   open.cetm_threshold = 10.0;
   open.cetm_threshold_rel = 10.0;
-  open.cetm_min_iterations = 0;
   open.cetm_max_energy_growth = 4.0;  // CETM from e0 has E = 1.65 E(e0) here: accepted
   auto a = scp::minimize(d.input(Variant::kV1), open);
   auto b = scp::minimize(d.input(Variant::kV1), {});
@@ -347,7 +346,7 @@ TEST_CASE("scp.loose_solutions_are_pulled_into_the_bounds") {
   double pulled = 0.0;
   for (const auto& h : sum->history) pulled = std::max(pulled, h.pulled_to_bounds);
   CHECK(pulled > 0.0);
-  CHECK(pulled < 0.1);
+  CHECK(pulled < 1.0);  // the pulled point is not c·e0 itself
   REQUIRE(sum->iterates.size() >= 2);
   for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
 }
@@ -488,66 +487,6 @@ TEST_CASE("scp.should_stop_ends_the_run_not_flat") {
   }
 }
 
-TEST_CASE("scp.pulled_loose_points_must_keep_the_model_decrease") {
-  // K <= 1.1 on the bumpy disk (as in loose_solutions_are_pulled_into_the_bounds): loose e*
-  // land outside the active bound and are pulled toward c·e0. With keep = 1 a pulled loose
-  // point is a direction only if the pull lost none of the linear model's predicted decrease
-  // (never here): every such step is re-solved exactly, so no record keeps a loose, pulled
-  // point. With keep = -inf (the old rule) loose pulled points are used.
-  Disk d;
-  auto run = [&](double keep) {
-    scp::Settings s;
-    s.subproblem_tol_max = 1e-3;
-    s.subproblem_tol_factor = 1e-2;
-    s.max_iterations = 15;
-    s.loose_pull_keep_min = keep;
-    auto sum = scp::minimize(d.input(Variant::kV1, {variants::kNoUpperBound, 0.0, 1.1 * 1.1}), s);
-    REQUIRE(sum);
-    CHECK(sum->status == scp::Status::kNotFlat);
-    int loose_pulled = 0;
-    for (const auto& h : sum->history) {
-      if (h.ipm_tol > 1e-8 && h.pulled_to_bounds > 0.0) ++loose_pulled;
-    }
-    return loose_pulled;
-  };
-  CHECK(run(-std::numeric_limits<double>::infinity()) > 0);
-  CHECK(run(1.0) == 0);
-  scp::Settings bad;
-  bad.loose_pull_keep_min = 1.5;
-  CHECK(!bad.validate());
-  bad.loose_pull_keep_min = std::nan("");
-  CHECK(!bad.validate());
-}
-
-TEST_CASE("scp.energy_growth_guard") {
-  // The line search rejects a trial with E > max_energy_growth·max(E(e_l), energy_floor):
-  // with a 1.05 cap every accepted step obeys it (E from the recorded iterates); the default
-  // (1e3) lets the first steps on the disk grow E by more than 5%.
-  Disk d;
-  auto max_growth = [&](double cap) {
-    scp::Settings s;
-    s.max_energy_growth = cap;
-    s.max_iterations = 10;
-    s.use_cetm = false;
-    s.record_iterates = true;
-    auto in = d.input(Variant::kV1);
-    auto b = variants::ProblemBuilder::create(in, s.builder);
-    REQUIRE(b);
-    auto sum = scp::minimize(in, s);
-    REQUIRE(sum);
-    REQUIRE(sum->iterates.size() >= 2);
-    double g = 0.0;
-    for (size_t k = 1; k < sum->iterates.size(); ++k) {
-      g = std::max(g, b->energy(sum->iterates[k]) / std::max(b->energy(sum->iterates[k - 1]), 1.0));
-    }
-    return g;
-  };
-  CHECK(max_growth(1.05) <= 1.05 * (1 + 1e-12));
-  CHECK(max_growth(1e3) > 1.05);
-  scp::Settings bad;
-  bad.max_energy_growth = 1.0;
-  CHECK(!bad.validate());
-}
 TEST_CASE("scp.no_progress_without_bounds_blames_the_triangulation") {
   // V1 has no built-in bounds: an interior vertex of the bumpy disk asked for more angle than
   // its triangles can hold (pi per triangle) stops the line search; the message must not

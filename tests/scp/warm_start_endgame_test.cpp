@@ -64,6 +64,31 @@ TEST_CASE("scp.warm_start_resumes_the_run") {
   CHECK((resumed->e - full->e).cwiseQuotient(full->e).cwiseAbs().maxCoeff() < 1e-6);
 }
 
+TEST_CASE("scp.warm_start_near_flat_goes_to_cetm_at_once") {
+  // A start below the CETM gate (min(1°, 5% of e0's error)) is finished by CETM before any
+  // SCP step: from e0 that gate alone keeps CETM out of iteration 0, from a nearly flat
+  // initial metric (a flat result, perturbed by 1e-6 relative) nothing else does.
+  Disk d;
+  const auto in = d.input(Variant::kV1);
+  auto flat = scp::minimize(in, {});
+  REQUIRE(flat);
+  REQUIRE(flat->status == scp::Status::kFlat);
+  REQUIRE(flat->iterations >= 1);
+  Eigen::VectorXd x = flat->e;
+  for (Eigen::Index k = 0; k < x.size(); ++k) x[k] *= 1.0 + 1e-6 * std::sin(1.7 * double(k));
+  scp::Settings s;
+  s.initial_metric = x;
+  auto r = scp::minimize(in, s);
+  REQUIRE(r);
+  INFO(r->message);
+  CHECK(r->initial_curvature_error > 1e-10);  // not flat as given
+  CHECK(r->initial_curvature_error < 1e-3);
+  CHECK(r->status == scp::Status::kFlat);
+  CHECK(r->iterations == 0);
+  CHECK(r->finisher == scp::Finisher::kCetm);
+  CHECK(r->final_energy <= 1.05 * r->initial_energy);
+}
+
 TEST_CASE("scp.warm_start_rejects_bad_starts") {
   Disk d;
   scp::Settings s;
