@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "allocator.h"
 #include "command.h"
 #include "kernels/blas_buffers.h"
 #include "kernels/memory_info.h"
@@ -38,6 +39,7 @@ void print_usage(std::FILE* to) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bdflat::cli::keep_freed_heap();  // before the first large allocation (allocator.h)
   if (argc < 2) {
     print_usage(stderr);
     return 2;
