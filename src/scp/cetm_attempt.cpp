@@ -71,6 +71,7 @@ bool Loop::try_finishers() {
   const IterationRecord* last = sum.history.empty() ? nullptr : &sum.history.back();
   const bool stalled =
       last != nullptr && !last->is_cetm() && last->step > 0.0 && last->step <= s.cetm_stall_step;
+  // Least change needs an accepted SCP step (energy_settled), so never at iteration 0.
   if (s.use_least_change && err < least_change_gate && energy_settled()) {
     if (try_least_change()) return true;
     least_change_gate = err;  // again once an SCP step has lowered the error

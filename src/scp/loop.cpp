@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 
 #include "curvature/curvature.h"
@@ -271,16 +270,16 @@ Expected<bool> Loop::step() {
                   std::to_string(s.max_halvings) + " halvings did not lower the curvature error " +
                   fmt(err) + " rad (IPM " + ipm::to_string(res->status) + "): ";
     // Only a bounded run can blame its bounds (V1 without user bounds has none, e.g.
-    // penner-closed-myles/helmet's 11π cone stops here at 3.9°).
+    // penner-closed-myles/helmet's 11π cone stops here, although its shipped layout shows
+    // that a flat metric with these angles exists on this triangulation).
     sum.message +=
-        any_bound()
-            ? "the distortion bounds are likely too tight for these cones (no metric "
-              "inside them is closer to the cone angles; try looser --max-sigma, "
-              "--min-sigma, --max-k or another --variant)"
-            : "no distortion bound applies, so what fails is the subproblem's linear model of "
-              "the curvature [CLW16 §7.1] (often near-degenerate triangles); a flat metric "
-              "with these angles may still exist on this triangulation (try other cones, "
-              "--auto-cones, or a finer mesh)";
+        any_bound() ? "the distortion bounds are likely too tight for these cones (no metric "
+                      "inside them is closer to the cone angles; try looser --max-sigma, "
+                      "--min-sigma, --max-k or another --variant)"
+                    : "no distortion bound applies: the linearized curvature gives no descent from "
+                      "this metric, as near nearly degenerate triangles or with cone angles that "
+                      "this triangulation cannot reach (try other cones, --auto-cones, or a finer "
+                      "mesh)";
     return false;
   }
   return stalled ? on_stall() : true;

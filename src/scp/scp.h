@@ -3,8 +3,8 @@
 // relative edge change by default, BuilderSettings::proximal_weight), backtrack by halving the
 // step from e_l toward the SOCP solution e* until ‖K(e) − K0‖∞ decreases, repeat until flat;
 // once the error is below 1° hand over to the CETM Newton finisher [SSP08]. Subproblems are
-// solved inexactly while the error is large (Settings::subproblem_tol_*), and pulled loose
-// points must keep the linear model's decrease. Least-change flattening (flatten/) is tried
+// solved inexactly while the error is large (Settings::subproblem_tol_*); a loose point that
+// gives no descent is solved again exactly. Least-change flattening (flatten/) is tried
 // before SCP steps near the end. (An opt-in trust region on e/e_l was deleted on 2026-12-24:
 // with the proximal term it was worse on 7 of the 44 shipped models, bench/RESULTS.md.)
 // Below 1° with CETM rejected, minimal-change endgame steps (endgame.cpp) with a stall rule;
@@ -82,8 +82,9 @@ struct Settings {
   double cetm_threshold_rel = 0.05;   // and only once the error < this × the error at e0: on
                                       // fine meshes the per-vertex error of e0 is often < 1°
                                       // already, and CETM alone would skip the optimization.
-                                      // From e0 this gate also keeps CETM out of iteration 0;
-                                      // from an initial_metric below it CETM may run at once
+                                      // From e0 this gate (if < 1) also keeps CETM out of
+                                      // iteration 0; below it, an initial_metric goes to CETM
+                                      // at once
   double cetm_retry_factor = 0.1;     // after a failed CETM, retry once the error < factor × then
   double cetm_stall_step = 1.0 / 16;  // also try CETM below cetm_threshold once an accepted SCP
                                       // step is <= this (SCP stalls: bff-input/maze starts at

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -209,7 +208,7 @@ TEST_CASE("scp.flat_torus_grid_without_cones") {
 }
 
 TEST_CASE("scp.cetm_gate") {
-  // Gate = min(1°, 5% of the initial error), after >= 1 SCP iteration by default; with the
+  // Gate = min(1°, 5% of the initial error), which from e0 keeps CETM out of iteration 0; with the
   // gate wide open CETM alone flattens e0 (0 SCP iterations) at a higher max τ than SCP+CETM.
   Disk d;
   scp::Settings open;
@@ -346,7 +345,9 @@ TEST_CASE("scp.loose_solutions_are_pulled_into_the_bounds") {
   double pulled = 0.0;
   for (const auto& h : sum->history) pulled = std::max(pulled, h.pulled_to_bounds);
   CHECK(pulled > 0.0);
-  CHECK(pulled < 1.0);  // the pulled point is not c·e0 itself
+  // How far a point is pulled is the geometry's (0.17 here): the bounds below are the
+  // invariant; the pulled point lies strictly between e* and c·e0.
+  CHECK(pulled < 1.0);
   REQUIRE(sum->iterates.size() >= 2);
   for (const auto& e : sum->iterates) CHECK(violation(d, bounds, e) <= 1e-6);
 }
