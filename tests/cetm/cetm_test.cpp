@@ -258,7 +258,9 @@ TEST_CASE("cetm.failures_and_errors") {
   Eigen::VectorXd theta(4);
   theta[0] = 3.2 * pi;
   theta[1] = theta[2] = theta[3] = 2 * pi - (4 * pi - (2 * pi - theta[0])) / 3;
-  auto res = solve(fx.topo, fx.e0, theta, Settings{.max_iterations = 30});
+  Settings capped;
+  capped.max_iterations = 30;
+  auto res = solve(fx.topo, fx.e0, theta, capped);
   REQUIRE(res.has_value());
   CAPTURE(res->message);
   CHECK(res->status == Status::kTriangleInequality);
@@ -273,8 +275,12 @@ TEST_CASE("cetm.failures_and_errors") {
   REQUIRE_FALSE(err.has_value());
   CHECK(err.error().code == ErrorCode::kInvalidCones);
   CHECK_FALSE(solve(fx.topo, fx.e0, Eigen::VectorXd::Zero(3)).has_value());
-  CHECK_FALSE(Settings{.tol_angle_abs = 0}.validate().has_value());
-  CHECK_FALSE(Settings{.step_shrink = 1.5}.validate().has_value());
+  Settings bad_tol;
+  bad_tol.tol_angle_abs = 0;
+  CHECK_FALSE(bad_tol.validate().has_value());
+  Settings bad_shrink;
+  bad_shrink.step_shrink = 1.5;
+  CHECK_FALSE(bad_shrink.validate().has_value());
   CHECK(Settings{}.validate().has_value());
   CHECK(std::string(to_string(Status::kTriangleInequality)) == "triangle inequality");
 }
