@@ -91,6 +91,17 @@ inline KktReport check_kkt(const Problem& p, const Result& r) {
   return k;
 }
 
+// check_kkt(p, r) within tol: primal and dual residuals relative to 1 + |x|∞ + |z|∞, the gap
+// relative to 1 + |pcost|. Returns the report for further checks.
+inline KktReport check_solved_within(const Problem& p, const Result& r, double tol) {
+  const KktReport k = check_kkt(p, r);
+  const double scale = 1.0 + r.x.lpNorm<Eigen::Infinity>() + r.z.lpNorm<Eigen::Infinity>();
+  CHECK(k.pres <= tol * scale);
+  CHECK(k.dres <= tol * scale);
+  CHECK(k.gap <= tol * (1.0 + std::abs(k.pcost)));
+  return k;
+}
+
 // A point of int K: orthant entries in [0.5, 1.5], SOC (||u1|| + margin, u1).
 inline Eigen::VectorXd random_interior(const ConeDims& K, std::mt19937& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);

@@ -24,13 +24,9 @@ TEST_CASE("ipm.synthetic.v1_shape_kkt") {
   REQUIRE(r->status == Status::kSolved);
   CHECK(r->num_dense_columns == 2);  // t and u
   CHECK(r->iterations <= 40);
-  const auto k = test::check_kkt(p, *r);
-  const double scale = 1.0 + r->x.lpNorm<Eigen::Infinity>() + r->z.lpNorm<Eigen::Infinity>();
-  CHECK(k.pres <= 1e-7 * scale);
-  CHECK(k.dres <= 1e-7 * scale);
+  const auto k = test::check_solved_within(p, *r, 1e-7);
   CHECK(k.cone_s <= 1e-12);
   CHECK(k.cone_z <= 1e-12);
-  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
   // Same answer without the dense-column border.
   Settings plain = kkt;
   plain.dense_columns = false;
@@ -57,11 +53,7 @@ TEST_CASE("ipm.synthetic.centrality_correctors_shorten_the_run") {
   REQUIRE(r1.has_value());
   REQUIRE(r0->status == Status::kSolved);
   REQUIRE(r1->status == Status::kSolved);
-  const auto k = test::check_kkt(p, *r1);
-  const double scale = 1.0 + r1->x.lpNorm<Eigen::Infinity>() + r1->z.lpNorm<Eigen::Infinity>();
-  CHECK(k.pres <= 1e-7 * scale);
-  CHECK(k.dres <= 1e-7 * scale);
-  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
+  test::check_solved_within(p, *r1, 1e-7);
   CHECK(r1->pcost == doctest::Approx(r0->pcost).epsilon(1e-7));
   MESSAGE("iterations: plain " << r0->iterations << ", with correctors " << r1->iterations);
   CHECK(r1->iterations < r0->iterations);
@@ -87,13 +79,9 @@ TEST_CASE("ipm.synthetic.refinement_follows_loose_stopping_rules") {
   MESSAGE("sparse solves: fixed " << rb->timings.sparse_solves << ", loose "
                                   << ra->timings.sparse_solves);
   CHECK(ra->timings.sparse_solves < rb->timings.sparse_solves);
-  const auto k = test::check_kkt(p, *ra);
-  const double scale = 1.0 + ra->x.lpNorm<Eigen::Infinity>() + ra->z.lpNorm<Eigen::Infinity>();
-  CHECK(k.pres <= 1e-4 * scale);
-  CHECK(k.dres <= 1e-4 * scale);
+  const auto k = test::check_solved_within(p, *ra, 1e-4);
   CHECK(k.cone_s <= 1e-12);
   CHECK(k.cone_z <= 1e-12);
-  CHECK(k.gap <= 1e-4 * (1.0 + std::abs(k.pcost)));
   CHECK(ra->pcost == doctest::Approx(rb->pcost).epsilon(1e-3));
   Settings bad;
   bad.refine_tol_factor = -1;
@@ -180,11 +168,7 @@ TEST_CASE("ipm.synthetic.kkt_methods_agree") {
   CHECK(std::abs(rm->iterations - rc->iterations) <= 2);
   const double xs = 1.0 + rc->x.lpNorm<Eigen::Infinity>();
   CHECK((rm->x - rc->x).lpNorm<Eigen::Infinity>() <= 1e-4 * xs);
-  const auto k = test::check_kkt(p, *rm);
-  const double scale = 1.0 + rm->x.lpNorm<Eigen::Infinity>() + rm->z.lpNorm<Eigen::Infinity>();
-  CHECK(k.pres <= 1e-7 * scale);
-  CHECK(k.dres <= 1e-7 * scale);
-  CHECK(k.gap <= 1e-7 * (1.0 + std::abs(k.pcost)));
+  test::check_solved_within(p, *rm, 1e-7);
 }
 
 }  // namespace
