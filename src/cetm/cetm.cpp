@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -41,6 +43,9 @@ bdflat::Status Settings::validate() const {
   };
   if (max_iterations < 0) return bad("max_iterations must be >= 0");
   if (!(tol_angle_abs > 0.0)) return bad("tol_angle_abs must be > 0");
+  if (!(tol_angle_floor >= 0.0) || !std::isfinite(tol_angle_floor)) {
+    return bad("tol_angle_floor must be >= 0 and finite");
+  }
   if (!(armijo > 0.0 && armijo < 0.5)) return bad("armijo must be in (0, 0.5)");
   if (!(step_shrink > 0.0 && step_shrink < 1.0)) return bad("step_shrink must be in (0, 1)");
   if (max_backtracks < 1) return bad("max_backtracks must be >= 1");
@@ -333,6 +338,20 @@ bool converged(const Problem& p, const Settings& st, double err, double raw, int
   return true;
 }
 
+// At the rounding floor (Settings::tol_angle_floor): err <= floor and the last step (or the
+// line search, `stuck`) did not halve the previous error err_prev.
+bool at_floor(const Settings& st, double err, double err_prev, bool stuck, int it, Summary& s) {
+  if (!(err <= st.tol_angle_floor) || !(stuck || err > 0.5 * err_prev)) return false;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "max angle error %.3g <= tol_angle_floor %.3g and %s after %d iterations", err,
+                st.tol_angle_floor,
+                stuck ? "no step lowers it" : "the last Newton step did not halve it", it);
+  s.status = Status::kConverged;
+  s.message = buf;
+  return true;
+}
+
 bool out_of_iterations(const Settings& st, double raw, int it, Summary& s) {
   if (it < st.max_iterations) return false;
   s.status = Status::kMaxIterations;
@@ -388,6 +407,7 @@ Expected<Summary> solve(const mesh::Topology& topo,
   Eigen::VectorXd g, delta;
   double F = energy(topo, e0, sum.u, p.theta);
   LineSearchResult ls;
+  double err_prev = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
     const Eigen::VectorXd e = scaled_metric(topo, e0, sum.u);
     double raw = 0.0;
@@ -395,14 +415,17 @@ Expected<Summary> solve(const mesh::Topology& topo,
     sum.history.push_back({it, raw, F, ls.step, ls.backtracks});
     sum.iterations = it;
     sum.max_angle_error = raw;
-    if (converged(p, settings, err, raw, it, sum) || out_of_iterations(settings, raw, it, sum) ||
-        stop_requested(settings, raw, it, sum)) {
+    if (converged(p, settings, err, raw, it, sum) ||
+        at_floor(settings, err, err_prev, false, it, sum) ||
+        out_of_iterations(settings, raw, it, sum) || stop_requested(settings, raw, it, sum)) {
       break;
     }
     if (factorization_failed(newton_direction(p, chol, e, g, delta), it, sum)) break;
     const double slope = g.dot(delta);  // ∇Fᵀδ = −gᵀL⁻¹g < 0
     ls = line_search(p, settings, sum.u, delta, F, slope, err, F);
+    if (!ls.accepted && at_floor(settings, err, err_prev, true, it, sum)) break;
     if (line_search_failed(ls, raw, it, sum)) break;
+    err_prev = err;
   }
   sum.e = scaled_metric(topo, e0, sum.u);
   return sum;

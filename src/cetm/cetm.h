@@ -27,7 +27,8 @@ namespace bdflat::cetm {
 
 enum class Status {
   kConverged,            // max |Σα_v − Θ_v| <= tol_angle_abs over targeted vertices (at the
-                         // gauge pin: <= tol + the Gauss–Bonnet residual of the targets)
+                         // gauge pin: <= tol + the Gauss–Bonnet residual of the targets), or
+                         // <= tol_angle_floor where Newton stopped gaining (Settings)
   kMaxIterations,        // max_iterations Newton steps without converging
   kLineSearchFailed,     // no step s >= min_step decreased F or the error
   kTriangleInequality,   // every step s >= min_step that was tried broke a triangle inequality
@@ -40,9 +41,16 @@ const char* to_string(Status s) noexcept;
 struct Settings {
   int max_iterations = 50;       // Newton iterations
   double tol_angle_abs = 1e-12;  // stop when max angle-sum error (radians) <= this
-  double armijo = 1e-4;          // sufficient decrease: F(u+sδ) <= F(u) + armijo·s·∇Fᵀδ
-  double step_shrink = 0.5;      // backtracking factor for s
-  int max_backtracks = 60;       // cap on the number of step reductions per iteration
+  // The rounding floor of the angle sums: at or below this error, a Newton step that does not
+  // halve it (or a line search that finds no decrease) ends the solve as converged. Newton
+  // converges quadratically down to the floor and then only stirs rounding: bff-input/kitten
+  // (106K faces, from e0) reaches 1.29e-11 after 4 iterations and stayed within 1.27-1.32e-11
+  // for the 46 iterations left to max_iterations (12.7 s instead of 1.3 s; bench/RESULTS.md,
+  // session 22). 0: only tol_angle_abs ends it. The SCP's flat test is 1e-10 (scp::Settings).
+  double tol_angle_floor = 1e-10;
+  double armijo = 1e-4;      // sufficient decrease: F(u+sδ) <= F(u) + armijo·s·∇Fᵀδ
+  double step_shrink = 0.5;  // backtracking factor for s
+  int max_backtracks = 60;   // cap on the number of step reductions per iteration
   double min_step = 1e-6;  // stop (kTriangleInequality / kLineSearchFailed) if only s < this works
   // Asked before each Newton step; true ends the solve (kStopped, the metric reached so far).
   // The SCP passes its time limit and cancel hook (a CETM on 100K triangles takes 10-30 s).

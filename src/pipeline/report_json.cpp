@@ -108,7 +108,9 @@ nlohmann::json settings_json(const Settings& s) {
         {"tol_gap_rel", c.ipm.tol_gap_rel},
         {"tol_feas", c.ipm.tol_feas}}},
       {"cetm",
-       {{"max_iterations", c.cetm.max_iterations}, {"tol_angle_abs", c.cetm.tol_angle_abs}}},
+       {{"max_iterations", c.cetm.max_iterations},
+        {"tol_angle_abs", c.cetm.tol_angle_abs},
+        {"tol_angle_floor", c.cetm.tol_angle_floor}}},
   };
 }
 

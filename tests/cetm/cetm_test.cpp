@@ -152,6 +152,43 @@ TEST_CASE("cetm.should_stop_ends_the_solve_where_it_is") {
   }
 }
 
+// Settings::tol_angle_floor: with tol_angle_abs below what doubles resolve, only the floor
+// rule can end the solve; it fires once Newton stops gaining, below the floor. Without it
+// the solve runs on to max_iterations (or a failed line search) and gains nothing.
+TEST_CASE("cetm.stops_at_the_rounding_floor") {
+  std::mt19937 rng(11u);
+  const Fixture fx = make(testmesh::torus(24, 16));
+  const Eigen::VectorXd theta = curvature::angle_sums(
+      fx.topo, scaled_metric(fx.topo, fx.e0, random_u(fx.topo.num_vertices, rng, 0.05)));
+  Settings st;
+  st.tol_angle_abs = 1e-300;
+  st.max_iterations = 40;
+  auto floor = solve(fx.topo, fx.e0, theta, st);
+  REQUIRE(floor);
+  CAPTURE(floor->message);
+  CHECK(floor->status == Status::kConverged);
+  CHECK(floor->max_angle_error <= st.tol_angle_floor);
+  CHECK(floor->iterations < 15);
+  CHECK(floor->message.find("tol_angle_floor") != std::string::npos);
+  const auto& h = floor->history;
+  REQUIRE(h.size() >= 2);
+  const bool not_halved = h.back().max_angle_error > 0.5 * h[h.size() - 2].max_angle_error;
+  CHECK((not_halved || floor->message.find("no step lowers it") != std::string::npos));
+  // The step before the last one halved the error: the rule waits for Newton to stall.
+  if (h.size() >= 3)
+    CHECK(h[h.size() - 2].max_angle_error <= 0.5 * h[h.size() - 3].max_angle_error);
+  Settings off = st;
+  off.tol_angle_floor = 0.0;
+  auto on = solve(fx.topo, fx.e0, theta, off);
+  REQUIRE(on);
+  CHECK(on->status != Status::kConverged);
+  CHECK(on->iterations > floor->iterations);
+  CHECK(on->max_angle_error >= 0.1 * floor->max_angle_error);
+  Settings bad = st;
+  bad.tol_angle_floor = -1.0;
+  CHECK_FALSE(bad.validate().has_value());
+}
+
 TEST_CASE("cetm.two_components_and_unreferenced_vertex") {
   // An octahedron (fully targeted: gauge pin) + a disk (boundary free) + an unreferenced
   // vertex, in one mesh.
