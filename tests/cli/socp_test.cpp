@@ -52,6 +52,20 @@ TEST_CASE("cli.socp.feasible_json_objective") {
   CHECK(j["size"]["rotated_cones_mapped"] == 1);
 }
 
+// --tol loosens the feasibility and gap tests only: an early iterate of a feasible problem
+// must not pass as a certificate of infeasibility (at --tol 0.5 this one was "dual infeasible").
+TEST_CASE("cli.socp.loose_tol_keeps_the_certificate_tolerance") {
+  for (const char* tol : {"0.5", "0.1", "0.01"}) {
+    CAPTURE(tol);
+    const Run r = run_socp(data("feasible_qr_max.cbf") + " --json --tol " + tol);
+    CAPTURE(r.out);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["status"] == "solved");
+    CHECK(j["residuals"]["pres"].get<double>() <= std::stod(tol));
+  }
+}
+
 TEST_CASE("cli.socp.quadratic_epigraph_known_optimum") {
   // The QR cone over w is read back as the quadratic 1.5((x0 - 1)² + (x1 + 2)²): n = 2,
   // P = 3 I, and the optimum 41/6 of the file (tests/data/cbf/README.md).

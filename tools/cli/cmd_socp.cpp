@@ -3,6 +3,7 @@
 // time, as text or JSON. Exit codes: 0 solved / almost solved, 1 any other solver status
 // or a solver setup failure, 2 usage errors and unreadable or malformed files (the
 // message names file and line).
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -43,7 +44,10 @@ bool make_settings(const Args& args, ipm::Settings* s, std::string* error) {
   if (auto tol = args.get_double("--tol", error)) {
     if (*tol <= 0) return *error = "option --tol: must be > 0", false;
     s->tol_gap_abs = s->tol_gap_rel = s->tol_feas = *tol;
-    s->tol_infeas_abs = s->tol_infeas_rel = *tol;
+    // A certificate of infeasibility is never looser than the default: at --tol 0.1 a feasible
+    // problem's early iterate passed as "dual infeasible" (normalized residual 1.9e-2).
+    s->tol_infeas_abs = std::min(s->tol_infeas_abs, *tol);
+    s->tol_infeas_rel = std::min(s->tol_infeas_rel, *tol);
   } else if (!error->empty()) {
     return false;
   }
