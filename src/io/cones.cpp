@@ -244,6 +244,11 @@ std::string fmt(const char* f, double x) {
 
 std::string fmt_angle(double th) { return fmt("%.9g", th); }
 
+// Residuals above this (radians) are more than print rounding of the angles (17 digits of
+// ~1e4 cones: ~1e-12); inside the tolerance they are spread over the cones even without
+// --cones-renormalize.
+constexpr double kSpreadAbove = 1e-9;
+
 // Renormalization: theta_v += r_c / n_c on the n_c cones of component c, which removes
 // the residual r_c exactly (each K_hat drops by r_c / n_c).
 Status renormalize(const mesh::Topology& topo,
@@ -340,8 +345,21 @@ Status finish_gauss_bonnet(const mesh::Topology& topo,
     return ok();
   }
   if (auto s = free_angles_have_room(topo, source, out->theta_hat); !s) return s;
-  if (opt.renormalize) {
+  // A residual inside the tolerance but above print rounding would keep the metric from
+  // ever becoming flat (max |K - K0| >= residual / cones, against the SCP's 1e-10): it is
+  // spread over the cones as --cones-renormalize would, with a warning.
+  const bool spread = !opt.renormalize && std::any_of(res.begin(), res.end(), [&](double r) {
+    return std::fabs(r) > kSpreadAbove &&
+           std::fabs(r) <= std::min(opt.gauss_bonnet_tolerance, opt.renormalize_limit);
+  });
+  if (opt.renormalize || spread) {
     if (auto s = renormalize(topo, opt, source, &res, out); !s) return s;
+  }
+  if (spread && out->renormalized_by > 0) {
+    out->warnings.push_back(source + ": Gauss-Bonnet residual " +
+                            fmt("%.3e", out->renormalized_by) +
+                            " rad (inside --cones-tolerance) spread over the cones: the map "
+                            "could not become flat with it");
   }
   out->gauss_bonnet_checked = true;
   out->gauss_bonnet_residual = 0;

@@ -17,6 +17,19 @@ Status check_output_path(const std::string& path) {
   if (path.empty()) return make_error(ErrorCode::kIo, "empty output path");
   std::error_code ec;
   if (fs::is_directory(path, ec)) return bad("is a directory, not a file");
+  // The writers replace PATH by a rename: that would turn a device (/dev/null), a FIFO or a
+  // socket into a regular file and a symbolic link into a file of its own.
+  const fs::file_status own = fs::symlink_status(path, ec);
+  if (fs::is_symlink(own)) {
+    return bad(
+        "is a symbolic link: bdflat replaces an output file as a whole and would replace "
+        "the link itself; give the path it points to");
+  }
+  if (fs::exists(own) && !fs::is_regular_file(own)) {
+    return bad(
+        "is not a regular file (a device, FIFO or socket): bdflat replaces an output file "
+        "as a whole; give a file path");
+  }
   fs::path dir = fs::path(path).parent_path();
   if (dir.empty()) dir = ".";
   const fs::file_status st = fs::status(dir, ec);
@@ -32,6 +45,7 @@ Status check_output_path(const std::string& path) {
 }
 
 Status write_text_file(const std::string& path, const std::string& text, const std::string& what) {
+  if (auto ok_path = check_output_path(path); !ok_path) return ok_path;  // not over /dev/null
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);

@@ -1,7 +1,8 @@
 // Checks that an output file can be written before a run spends minutes on a result it
 // could not save: the directory must exist and be writable, and the path must not be a
-// directory. The writers (uv_obj, metric_file, the reports) write atomically through a
-// temporary file next to the output, so this is the same condition they need.
+// directory, a symbolic link or another non-regular file (a device such as /dev/null, a
+// FIFO): those a rename would replace. The writers (uv_obj, metric_file, the reports) write
+// atomically through a temporary file next to the output, so this is the same condition they need.
 #pragma once
 
 #include <string>

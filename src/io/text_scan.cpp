@@ -19,7 +19,11 @@ Expected<std::string> read_file(const std::string& path) {
   std::ostringstream buf;
   buf << in.rdbuf();
   if (in.bad()) return make_error(ErrorCode::kIo, path + ": read error");
-  return std::move(buf).str();
+  std::string text = std::move(buf).str();
+  // A UTF-8 byte order mark (editors on Windows write one) is not part of any format we read;
+  // kept, it glued itself to the first token ("\xEF\xBB\xBFv" is no vertex line).
+  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
+  return text;
 }
 
 bool LineCursor::next(std::string_view* line) {

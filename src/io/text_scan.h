@@ -15,7 +15,8 @@
 
 namespace bdflat::io::detail {
 
-// The whole file as bytes; ErrorCode::kIo naming the path if it cannot be read.
+// The whole file as bytes, without a leading UTF-8 byte order mark; ErrorCode::kIo naming
+// the path if it cannot be read.
 Expected<std::string> read_file(const std::string& path);
 
 class LineCursor {

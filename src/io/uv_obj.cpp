@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "io/output_path.h"
+
 namespace bdflat::io {
 namespace {
 
@@ -72,6 +74,7 @@ Status write_uv_obj(const std::string& path,
                     const std::vector<mesh::Vec2>& uvs,
                     const std::vector<mesh::Tri>& face_uvs) {
   if (auto s = validate_uv_input(mesh, uvs, face_uvs); !s) return s;
+  if (auto s = check_output_path(path); !s) return s;  // the rename must not replace /dev/null
   std::string tmp = path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) return io_error(path, "cannot create a temporary file next to it", errno);

@@ -4,6 +4,7 @@
 // non-zero, create no output and leave an existing output untouched. The table below is the
 // corpus's documentation too (tests/data/bad/README.md points here).
 #include <doctest/doctest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +21,9 @@
 namespace {
 
 using bdflat::cli_test::kData;
+using bdflat::cli_test::kExe;
+using bdflat::cli_test::run;
+using bdflat::cli_test::scratch_file;
 using bdflat::cli_test::slurp;
 const std::string kBad = kData + "/bad/";
 
@@ -211,6 +215,68 @@ TEST_CASE("cli.bad_inputs.unwritable_outputs_fail_before_the_run") {
     CHECK_FALSE(fs::exists(dir / "missing"));
   }
   fs::remove_all(dir);
+}
+
+// An output that names an input, another output, a symbolic link or a non-regular file
+// (a FIFO here; /dev/null alike) is refused before the run: the atomic writers would replace
+// it (a rename turned /dev/null into a regular file, and -o MESH overwrote the mesh).
+TEST_CASE("cli.bad_inputs.outputs_that_would_replace_inputs_or_special_files") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("bdflat_clash_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string mesh = (dir / "m.obj").string(), cones = (dir / "c.txt").string();
+  fs::copy_file(kData + "/tetrahedron.obj", mesh);
+  fs::copy_file(kData + "/tetrahedron_cones.txt", cones);
+  const std::string mesh_text = slurp(mesh), cones_text = slurp(cones);
+  const std::string fifo = (dir / "fifo.obj").string(), link = (dir / "link.obj").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  fs::create_symlink(dir / "target.obj", link);
+  const std::string in = mesh + " --cones " + cones;
+  const std::string out = (dir / "uv.obj").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"param " + in + " -o " + mesh, "the output of -o is the input"},
+      {"param " + in + " -o " + (dir / "." / "m.obj").string(), "the output of -o is the input"},
+      {"param " + in + " -o " + out + " --report " + cones,
+       "the output of --report is the input of --cones"},
+      {"param " + in + " -o " + out + " --save-metric " + out,
+       "--save-metric and -o name the same file"},
+      {"param " + in + " -o " + fifo, "is not a regular file"},
+      {"param " + in + " -o " + link, "is a symbolic link"},
+      {"cones " + mesh + " -o " + mesh, "the output of -o is the input"},
+  };
+  const std::string err = (dir / "err").string();
+  for (const auto& [args, expect] : cases) {
+    const std::string cmd =
+        std::string("'") + BDFLAT_EXE + "' " + args + " >/dev/null 2>'" + err + "'";
+    const int status = std::system(cmd.c_str());
+    const std::string msg = slurp(err);
+    INFO(args);
+    INFO(msg);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    CHECK(msg.find(expect) != std::string::npos);
+    CHECK(slurp(mesh) == mesh_text);
+    CHECK(slurp(cones) == cones_text);
+    CHECK(fs::is_fifo(fs::symlink_status(fifo)));
+    CHECK(fs::is_symlink(fs::symlink_status(link)));
+    CHECK_FALSE(fs::exists(out));
+  }
+  fs::remove_all(dir);
+}
+
+// Integer options are int32 settings: a value beyond that is refused, not wrapped around
+// (--max-iterations 4294967296 ran 0 iterations, --threads 99999999999 reported 1215752191).
+TEST_CASE("cli.bad_inputs.integer_options_out_of_range") {
+  const std::string mesh = kData + "/tetrahedron.obj --cones " + kData + "/tetrahedron_cones.txt";
+  for (const std::string opt : {"--max-iterations 4294967296", "--threads 99999999999",
+                                "--threads 2147483648", "--max-iterations -99999999999"}) {
+    std::string msg;
+    INFO(opt);
+    CHECK(run("'" + kExe + "' param " + mesh + " -o " + scratch_file("range.obj") + " " + opt,
+              &msg) == 2);
+    INFO(msg);
+    CHECK(msg.find("out of range") != std::string::npos);
+  }
 }
 
 // Unreferenced vertices are a warning, not an error: they are kept in index space (so

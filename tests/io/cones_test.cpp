@@ -179,6 +179,30 @@ TEST_CASE("io.cones.renormalize") {
   CHECK(contains(parse_err(text, t, o), "too large for --cones-renormalize"));
 }
 
+// A residual inside --cones-tolerance but above print rounding (1e-9) is spread over the
+// cones with a warning (kept, the map could never become flat); rounding-size ones are kept.
+TEST_CASE("io.cones.residual_inside_the_tolerance_is_spread") {
+  const mesh::Topology t = topo_of("tetrahedron.obj");
+  for (const double r : {1e-8, 1e-12}) {
+    CAPTURE(r);
+    const std::string k = num(M_PI + r / 4);  // four curvatures summing to 4π + r
+    const std::string text = "0 " + k + "\n1 " + k + "\n2 " + k + "\n3 " + k + "\n";
+    ConeReadOptions o;
+    o.values_are_curvature = true;
+    const ConeTargets c = parse_ok(text, t, o);
+    if (r > 1e-9) {
+      CHECK(c.renormalized_by == doctest::Approx(r).epsilon(1e-3));
+      CHECK(c.gauss_bonnet_residual < 1e-14);
+      REQUIRE(c.warnings.size() == 1);
+      CHECK(contains(c.warnings[0], "spread over the cones"));
+    } else {
+      CHECK(c.renormalized_by == 0);
+      CHECK(c.warnings.empty());
+      CHECK(c.gauss_bonnet_residual == doctest::Approx(r).epsilon(0.5));
+    }
+  }
+}
+
 TEST_CASE("io.cones.errors") {
   const mesh::Topology t = topo_of("tetrahedron.obj");
   CHECK(

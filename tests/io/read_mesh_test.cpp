@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -206,6 +207,31 @@ TEST_CASE("io.read_mesh.topology_errors_name_the_line_in_every_text_format") {
   }
   // Binary PLY has no lines: the message names the face instead.
   CHECK(contains(load_error(kData + "/bad/truncated.ply"), "byte offset"));
+}
+
+// A UTF-8 byte order mark before the first line (Windows editors) is skipped in every text
+// format: before, OBJ took "\xEF\xBB\xBFv" for an unknown keyword and silently dropped
+// the first vertex, shifting every face by one.
+TEST_CASE("io.read_mesh.utf8_byte_order_mark_is_skipped") {
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string tet = kData + "/tetrahedron.obj";
+  auto plain = read_mesh(tet);
+  REQUIRE(plain.has_value());
+  std::ifstream in(tet, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string obj = (dir / "bdflat_bom.obj").string();
+  { std::ofstream(obj, std::ios::binary) << bom << text; }
+  auto m = read_mesh(obj);
+  REQUIRE(m.has_value());
+  CHECK(m->positions == plain->positions);
+  CHECK(m->faces == plain->faces);
+  const std::string off = (dir / "bdflat_bom.off").string();
+  { std::ofstream(off, std::ios::binary) << bom << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"; }
+  auto o = read_mesh(off);
+  CHECK_MESSAGE(o.has_value(), (o ? "" : o.error().message));
+  std::filesystem::remove(obj);
+  std::filesystem::remove(off);
 }
 
 TEST_CASE("io.read_mesh.io_errors") {

@@ -2,7 +2,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
 
 namespace bdflat::cli {
 
@@ -31,8 +33,15 @@ std::optional<long> Args::get_int(const std::string& name, std::string* error) c
   char* end = nullptr;
   errno = 0;
   const long x = std::strtol(v->c_str(), &end, 10);
-  if (v->empty() || *end != '\0' || errno != 0) {
+  if (v->empty() || *end != '\0' || (errno != 0 && errno != ERANGE)) {
     *error = "option " + name + ": '" + *v + "' is not an integer";
+    return std::nullopt;
+  }
+  // Every integer option is an int32 setting: a larger value must not wrap around.
+  if (errno == ERANGE || x > std::numeric_limits<int32_t>::max() ||
+      x < std::numeric_limits<int32_t>::min()) {
+    *error = "option " + name + ": '" + *v + "' is out of range (at most " +
+             std::to_string(std::numeric_limits<int32_t>::max()) + ")";
     return std::nullopt;
   }
   return x;

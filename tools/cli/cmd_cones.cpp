@@ -65,6 +65,9 @@ int run_cones(const std::vector<std::string>& argv) {
   AutoConeOptions opt;
   if (std::string e = read_auto_cone_options(a, &opt); !e.empty()) return usage_error(e);
   if (std::string e = unwritable_output(a, {"-o", "--report"}); !e.empty()) return fail(e);
+  if (std::string e = clashing_output(a, {"-o", "--report"}, {"--cones"}); !e.empty()) {
+    return fail(e);
+  }
 
   auto loaded = io::load_mesh(a.positional[0]);
   if (!loaded) return fail(loaded.error().message);

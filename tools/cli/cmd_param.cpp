@@ -368,6 +368,12 @@ class ParamRun {
  private:
   int run_guarded(const io::ConeReadOptions& cone_options) {
     // Before the run: a result that cannot be saved is found out now, not after the solve.
+    if (std::string e =
+            clashing_output(a_, {"-o", "--report", "--save-metric", "--save-cones"},
+                            {"--cones", "--reference", "--bounds-per-face", "--initial-metric"});
+        !e.empty()) {
+      return fail(e);  // no error report either: its path may be the one that clashes
+    }
     if (std::string e = unwritable_output(a_, {"-o", "--report", "--save-metric", "--save-cones"});
         !e.empty()) {
       return input_error(e);
@@ -477,7 +483,8 @@ class ParamRun {
 
   // A failure before any result: the one-line message, and the report says "error".
   int input_error(const std::string& msg) {
-    if (auto path = a_.get("--report")) {
+    // The error report too is written only where an output may go (not over /dev/null).
+    if (auto path = a_.get("--report"); path && io::check_output_path(*path)) {
       (void)write_json(*path, pipeline::error_report_json(msg, s_, inputs_));
     }
     return fail(msg);

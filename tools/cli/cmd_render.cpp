@@ -10,6 +10,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "output_check.h"
 #include "render_input.h"
 #include "render_picture.h"
 #include "usage.h"
@@ -77,6 +78,13 @@ int run_render(const std::vector<std::string>& argv) {
   s.title = a.get("--title").value_or(std::filesystem::path(a.positional[0]).filename().string());
   if (auto v = s.validate(); !v) return usage_error(v.error().message);
 
+  for (const std::string& e :
+       {unwritable_output(a, {"-o"}), clashing_output(a, {"-o"}, {"--mesh"})}) {
+    if (!e.empty()) {
+      std::fprintf(stderr, "bdflat render: %s\n", e.c_str());
+      return 1;
+    }
+  }
   auto in = load_render_input(a.positional[0], a.get("--mesh"));
   if (!in) {
     std::fprintf(stderr, "bdflat render: %s\n", in.error().message.c_str());

@@ -13,4 +13,11 @@ namespace bdflat::cli {
 // The message for the first of `flags` whose path cannot be written; "" if all can.
 std::string unwritable_output(const Args& a, std::initializer_list<const char*> flags);
 
+// The message if the path of an output flag of `outputs` is the same file as an input (a
+// positional argument or the path of an option of `inputs`) or as another output, which the
+// run would overwrite; "" if none is.
+std::string clashing_output(const Args& a,
+                            std::initializer_list<const char*> outputs,
+                            std::initializer_list<const char*> inputs);
+
 }  // namespace bdflat::cli
