@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -30,6 +31,27 @@ Expected<Eigen::VectorXd> squared_lengths_from_positions(const mesh::Topology& t
     const mesh::Vec3& q = positions[static_cast<size_t>(ev[1])];
     const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
     e[i] = dx * dx + dy * dy + dz * dz;
+  }
+  return e;
+}
+
+Expected<Eigen::VectorXd> input_metric(const mesh::Topology& topo,
+                                       const std::vector<mesh::Vec3>& positions) {
+  auto e = squared_lengths_from_positions(topo, positions);
+  if (!e) return e.error();
+  for (Index f = 0; f < topo.num_faces; ++f) {
+    const Sq3 l = face_squared_lengths(topo, *e, f);
+    const metric::TriangleCheck c = metric::check_triangle(l);
+    if (c == metric::TriangleCheck::kValid) continue;
+    const mesh::Tri& t = topo.faces[static_cast<size_t>(f)];
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "face %d (vertices %d %d %d, 0-based) is nearly degenerate (in double "
+                  "precision its squared edge lengths %.17g, %.17g, %.17g give: %s), so no "
+                  "metric can start from it; remove or repair this sliver",
+                  static_cast<int>(f), static_cast<int>(t[0]), static_cast<int>(t[1]),
+                  static_cast<int>(t[2]), l[0], l[1], l[2], metric::to_string(c));
+    return make_error(ErrorCode::kInvalidMesh, buf);
   }
   return e;
 }

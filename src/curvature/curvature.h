@@ -25,6 +25,13 @@ using mesh::Index;
 [[nodiscard]] Expected<Eigen::VectorXd> squared_lengths_from_positions(
     const mesh::Topology& topo, const std::vector<mesh::Vec3>& positions);
 
+// e0 of an input mesh: squared_lengths_from_positions, checked to be a metric. A face whose
+// lengths fail the strict triangle inequality in double precision (a sliver thin enough to
+// pass the mesh's area test, e.g. one vertex 1e-9 off the opposite edge) is a kInvalidMesh
+// error naming the face and its vertices: no metric of the method can start from it.
+[[nodiscard]] Expected<Eigen::VectorXd> input_metric(const mesh::Topology& topo,
+                                                     const std::vector<mesh::Vec3>& positions);
+
 // The squared lengths of face f in chart order: l[k] = e[face_edges[f][k]].
 [[nodiscard]] std::array<double, 3> face_squared_lengths(const mesh::Topology& topo,
                                                          const Eigen::VectorXd& e,

@@ -13,7 +13,7 @@ Expected<AutoConeOutcome> place_auto_cones(const mesh::Mesh& mesh,
                                            const std::vector<double>& given_theta,
                                            const cone_placement::Settings& settings,
                                            bool optimize_angles) {
-  auto e0 = curvature::squared_lengths_from_positions(topo, mesh.positions);
+  auto e0 = curvature::input_metric(topo, mesh.positions);
   if (!e0) return e0.error();
   auto r = cone_placement::place_cones(topo, *e0, given_theta, settings);
   if (!r) return r.error();

@@ -11,6 +11,7 @@
 #include "kernels/parallel_for.h"
 #include "kernels/thread_pool.h"
 #include "kernels/timer.h"
+#include "metric/angles.h"
 #include "variants/problem_builder.h"
 
 namespace bdflat::pipeline {
@@ -102,17 +103,45 @@ bdflat::Status reference_input(const mesh::Mesh& mesh,
   return ok();
 }
 
+// Below this smallest input corner angle (0.1°) a failed or not flat run names the sliver:
+// the linearized curvature holds only for tiny steps there (bench/RESULTS.md: twirl, helmet
+// and focal-octa, whose corners go down to 0.008°, 3e-4°).
+constexpr double kSliverAngle = 0.1 * std::numbers::pi / 180.0;
+
+std::string sliver_note(const Report& r) {
+  if (!(r.min_input_angle < kSliverAngle) || r.min_input_angle_face < 0) return "";
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "; the mesh has nearly degenerate triangles (smallest corner angle %.3g deg, face "
+                "%d), which can keep the metric from becoming flat: repair or remesh them",
+                r.min_input_angle * 180.0 / std::numbers::pi, r.min_input_angle_face);
+  return buf;
+}
+
+void min_corner_angle(const mesh::Topology& topo, const Eigen::VectorXd& e0, Report* r) {
+  r->min_input_angle = std::numbers::pi;
+  for (mesh::Index f = 0; f < topo.num_faces; ++f) {
+    for (const double a : metric::corner_angles(curvature::face_squared_lengths(topo, e0, f))) {
+      if (a < r->min_input_angle) {
+        r->min_input_angle = a;
+        r->min_input_angle_face = f;
+      }
+    }
+  }
+}
+
 void decide_status(Report* r) {
   const layout::LayoutReport& lr = r->layout.report;
   if (r->scp.status == scp::Status::kError) {
     r->status = Status::kError;
-    r->message = "SCP failed: " + r->scp.message;
+    r->message = "SCP failed: " + r->scp.message + sliver_note(*r);
   } else if (r->scp.status == scp::Status::kNotFlat) {
     r->status = Status::kNotFlat;
     char buf[48];
     std::snprintf(buf, sizeof buf, "%.3g", r->worst_angle_error * 180.0 / std::numbers::pi);
     r->message = r->scp.message + "; curvature error " + buf + " deg; layout: " + lr.message;
     if (!r->tightest_bound.message.empty()) r->message += "; " + r->tightest_bound.message;
+    r->message += sliver_note(*r);
   } else if (lr.status != layout::LayoutStatus::kValid || r->flips > 0) {
     r->status = Status::kError;
     r->message = std::string("flat metric but the layout check failed: ") +
@@ -146,9 +175,10 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
   r.settings.scp.ipm.num_threads = settings.num_threads;
   variants::BuilderInput in;
   in.topology = &topo;
-  auto e0 = curvature::squared_lengths_from_positions(topo, mesh.positions);
+  auto e0 = curvature::input_metric(topo, mesh.positions);
   if (!e0) return e0.error();
   in.e0 = std::move(*e0);
+  min_corner_angle(topo, in.e0, &r);
   curvature_targets(topo, theta_hat, &in, &r.num_cones);
   r.num_constrained = 0;
   for (uint8_t c : in.constrained) r.num_constrained += c;

@@ -92,7 +92,11 @@ struct Report {
   // such a vertex is a cone whose angle the optimization chose (cut and layout go through
   // it); free boundary vertices stay NaN. These are the cones the UV map has.
   std::vector<double> final_targets;
-  int32_t num_free_cones = 0;    // free interior vertices whose final angle is not 2π
+  int32_t num_free_cones = 0;  // free interior vertices whose final angle is not 2π
+  // The smallest corner angle of the input metric e0 (rad) and its face: a run that fails or
+  // ends not flat on a mesh with slivers below 0.1° says so (they stall the SCP there).
+  double min_input_angle = 0;
+  int32_t min_input_angle_face = -1;
   int32_t threads_used = 1;      // threads of the run: Settings::num_threads (0: all CPUs),
                                  // 1 under an address-space limit (kernels/blas_buffers.h)
   TightestBound tightest_bound;  // computed only when the bounds stopped the run

@@ -221,7 +221,9 @@ nlohmann::json report_json(const Report& r, const mesh::Topology& topo, const Ru
                      {"edges", topo.num_edges},
                      {"components", topo.num_components},
                      {"genus", topo.genus()},
-                     {"boundary_loops", topo.boundary_loops.size()}});
+                     {"boundary_loops", topo.boundary_loops.size()},
+                     {"min_corner_angle_deg", r.min_input_angle * 180.0 / std::acos(-1.0)},
+                     {"min_corner_angle_face", r.min_input_angle_face}});
   j["output"] = inputs.output;
   nlohmann::json targets = nlohmann::json::array();
   const double two_pi = 2 * std::acos(-1.0);

@@ -64,6 +64,8 @@ const std::vector<Case>& cases() {
       {"param {B}inconsistent_orientation.obj", {"inconsistent_orientation.obj", "orient"}},
       {"param {B}moebius.obj", {"moebius.obj", "Moebius"}},
       {"param {B}zero_area.obj", {"zero_area.obj", "has zero area"}},
+      {"param {B}sliver.obj", {"sliver.obj: face 1 (vertices 0 3 1", "nearly degenerate"}},
+      {"param {B}sliver.obj --auto-cones", {"sliver.obj: face 1", "nearly degenerate"}},
       {"param {B}repeated_triangle.obj", {"repeated_triangle.obj", "duplicate triangle"}},
       {"param {B}nan_coordinate.obj", {"nan_coordinate.obj:2:", "NaN/Inf coordinate"}},
       {"param {B}index_out_of_range.obj", {"index_out_of_range.obj:8:", "out of range"}},
@@ -245,7 +247,9 @@ TEST_CASE("cli.bad_inputs.outputs_that_would_replace_inputs_or_special_files") {
       {"cones " + mesh + " -o " + mesh, "the output of -o is the input"},
   };
   const std::string err = (dir / "err").string();
-  for (const auto& [args, expect] : cases) {
+  for (const auto& c : cases) {
+    const std::string& args = c.first;  // not a structured binding: INFO captures it
+    const std::string& expect = c.second;
     const std::string cmd =
         std::string("'") + BDFLAT_EXE + "' " + args + " >/dev/null 2>'" + err + "'";
     const int status = std::system(cmd.c_str());

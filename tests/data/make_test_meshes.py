@@ -163,6 +163,8 @@ def main():
         mf += [(a, b, d), (a, d, c)]
     write_obj("bad/moebius.obj", mv, mf, "# Moebius band (non-orientable)\n")
     write_obj("bad/zero_area.obj", [(0, 0, 0), (1, 0, 0), (0, 1, 0), (2, 0, 0)], [(0, 1, 2), (0, 3, 1)])
+    # Area 1e-9 passes the area test, but in double precision its lengths are 1, 1, 2.
+    write_obj("bad/sliver.obj", [(0, 0, 0), (2, 0, 0), (0, 1, 0), (1, 1e-9, 0)], [(0, 1, 2), (0, 3, 1)])
     write_obj("bad/repeated_triangle.obj", gv, gf + [gf[5][1:] + gf[5][:1]])
     with open("bad/nan_coordinate.obj", "w") as f:
         f.write("v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n")

@@ -107,21 +107,98 @@ TEST_CASE("pipeline.disk_free_boundary_and_k_bound") {
   check_uvs(*r);
 }
 
-TEST_CASE("pipeline.not_flat_is_reported_not_hidden") {
+// cube.obj with its cone file, and settings that stop it after one SCP step, not flat.
+struct CubeCase {
+  io::LoadedMesh m;
+  std::vector<double> theta;
+  pipeline::Settings one_step;
+};
+CubeCase cube_case() {
   auto m = io::load_mesh(kData + "/cube.obj");
   REQUIRE(m);
   auto cones = io::read_cones(kData + "/cube_Th_hat", m->topology);
   REQUIRE(cones);
-  pipeline::Settings s;
-  s.scp.max_iterations = 1;
-  s.scp.use_cetm = false;
-  auto r = pipeline::parametrize(m->mesh, m->topology, cones->theta_hat, s);
+  CubeCase c{std::move(*m), cones->theta_hat, {}};
+  c.one_step.scp.max_iterations = 1;
+  c.one_step.scp.use_cetm = false;
+  return c;
+}
+
+TEST_CASE("pipeline.not_flat_is_reported_not_hidden") {
+  const CubeCase cc = cube_case();
+  const auto& m = &cc.m;
+  auto r = pipeline::parametrize(m->mesh, m->topology, cc.theta, cc.one_step);
   REQUIRE(r);
   CHECK(r->status == pipeline::Status::kNotFlat);
   CHECK(r->scp.reason == scp::StopReason::kMaxIterations);
   CHECK(r->worst_angle_error > 1e-3);
   CHECK(r->layout.uvs.size() == static_cast<size_t>(r->cut.cut_mesh.num_cut_vertices));
   CHECK(std::string(scp::to_string(r->status)) == "not_flat");
+}
+
+// Report::min_input_angle against the 3D corner angles (atan2(|u x w|, u . w)); a run that
+// ends not flat on a mesh with a needle below 0.1° names it in its message, one without
+// slivers does not.
+TEST_CASE("pipeline.min_input_angle_and_the_sliver_note") {
+  const CubeCase cc = cube_case();
+  const auto& m = &cc.m;
+  pipeline::Settings s = cc.one_step;
+  s.scp.use_least_change = false;
+  auto angle_3d = [](const mesh::Mesh& mm, int* face) {
+    double best = 10.0;
+    for (size_t f = 0; f < mm.faces.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const auto& p = mm.positions[static_cast<size_t>(mm.faces[f][k])];
+        const auto& q = mm.positions[static_cast<size_t>(mm.faces[f][(k + 1) % 3])];
+        const auto& o = mm.positions[static_cast<size_t>(mm.faces[f][(k + 2) % 3])];
+        const double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+        const double w[3] = {o[0] - p[0], o[1] - p[1], o[2] - p[2]};
+        const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                             u[0] * w[1] - u[1] * w[0]};
+        const double a = std::atan2(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
+                                    u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+        if (a < best) {
+          best = a;
+          *face = static_cast<int>(f);
+        }
+      }
+    }
+    return best;
+  };
+  int face = -1;
+  auto plain = pipeline::parametrize(m->mesh, m->topology, cc.theta, s);
+  REQUIRE(plain);
+  CHECK(plain->min_input_angle == doctest::Approx(angle_3d(m->mesh, &face)).epsilon(1e-9));
+  CHECK(plain->status == pipeline::Status::kNotFlat);
+  CHECK(plain->message.find("nearly degenerate") == std::string::npos);
+  // Face 0's third vertex moved to 1e-7 |ab| off the midpoint of its opposite edge ab.
+  mesh::Mesh needle = m->mesh;
+  const mesh::Tri t = needle.faces[0];
+  const auto a = needle.positions[static_cast<size_t>(t[0])];
+  const auto b = needle.positions[static_cast<size_t>(t[1])];
+  auto& c = needle.positions[static_cast<size_t>(t[2])];
+  double mid[3], d[3], ab[3], len = 0, dot = 0, dl = 0;
+  for (int i = 0; i < 3; ++i) {
+    mid[i] = 0.5 * (a[i] + b[i]);
+    ab[i] = b[i] - a[i];
+    d[i] = c[i] - mid[i];
+    len += ab[i] * ab[i];
+    dot += d[i] * ab[i];
+  }
+  for (int i = 0; i < 3; ++i) {
+    d[i] -= dot / len * ab[i];  // orthogonal to ab
+    dl += d[i] * d[i];
+  }
+  for (int i = 0; i < 3; ++i) c[i] = mid[i] + 1e-7 * std::sqrt(len / dl) * d[i];
+  auto r = pipeline::parametrize(needle, m->topology, cc.theta, s);
+  REQUIRE(r);
+  CAPTURE(r->message);
+  const double expect = angle_3d(needle, &face);
+  CHECK(expect < 1e-5);
+  CHECK(r->min_input_angle == doctest::Approx(expect).epsilon(1e-6));
+  CHECK(r->min_input_angle_face == face);
+  REQUIRE(r->status != pipeline::Status::kFlat);
+  CHECK(r->message.find("nearly degenerate triangles (smallest corner angle") != std::string::npos);
 }
 
 TEST_CASE("pipeline.threads_do_not_change_the_result") {

@@ -411,7 +411,7 @@ class ParamRun {
       inputs_theta_ = theta;
       auto placed = pipeline::place_auto_cones(loaded->mesh, topo, theta, auto_cones_.settings,
                                                auto_cones_.optimize_angles);
-      if (!placed) return input_error(placed.error().message);
+      if (!placed) return input_error(mesh_prefixed(placed.error()));
       placed_ = std::move(*placed);
       theta = placed_.theta_hat;
       if (!quiet_) {
@@ -477,8 +477,14 @@ class ParamRun {
       }
     }
     auto rep = pipeline::parametrize(loaded->mesh, topo, theta, s_, progress);
-    if (!rep) return input_error(option_words(rep.error().message));
+    if (!rep) return input_error(mesh_prefixed(rep.error()));
     return finish(*loaded, *rep);
+  }
+
+  // A pipeline error in words of the command line; one about the mesh (a sliver) names it.
+  std::string mesh_prefixed(const Error& e) const {
+    const std::string m = option_words(e.message);
+    return e.code == ErrorCode::kInvalidMesh ? inputs_.mesh_path + ": " + m : m;
   }
 
   // A failure before any result: the one-line message, and the report says "error".
@@ -571,6 +577,9 @@ int run_param(const std::vector<std::string>& argv) {
                                                   std::to_string(a.positional.size()) + " files");
   }
   if (!a.get("-o")) return usage_error("-o OUT.obj is required");
+  for (const char* flag : {"-o", "--report", "--save-metric", "--save-cones"}) {
+    if (a.get(flag) && a.get(flag)->empty()) return usage_error(std::string(flag) + ": empty path");
+  }
   io::ConeReadOptions cone_options;
   if (std::string e = read_cone_options(a, &cone_options); !e.empty()) return usage_error(e);
   pipeline::Settings s;
