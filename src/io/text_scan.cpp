@@ -28,12 +28,14 @@ Expected<std::string> read_file(const std::string& path) {
 
 bool LineCursor::next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
-  size_t end = text_.find('\n', pos_);
+  // "\n", "\r\n" or a lone "\r" (classic Mac OS files: read as one line before).
+  size_t end = text_.find_first_of("\r\n", pos_);
   if (end == std::string_view::npos) end = text_.size();
-  std::string_view l = text_.substr(pos_, end - pos_);
-  if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-  *line = l;
+  *line = text_.substr(pos_, end - pos_);
   pos_ = end + 1;
+  if (end < text_.size() && text_[end] == '\r' && pos_ < text_.size() && text_[pos_] == '\n') {
+    ++pos_;
+  }
   ++line_;
   return true;
 }

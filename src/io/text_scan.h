@@ -22,7 +22,7 @@ Expected<std::string> read_file(const std::string& path);
 class LineCursor {
  public:
   explicit LineCursor(std::string_view text) : text_(text) {}
-  // Next line without its terminator ("\n" or "\r\n"); false at end of text.
+  // Next line without its terminator ("\n", "\r\n" or a lone "\r"); false at end of text.
   bool next(std::string_view* line);
   // 1-based number of the line last returned by next().
   [[nodiscard]] size_t line_number() const { return line_; }

@@ -128,14 +128,18 @@ Expected<LayoutReport> check_layout(const mesh::Topology& topo,
   check_lengths(topo, cut_mesh, ell_sq, uvs, r);
   check_angle_sums(topo, cut_mesh, uvs, r);
   r.status = first_failure(r, settings);
+  // The worst edge / vertex only where there is one (no uncut interior vertex: -1).
+  const std::string edge =
+      r.worst_length_edge >= 0 ? " (edge " + std::to_string(r.worst_length_edge) + ")" : "";
+  const std::string vertex =
+      r.worst_angle_vertex >= 0 ? " (vertex " + std::to_string(r.worst_angle_vertex) + ")" : "";
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "layout %s: %d components, %d invalid-metric faces, %d flipped, %d degenerate, "
-                "max length error %.3e (edge %d), max seam mismatch %.3e, max angle-sum error "
-                "%.3e (vertex %d)",
+                "max length error %.3e%s, max seam mismatch %.3e, max angle-sum error %.3e%s",
                 to_string(r.status), r.num_components, r.num_invalid_metric_faces, r.num_flipped,
-                r.num_degenerate, r.max_length_error_rel, r.worst_length_edge,
-                r.max_seam_mismatch_rel, r.max_angle_sum_error, r.worst_angle_vertex);
+                r.num_degenerate, r.max_length_error_rel, edge.c_str(), r.max_seam_mismatch_rel,
+                r.max_angle_sum_error, vertex.c_str());
   r.message = buf;
   return r;
 }

@@ -152,6 +152,12 @@ TEST_CASE("cli.param.usage_errors") {
   CHECK(run(kExe + " param " + mesh + " -o x.obj --endgame-lambda 0") == 2);      // λ > 0
   CHECK(run(kExe + " param " + mesh + " -o x.obj --endgame-threshold -1") == 2);  // ≥ 0
   CHECK(run(kExe + " param --help") == 0);
+  std::string help, param_help;
+  CHECK(run(kExe + " help param", &help) == 0);  // the same as param --help
+  CHECK(run(kExe + " param --help", &param_help) == 0);
+  CHECK(help == param_help);
+  CHECK(run(kExe + " help nosuchcommand") == 2);
+  CHECK(run(kExe + " param " + mesh + " -o ''") == 2);  // an empty output path is a usage error
   CHECK(run(kExe + " param " + kData + "/missing.obj -o x.obj") == 1);  // unreadable
   // A closed sphere without cones has no flat metric: rejected before any work.
   CHECK(run(kExe + " param " + mesh + " -o " + scratch("x.obj").string()) == 1);

@@ -234,6 +234,22 @@ TEST_CASE("io.read_mesh.utf8_byte_order_mark_is_skipped") {
   std::filesystem::remove(off);
 }
 
+// Lone "\r" line ends (classic Mac OS) count as lines like "\n" and "\r\n": before, the
+// whole file was one "v" line ("empty mesh: no faces (1 vertices)").
+TEST_CASE("io.read_mesh.carriage_return_line_ends") {
+  for (const char* eol : {"\n", "\r\n", "\r"}) {
+    const std::string e = eol;
+    CAPTURE(e.size());
+    auto m = parse_obj("v 0 0 0" + e + "v 1 0 0" + e + "v 0 1 0" + e + "f 1 2 3" + e, "mem.obj");
+    REQUIRE(m.has_value());
+    CHECK(m->num_vertices() == 3);
+    CHECK(m->num_faces() == 1);
+    auto bad = parse_obj("v 0 0 0" + e + "v 1 0 0" + e + "v x 1 0" + e, "mem.obj");
+    REQUIRE_FALSE(bad.has_value());
+    CHECK_MESSAGE(contains(bad.error().message, "mem.obj:3:"), bad.error().message);
+  }
+}
+
 TEST_CASE("io.read_mesh.io_errors") {
   auto missing = read_mesh(kData + "/does_not_exist.obj");
   REQUIRE_FALSE(missing.has_value());

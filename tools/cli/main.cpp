@@ -44,8 +44,12 @@ int main(int argc, char** argv) {
     print_usage(stderr);
     return 2;
   }
-  const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
+  std::string name = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  if (name == "help" && argc >= 3) {  // `bdflat help param` = `bdflat param --help`
+    name = argv[2];
+    args = {"--help"};
+  } else if (name == "--help" || name == "-h" || name == "help") {
     print_usage(stdout);
     return 0;
   }
@@ -59,7 +63,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bdflat: unknown command '%s' (see 'bdflat --help')\n", name.c_str());
     return 2;
   }
-  std::vector<std::string> args(argv + 2, argv + argc);
   try {
     bdflat::kernels::reserve_blas_buffers();  // while memory is free (kernels/blas_buffers.h)
     return it->second.run(args);
