@@ -73,6 +73,17 @@ Status check_geometry(const Mesh& mesh,
   }
   const double diag_sq = (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                          (hi[2] - lo[2]) * (hi[2] - lo[2]);
+  // The method works in squared lengths and their squares (triangle_metric.h): a mesh whose
+  // size is far from 1 overflows or underflows double precision there (measured: fine from
+  // 1e-75 to 1e77, wrong beyond), long before its coordinates do.
+  if (mesh.num_faces() > 0 && !(diag_sq >= 1e-140 && diag_sq <= 1e140)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the bounding box diagonal is %.3g: outside the sizes bdflat computes with "
+                  "(1e-70 to 1e70); scale the mesh (the map is the same up to that scale)",
+                  std::sqrt(diag_sq));
+    return invalid(buf);
+  }
   const double min_area = rel_tol * diag_sq;
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const Tri& t = mesh.faces[static_cast<size_t>(f)];

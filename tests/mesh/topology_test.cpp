@@ -278,6 +278,23 @@ TEST_CASE("mesh.topology.rejects") {
     CHECK(e.find("has zero area") != std::string::npos);
     CHECK(e.find("face 0") != std::string::npos);
   }
+  SUBCASE("a size outside 1e-70 .. 1e70 (squared lengths squared would overflow)") {
+    for (const double scale : {1e80, 1e-80, 1e300}) {
+      CAPTURE(scale);
+      Mesh m = tetrahedron();
+      for (auto& p : m.positions) {
+        for (double& x : p) x *= scale;
+      }
+      CHECK(build_error(m).find("bounding box diagonal") != std::string::npos);
+    }
+    for (const double scale : {1e60, 1e-60}) {
+      Mesh m = tetrahedron();
+      for (auto& p : m.positions) {
+        for (double& x : p) x *= scale;
+      }
+      CHECK(build_topology(m).has_value());
+    }
+  }
   SUBCASE("sliver above tolerance is accepted") {
     Mesh m = tetrahedron();
     m.positions[3] = {0.5, 0.5, 1e-6};
