@@ -167,13 +167,23 @@ Expected<Result> LeastChange::flatten(const Eigen::VectorXd& e_start,
   res.e = e_start;
   res.error = error(res.e);
   res.errors.push_back(res.error);
-  int32_t slow = 0;  // consecutive slow steps
+  int32_t slow = 0;        // consecutive slow steps
+  bool polishing = false;  // flat, going on to the rounding floor (Settings::polish_to_floor)
+  auto flat = [&] {
+    res.status = Status::kFlat;
+    res.message = "error " + fmt(res.error) + " <= " + fmt(settings.tol_abs) + " after " +
+                  std::to_string(res.iterations) + " steps";
+  };
   for (;;) {
     if (res.error <= settings.tol_abs) {
-      res.status = Status::kFlat;
-      res.message = "error " + fmt(res.error) + " <= " + fmt(settings.tol_abs) + " after " +
-                    std::to_string(res.iterations) + " steps";
-      break;
+      const size_t n = res.errors.size();
+      const bool halved = n == 1 || res.errors[n - 1] <= 0.5 * res.errors[n - 2];
+      if (!settings.polish_to_floor || !halved || res.error == 0.0 ||
+          res.iterations >= settings.max_iterations) {
+        flat();
+        break;
+      }
+      polishing = true;
     }
     if (res.iterations >= settings.max_iterations) {
       res.status = Status::kMaxIterations;
@@ -197,6 +207,10 @@ Expected<Result> LeastChange::flatten(const Eigen::VectorXd& e_start,
         accepted = err;
         res.e = trial;
       }
+    }
+    if (!accepted && polishing) {  // at the floor: no step lowers the error any more
+      flat();
+      break;
     }
     if (!accepted) {
       res.status = Status::kNoDescent;

@@ -48,6 +48,11 @@ struct Settings {
   // in a row stop the iteration.
   double max_ratio = 0.5;
   int32_t max_slow_steps = 3;
+  // Once flat (<= tol_abs; a flat start too), steps go on while each halves the error, down
+  // to the rounding floor: residuals of 1e-12 that share a sign over a region add up along a
+  // seam (N × 1e-12), so the layout's seams close only to that (bff-input/kitten, 53K
+  // vertices: bench/RESULTS.md, session 22). The SCP polishes its final flat metric so.
+  bool polish_to_floor = false;
   [[nodiscard]] bdflat::Status validate() const;
 };
 

@@ -153,6 +153,7 @@ nlohmann::json report_json(const Report& r) {
         {"cetm_attempts", r.scp.cetm_attempts},
         {"least_change_attempts", r.scp.least_change_attempts},
         {"flat_descent_steps", r.scp.flat_descent_steps},
+        {"floor_polish_steps", r.scp.floor_polish_steps},
         {"finisher", scp::to_string(r.scp.finisher)},
         {"endgame_stalls", r.scp.endgame_stalls},
         {"ipm_analyses", r.scp.ipm_analyses},

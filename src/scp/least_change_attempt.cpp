@@ -10,7 +10,7 @@
 
 namespace bdflat::scp::detail {
 
-Expected<flatten::Result> Loop::least_change_from(const Eigen::VectorXd& x) {
+Expected<flatten::Result> Loop::least_change_from(const Eigen::VectorXd& x, bool to_floor) {
   if (!least_change) {
     const auto& in = builder.input();
     auto lc = flatten::LeastChange::create(topo, in.target_curvature, in.constrained);
@@ -19,6 +19,7 @@ Expected<flatten::Result> Loop::least_change_from(const Eigen::VectorXd& x) {
   }
   flatten::Settings fs = s.least_change;
   fs.tol_abs = s.flat_tol_abs;
+  fs.polish_to_floor = to_floor;
   auto inside = [&](const Eigen::VectorXd& y) {
     return builder.max_bound_violation(y) <= s.bound_tol_rel;
   };
@@ -68,6 +69,17 @@ bool Loop::energy_settled() const {
     last = h.energy;
   }
   return last >= 0.0 && last >= (1.0 - kSettled) * before;
+}
+
+// The final flat metric, taken on to the rounding floor (flatten::Settings::polish_to_floor)
+// by least-change steps inside the bounds: its energy moves by ~1e-12, its seams close.
+void Loop::polish_to_floor() {
+  if (!s.use_least_change || !(err <= s.flat_tol_abs)) return;
+  auto res = least_change_from(e, true);
+  if (!res || !(res->error <= err) || res->iterations == 0) return;
+  e = std::move(res->e);
+  err = res->error;
+  sum.floor_polish_steps = res->iterations;
 }
 
 bool Loop::try_flat_finishers() {

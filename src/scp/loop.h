@@ -165,8 +165,11 @@ struct Loop {
   bool try_least_change();
   // Least-change flattening from the valid metric x (flatten_status, e, error in the result):
   // tol_abs = flat_tol_abs, every trial inside the bounds; the system is created on first use
-  // (one symbolic analysis per run).
-  Expected<flatten::Result> least_change_from(const Eigen::VectorXd& x);
+  // (one symbolic analysis per run); `to_floor`: flatten::Settings::polish_to_floor.
+  Expected<flatten::Result> least_change_from(const Eigen::VectorXd& x, bool to_floor = false);
+  // A flat e taken on to the rounding floor by least-change steps inside the bounds
+  // (least_change_attempt.cpp); sets Summary::floor_polish_steps.
+  void polish_to_floor();
 
   // The end of a run that is not flat (flat_descent.cpp): with Settings::flat_descent, the
   // conformal flat metric of e0 joins the fallback candidates (keep_conformal_start), the

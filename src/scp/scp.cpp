@@ -121,6 +121,7 @@ Expected<Summary> minimize(variants::BuilderInput input,
                                                           : Status::kNotFlat;
   sum.finisher = sum.status == Status::kFlat ? loop.last_step : Finisher::kNone;
   loop.finish_not_flat();  // the fallback and the flat descent (flat_descent.cpp)
+  if (sum.status == Status::kFlat) loop.polish_to_floor();
   sum.final_curvature_error = loop.err;
   sum.final_energy = builder.energy(loop.e);
   sum.e = std::move(loop.e);

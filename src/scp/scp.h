@@ -257,6 +257,8 @@ struct Summary {
   int32_t least_change_attempts =
       0;                           // least-change flattening attempts (Settings::use_least_change)
   int32_t flat_descent_steps = 0;  // accepted flat-descent steps (Settings::flat_descent)
+  int32_t floor_polish_steps = 0;  // least-change steps taking the final flat metric to the
+                                   // rounding floor (Loop::polish_to_floor)
   double seconds = 0;              // total wall time
   double ipm_seconds = 0;          // time inside ipm::Solver::solve
   double cetm_seconds = 0;         // time inside cetm::solve and least-change flattening

@@ -134,6 +134,40 @@ TEST_CASE("flatten.converges_quadratically_to_a_reachable_target") {
   }
 }
 
+// Settings::polish_to_floor: once below tol_abs the steps go on while each halves the error;
+// it ends at or below the error where the plain rule stops, the last accepted step did not
+// halve it (or no step lowered it), and every step before halved it.
+TEST_CASE("flatten.polish_to_the_rounding_floor") {
+  const Fixture f = make(testmesh::torus(12, 9));
+  const std::vector<uint8_t> c(static_cast<size_t>(f.topo.num_vertices), 1);
+  const Eigen::VectorXd solution = perturbed(f.e0, 0.02, 21);
+  const Eigen::VectorXd target = curvature::gaussian_curvature(f.topo, solution);
+  const Eigen::VectorXd start = perturbed(solution, 0.01, 22);
+  Settings plain;
+  plain.tol_abs = 1e-6;  // so that the plain rule stops well above the floor
+  Settings loose = plain;
+  loose.polish_to_floor = true;
+  auto a = least_change_flatten(f.topo, start, target, c, plain);
+  auto b = least_change_flatten(f.topo, start, target, c, loose);
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a->status == Status::kFlat);
+  CHECK(b->status == Status::kFlat);
+  CHECK(a->error > 1e-12);
+  CHECK(b->error < 1e-13);
+  CHECK(b->iterations > a->iterations);
+  CHECK(max_error(f, b->e, target, c) == doctest::Approx(b->error).epsilon(1e-6));
+  const auto& err = b->errors;
+  REQUIRE(err.size() >= 3);
+  for (size_t k = 1; k + 1 < err.size(); ++k) CHECK(err[k] <= 0.5 * err[k - 1]);
+  // From a flat start (the plain result) the polish also goes on to the floor.
+  auto c2 = least_change_flatten(f.topo, a->e, target, c, loose);
+  REQUIRE(c2);
+  CHECK(c2->status == Status::kFlat);
+  CHECK(c2->error < 1e-13);
+  CHECK(c2->iterations >= 1);
+}
+
 TEST_CASE("flatten.admissible_rejects_every_trial") {
   const Fixture f = make(testmesh::torus(8, 6));
   const std::vector<uint8_t> c(static_cast<size_t>(f.topo.num_vertices), 1);
