@@ -251,15 +251,24 @@ constexpr double kSpreadAbove = 1e-9;
 
 // Renormalization: theta_v += r_c / n_c on the n_c cones of component c, which removes
 // the residual r_c exactly (each K_hat drops by r_c / n_c).
+// `spread_only`: without --cones-renormalize, only the components whose residual is in
+// (kSpreadAbove, min(tolerance, limit)]; the others are left to the tolerance check.
+bool spreads(const ConeReadOptions& opt, double r) {
+  return std::fabs(r) > kSpreadAbove &&
+         std::fabs(r) <= std::min(opt.gauss_bonnet_tolerance, opt.renormalize_limit);
+}
+
 Status renormalize(const mesh::Topology& topo,
                    const ConeReadOptions& opt,
                    const std::string& source,
                    std::vector<double>* res,
-                   ConeTargets* out) {
+                   ConeTargets* out,
+                   bool spread_only) {
   const std::vector<Index> comp = mesh::vertex_components(topo);
   for (size_t c = 0; c < res->size(); ++c) {
     const double r = (*res)[c];
     if (std::isnan(r) || r == 0) continue;
+    if (spread_only && !spreads(opt, r)) continue;
     if (std::fabs(r) > opt.renormalize_limit) {
       return make_error(ErrorCode::kInvalidCones,
                         source + ": Gauss-Bonnet residual " + fmt("%.3e", r) + " on component " +
@@ -349,11 +358,10 @@ Status finish_gauss_bonnet(const mesh::Topology& topo,
   // ever becoming flat (max |K - K0| >= residual / cones, against the SCP's 1e-10): it is
   // spread over the cones as --cones-renormalize would, with a warning.
   const bool spread = !opt.renormalize && std::any_of(res.begin(), res.end(), [&](double r) {
-    return std::fabs(r) > kSpreadAbove &&
-           std::fabs(r) <= std::min(opt.gauss_bonnet_tolerance, opt.renormalize_limit);
+    return !std::isnan(r) && spreads(opt, r);
   });
   if (opt.renormalize || spread) {
-    if (auto s = renormalize(topo, opt, source, &res, out); !s) return s;
+    if (auto s = renormalize(topo, opt, source, &res, out, !opt.renormalize); !s) return s;
   }
   if (spread && out->renormalized_by > 0) {
     out->warnings.push_back(source + ": Gauss-Bonnet residual " +

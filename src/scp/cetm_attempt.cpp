@@ -22,6 +22,7 @@ Eigen::VectorXd Loop::cetm_angle_targets() const {
 
 cetm::Settings Loop::cetm_settings() const {
   cetm::Settings c = s.cetm;
+  c.tol_angle_floor = std::min(c.tol_angle_floor, s.flat_tol_abs);  // a stricter flat test
   c.should_stop = [this] {
     return timer.seconds() >= s.time_limit_s || (s.should_stop && s.should_stop());
   };

@@ -75,6 +75,7 @@ bool Loop::energy_settled() const {
 // by least-change steps inside the bounds: its energy moves by ~1e-12, its seams close.
 void Loop::polish_to_floor() {
   if (!s.use_least_change || !(err <= s.flat_tol_abs)) return;
+  if (timer.seconds() >= s.time_limit_s || (s.should_stop && s.should_stop())) return;
   auto res = least_change_from(e, true);
   if (!res || !(res->error <= err) || res->iterations == 0) return;
   e = std::move(res->e);

@@ -203,6 +203,38 @@ TEST_CASE("io.cones.residual_inside_the_tolerance_is_spread") {
   }
 }
 
+// Spread per component: on two tetrahedra, a residual of 1e-8 on one is spread while 5e-4 on
+// the other (inside a tolerance of 1e-3) is left as it is, and a residual beyond the
+// tolerance is the Gauss-Bonnet error of its component, not a renormalization error.
+TEST_CASE("io.cones.residual_spread_per_component") {
+  auto one = read_mesh(kData + "/tetrahedron.obj");
+  REQUIRE(one);
+  mesh::Mesh two = *one;
+  for (const auto& p : one->positions) two.positions.push_back({p[0] + 10.0, p[1], p[2]});
+  for (const auto& f : one->faces) two.faces.push_back({f[0] + 4, f[1] + 4, f[2] + 4});
+  auto t = mesh::build_topology(two);
+  REQUIRE(t);
+  auto text = [](double r0, double r1) {
+    std::string s;
+    for (int v = 0; v < 8; ++v)
+      s += std::to_string(v) + " " + num(M_PI + (v < 4 ? r0 : r1) / 4) + "\n";
+    return s;
+  };
+  ConeReadOptions o;
+  o.values_are_curvature = true;
+  o.gauss_bonnet_tolerance = 1e-3;
+  const ConeTargets c = parse_ok(text(1e-8, 5e-4), *t, o);
+  CHECK(c.renormalized_by == doctest::Approx(1e-8).epsilon(1e-3));
+  REQUIRE(c.component_residual.size() == 2);
+  CHECK(std::fabs(c.component_residual[0]) < 1e-14);
+  CHECK(c.component_residual[1] == doctest::Approx(5e-4).epsilon(1e-6));
+  ConeReadOptions d;
+  d.values_are_curvature = true;
+  const std::string e = parse_err(text(1e-8, 1e-2), *t, d);
+  CHECK(contains(e, "Gauss-Bonnet violated on component 1"));
+  CHECK_FALSE(contains(e, "too large for --cones-renormalize"));
+}
+
 TEST_CASE("io.cones.errors") {
   const mesh::Topology t = topo_of("tetrahedron.obj");
   CHECK(

@@ -40,8 +40,9 @@ std::optional<long> Args::get_int(const std::string& name, std::string* error) c
   // Every integer option is an int32 setting: a larger value must not wrap around.
   if (errno == ERANGE || x > std::numeric_limits<int32_t>::max() ||
       x < std::numeric_limits<int32_t>::min()) {
-    *error = "option " + name + ": '" + *v + "' is out of range (at most " +
-             std::to_string(std::numeric_limits<int32_t>::max()) + ")";
+    *error = "option " + name + ": '" + *v + "' is out of range [" +
+             std::to_string(std::numeric_limits<int32_t>::min()) + ", " +
+             std::to_string(std::numeric_limits<int32_t>::max()) + "]";
     return std::nullopt;
   }
   return x;
