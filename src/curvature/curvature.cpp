@@ -39,21 +39,26 @@ Expected<Eigen::VectorXd> input_metric(const mesh::Topology& topo,
                                        const std::vector<mesh::Vec3>& positions) {
   auto e = squared_lengths_from_positions(topo, positions);
   if (!e) return e.error();
-  for (Index f = 0; f < topo.num_faces; ++f) {
-    const Sq3 l = face_squared_lengths(topo, *e, f);
-    const metric::TriangleCheck c = metric::check_triangle(l);
-    if (c == metric::TriangleCheck::kValid) continue;
-    const mesh::Tri& t = topo.faces[static_cast<size_t>(f)];
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "face %d (vertices %d %d %d, 0-based) is nearly degenerate (in double "
-                  "precision its squared edge lengths %.17g, %.17g, %.17g give: %s), so no "
-                  "metric can start from it; remove or repair this sliver",
-                  static_cast<int>(f), static_cast<int>(t[0]), static_cast<int>(t[1]),
-                  static_cast<int>(t[2]), l[0], l[1], l[2], metric::to_string(c));
-    return make_error(ErrorCode::kInvalidMesh, buf);
+  if (auto st = check_metric(topo, *e); !st) {
+    return make_error(ErrorCode::kInvalidMesh,
+                      "nearly degenerate triangle: " + st.error().message +
+                          " in double precision, so no metric can start from it; remove or "
+                          "repair this sliver");
   }
   return e;
+}
+
+SmallestCorner smallest_corner(const mesh::Topology& topo, const Eigen::VectorXd& e) {
+  SmallestCorner s;
+  for (Index f = 0; f < topo.num_faces; ++f) {
+    for (const double a : metric::corner_angles(face_squared_lengths(topo, e, f))) {
+      if (a < s.angle) {
+        s.angle = a;
+        s.face = f;
+      }
+    }
+  }
+  return s;
 }
 
 std::array<double, 3> face_squared_lengths(const mesh::Topology& topo,
@@ -80,10 +85,14 @@ Status check_metric(const mesh::Topology& topo, const Eigen::VectorXd& e) {
     const Sq3 l = face_squared_lengths(topo, e, f);
     const metric::TriangleCheck c = metric::check_triangle(l);
     if (c != metric::TriangleCheck::kValid) {
-      return make_error(ErrorCode::kInvalidArgument,
-                        "face " + std::to_string(f) + ": " + metric::to_string(c) +
-                            " (squared lengths " + std::to_string(l[0]) + ", " +
-                            std::to_string(l[1]) + ", " + std::to_string(l[2]) + ")");
+      const mesh::Tri& t = topo.faces[static_cast<size_t>(f)];
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "face %d (vertices %d %d %d): %s (squared lengths %.17g, "
+                    "%.17g, %.17g)",
+                    static_cast<int>(f), static_cast<int>(t[0]), static_cast<int>(t[1]),
+                    static_cast<int>(t[2]), metric::to_string(c), l[0], l[1], l[2]);
+      return make_error(ErrorCode::kInvalidArgument, buf);
     }
   }
   return ok();

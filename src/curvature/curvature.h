@@ -32,14 +32,21 @@ using mesh::Index;
 [[nodiscard]] Expected<Eigen::VectorXd> input_metric(const mesh::Topology& topo,
                                                      const std::vector<mesh::Vec3>& positions);
 
+// The smallest corner angle of the metric e (radians, π if there is no face) and its face.
+struct SmallestCorner {
+  double angle = 3.141592653589793;
+  Index face = -1;
+};
+[[nodiscard]] SmallestCorner smallest_corner(const mesh::Topology& topo, const Eigen::VectorXd& e);
+
 // The squared lengths of face f in chart order: l[k] = e[face_edges[f][k]].
 [[nodiscard]] std::array<double, 3> face_squared_lengths(const mesh::Topology& topo,
                                                          const Eigen::VectorXd& e,
                                                          Index f);
 
 // ok() iff e has one finite positive entry per edge and every face satisfies the strict
-// triangle inequality; otherwise kInvalidArgument naming the first bad edge / face and
-// the metric::TriangleCheck result.
+// triangle inequality; otherwise kInvalidArgument naming the first bad edge / face (with its
+// vertices) and the metric::TriangleCheck result.
 [[nodiscard]] Status check_metric(const mesh::Topology& topo, const Eigen::VectorXd& e);
 
 // Σ of the corner angles at each vertex (0 for unreferenced vertices). e must be valid.

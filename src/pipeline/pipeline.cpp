@@ -11,7 +11,6 @@
 #include "kernels/parallel_for.h"
 #include "kernels/thread_pool.h"
 #include "kernels/timer.h"
-#include "metric/angles.h"
 #include "variants/problem_builder.h"
 
 namespace bdflat::pipeline {
@@ -118,18 +117,6 @@ std::string sliver_note(const Report& r) {
   return buf;
 }
 
-void min_corner_angle(const mesh::Topology& topo, const Eigen::VectorXd& e0, Report* r) {
-  r->min_input_angle = std::numbers::pi;
-  for (mesh::Index f = 0; f < topo.num_faces; ++f) {
-    for (const double a : metric::corner_angles(curvature::face_squared_lengths(topo, e0, f))) {
-      if (a < r->min_input_angle) {
-        r->min_input_angle = a;
-        r->min_input_angle_face = f;
-      }
-    }
-  }
-}
-
 void decide_status(Report* r) {
   const layout::LayoutReport& lr = r->layout.report;
   if (r->scp.status == scp::Status::kError) {
@@ -178,7 +165,9 @@ Expected<Report> parametrize(const mesh::Mesh& mesh,
   auto e0 = curvature::input_metric(topo, mesh.positions);
   if (!e0) return e0.error();
   in.e0 = std::move(*e0);
-  min_corner_angle(topo, in.e0, &r);
+  const curvature::SmallestCorner corner = curvature::smallest_corner(topo, in.e0);
+  r.min_input_angle = corner.angle;
+  r.min_input_angle_face = corner.face;
   curvature_targets(topo, theta_hat, &in, &r.num_cones);
   r.num_constrained = 0;
   for (uint8_t c : in.constrained) r.num_constrained += c;

@@ -135,8 +135,8 @@ TEST_CASE("flatten.converges_quadratically_to_a_reachable_target") {
 }
 
 // Settings::polish_to_floor: once below tol_abs the steps go on while each halves the error;
-// it ends at or below the error where the plain rule stops, the last accepted step did not
-// halve it (or no step lowered it), and every step before halved it.
+// it ends far below the error where the plain rule stops, after more steps, every step but
+// the last having halved the error; from a flat start it polishes too.
 TEST_CASE("flatten.polish_to_the_rounding_floor") {
   const Fixture f = make(testmesh::torus(12, 9));
   const std::vector<uint8_t> c(static_cast<size_t>(f.topo.num_vertices), 1);

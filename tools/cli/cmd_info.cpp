@@ -13,6 +13,7 @@
 #include "args.h"
 #include "command.h"
 #include "cone_options.h"
+#include "curvature/curvature.h"
 #include "io/cones.h"
 #include "io/read_mesh.h"
 #include "kernels/blas_info.h"
@@ -53,24 +54,11 @@ int print_version() {
   return 0;
 }
 
-// Smallest interior angle of any triangle, in degrees: atan2(|u x w|, u . w) per corner.
-double min_corner_angle_deg(const mesh::Mesh& m) {
-  double best = 180.0;
-  for (const mesh::Tri& t : m.faces) {
-    for (size_t k = 0; k < 3; ++k) {
-      const mesh::Vec3& p = m.positions[static_cast<size_t>(t[k])];
-      const mesh::Vec3& a = m.positions[static_cast<size_t>(t[(k + 1) % 3])];
-      const mesh::Vec3& b = m.positions[static_cast<size_t>(t[(k + 2) % 3])];
-      const double u[3] = {a[0] - p[0], a[1] - p[1], a[2] - p[2]};
-      const double w[3] = {b[0] - p[0], b[1] - p[1], b[2] - p[2]};
-      const double cx = u[1] * w[2] - u[2] * w[1], cy = u[2] * w[0] - u[0] * w[2],
-                   cz = u[0] * w[1] - u[1] * w[0];
-      const double ang = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz),
-                                    u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
-      best = std::min(best, ang * 180.0 / M_PI);
-    }
-  }
-  return best;
+// Smallest interior angle of any triangle, in degrees (from its edge lengths).
+double min_corner_angle_deg(const io::LoadedMesh& lm) {
+  auto e = curvature::squared_lengths_from_positions(lm.topology, lm.mesh.positions);
+  if (!e) return std::nan("");
+  return curvature::smallest_corner(lm.topology, *e).angle * 180.0 / M_PI;
 }
 
 nlohmann::json mesh_json(const io::LoadedMesh& lm) {
@@ -93,7 +81,7 @@ nlohmann::json mesh_json(const io::LoadedMesh& lm) {
           {"boundary_loops", t.boundary_loops.size()},
           {"genus", t.genus()},
           {"euler_characteristic", t.euler_characteristic()},
-          {"min_corner_angle_deg", min_corner_angle_deg(lm.mesh)},
+          {"min_corner_angle_deg", min_corner_angle_deg(lm)},
           {"component_stats", comps},
           {"warnings", lm.mesh.warnings}};
 }
