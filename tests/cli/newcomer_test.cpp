@@ -63,6 +63,14 @@ TEST_CASE("cli.newcomer.top_level_help_and_version_go_to_stdout") {
   CHECK(u.code == 2);
   CHECK(lines(u.err) == 1);
   CHECK(has(u.err, "unknown command 'nope' (see 'bdflat --help')"));
+  // help is no registered command: `bdflat help help` said "unknown command 'help'".
+  for (const char* args : {"help help", "help --help"}) {
+    const Run hh = run_bdflat(args);
+    INFO(args);
+    CHECK(hh.code == 0);
+    CHECK(hh.out.rfind("usage: bdflat help [COMMAND]\n", 0) == 0);
+    CHECK(hh.err.empty());
+  }
 }
 
 TEST_CASE("cli.newcomer.help_of_every_command_fits_a_screen") {

@@ -36,6 +36,12 @@ void print_usage(std::FILE* to) {
   std::fprintf(to, "  --version  the bdflat version (bdflat info --version: also the BLAS)\n");
 }
 
+// `bdflat help help`: help is not a registered command, so it has its own usage here.
+constexpr const char* kHelpUsage =
+    "usage: bdflat help [COMMAND]\n"
+    "  Without COMMAND: the list of commands (= bdflat --help). With COMMAND: its options\n"
+    "  (= bdflat COMMAND --help).\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,6 +54,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 2, argv + argc);
   if (name == "help" && argc >= 3) {  // `bdflat help param` = `bdflat param --help`
     name = argv[2];
+    if (name == "help" || name == "--help" || name == "-h") {
+      std::fputs(kHelpUsage, stdout);
+      return 0;
+    }
     args = {"--help"};
   } else if (name == "--help" || name == "-h" || name == "help") {
     print_usage(stdout);
