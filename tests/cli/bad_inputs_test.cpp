@@ -237,7 +237,31 @@ TEST_CASE("cli.bad_inputs.outputs_that_would_replace_inputs_or_special_files") {
   fs::create_symlink(dir / "target.obj", link);
   const std::string in = mesh + " --cones " + cones;
   const std::string out = (dir / "uv.obj").string();
+  // --save-metric may replace --initial-metric (cli.param.save_metric_in_place), nothing else.
+  const std::string metric = (dir / "m.metric").string(), ref = (dir / "ref.obj").string();
+  const std::string metric_link = (dir / "m_link.metric").string();
+  std::ofstream(metric) << "# not read: the run is refused before\n";
+  fs::copy_file(kData + "/tetrahedron.obj", ref);
+  fs::create_symlink(metric, metric_link);
+  const std::string metric_text = slurp(metric), ref_text = slurp(ref);
+  const std::string resume = in + " --initial-metric " + metric;
   const std::vector<std::pair<std::string, std::string>> cases = {
+      {"param " + resume + " -o " + metric, "the output of -o is the input of --initial-metric"},
+      {"param " + resume + " -o " + out + " --report " + metric,
+       "the output of --report is the input of --initial-metric"},
+      {"param " + resume + " -o " + out + " --save-cones " + metric,
+       "the output of --save-cones is the input of --initial-metric"},
+      {"param " + resume + " -o " + out + " --save-metric " + mesh,
+       "the output of --save-metric is the input " + mesh},
+      {"param " + resume + " -o " + out + " --save-metric " + cones,
+       "the output of --save-metric is the input of --cones"},
+      {"param " + resume + " -o " + out + " --reference " + ref + " --save-metric " + ref,
+       "the output of --save-metric is the input of --reference"},
+      {"param " + resume + " -o " + out + " --save-metric " + metric + " --save-cones " + metric,
+       "the output of --save-cones is the input of --initial-metric"},
+      {"param " + resume + " -o " + out + " --save-metric " + metric_link, "is a symbolic link"},
+      {"param " + in + " --initial-metric " + fifo + " -o " + out + " --save-metric " + fifo,
+       "is not a regular file"},
       {"param " + in + " -o " + mesh, "the output of -o is the input"},
       {"param " + in + " -o " + (dir / "." / "m.obj").string(), "the output of -o is the input"},
       {"param " + in + " -o " + out + " --report " + cones,
@@ -263,6 +287,9 @@ TEST_CASE("cli.bad_inputs.outputs_that_would_replace_inputs_or_special_files") {
     CHECK(msg.find(expect) != std::string::npos);
     CHECK(slurp(mesh) == mesh_text);
     CHECK(slurp(cones) == cones_text);
+    CHECK(slurp(metric) == metric_text);
+    CHECK(slurp(ref) == ref_text);
+    CHECK(fs::is_symlink(fs::symlink_status(metric_link)));
     CHECK(fs::is_fifo(fs::symlink_status(fifo)));
     CHECK(fs::is_symlink(fs::symlink_status(link)));
     CHECK_FALSE(fs::exists(out));

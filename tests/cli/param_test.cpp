@@ -273,6 +273,38 @@ TEST_CASE("cli.param.save_and_resume_metric") {
   CHECK(slurp(log).find("of the mesh is missing") != std::string::npos);
 }
 
+// --save-metric M --initial-metric M continues a run in place (M is read whole before any
+// output and replaced by a rename): it was refused as "the output of --save-metric is the
+// input of --initial-metric". M then holds the metric a run from the same start saves
+// elsewhere; the path may be spelled differently ("DIR/./M"). Every other clash with the
+// metric stays refused (cli.bad_inputs.outputs_that_would_replace_inputs_or_special_files).
+TEST_CASE("cli.param.save_metric_in_place") {
+  const std::string base =
+      kExe + " param " + kData + "/cube.obj --cones " + kData + "/cube_Th_hat --quiet ";
+  const std::string start = scratch("inplace_start.metric").string();
+  const std::string m = scratch("inplace.metric").string();
+  const std::string elsewhere = scratch("inplace_elsewhere.metric").string();
+  CHECK(run(base + "--max-iterations 1 --no-cetm -o " + scratch("ip0.obj").string() +
+            " --save-metric " + start) == 1);
+  const std::string start_text = slurp(start);
+  REQUIRE(start_text.rfind("# bdflat metric vertices ", 0) == 0);
+  CHECK(run(base + "--initial-metric " + start + " --save-metric " + elsewhere + " -o " +
+            scratch("ip1.obj").string()) == 0);
+  const std::string resumed = slurp(elsewhere);
+  REQUIRE(resumed != start_text);  // the continued run changed the metric
+  for (const std::string& save : {m, (scratch_dir() / "." / "inplace.metric").string()}) {
+    INFO(save);
+    fs::copy_file(start, m, fs::copy_options::overwrite_existing);
+    std::string out;
+    CHECK(run(base + "--initial-metric " + m + " --save-metric " + save + " -o " +
+                  scratch("ip2.obj").string(),
+              &out) == 0);
+    CHECK(out.find("the run would overwrite it") == std::string::npos);
+    CHECK(slurp(m) == resumed);
+    CHECK_FALSE(fs::exists(save + ".tmp"));
+  }
+}
+
 // The CETM fallback end to end (scp::Settings::cetm_fallback): cube V4 with every CETM result
 // rejected by the energy gate and 12 SCP iterations (CETM first runs at iteration 10): the
 // fallback is returned, flat, verified by verify_uv.py, exit 0, the report names the

@@ -349,7 +349,7 @@ void print_cones(const std::string& path, const io::ConeTargets& c, const mesh::
 class ParamRun {
  public:
   ParamRun(const Args& a, pipeline::Settings s, AutoConeOptions auto_cones)
-      : a_(a), s_(std::move(s)), auto_cones_(std::move(auto_cones)) {
+      : a_(a), s_(std::move(s)), auto_cones_(auto_cones) {
     inputs_.mesh_path = a.positional[0];
     inputs_.cones_path = a.get("--cones").value_or("");
     quiet_ = a.has("--quiet");
@@ -368,9 +368,11 @@ class ParamRun {
  private:
   int run_guarded(const io::ConeReadOptions& cone_options) {
     // Before the run: a result that cannot be saved is found out now, not after the solve.
+    // --save-metric may replace --initial-metric (read whole below, before any output).
     if (std::string e =
             clashing_output(a_, {"-o", "--report", "--save-metric", "--save-cones"},
-                            {"--cones", "--reference", "--bounds-per-face", "--initial-metric"});
+                            {"--cones", "--reference", "--bounds-per-face", "--initial-metric"},
+                            {{"--save-metric", "--initial-metric"}});
         !e.empty()) {
       return fail(e);  // no error report either: its path may be the one that clashes
     }
@@ -586,7 +588,7 @@ int run_param(const std::vector<std::string>& argv) {
   if (std::string e = read_settings(a, &s); !e.empty()) return usage_error(e);
   AutoConeOptions auto_cones;
   if (std::string e = read_auto_cone_options(a, &auto_cones); !e.empty()) return usage_error(e);
-  return ParamRun(a, std::move(s), std::move(auto_cones)).run(cone_options);
+  return ParamRun(a, std::move(s), auto_cones).run(cone_options);
 }
 
 const RegisterCommand kRegister("param",

@@ -1,6 +1,7 @@
 // Implementation of output_check.h.
 #include "output_check.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <utility>
 #include <vector>
@@ -33,19 +34,31 @@ std::string unwritable_output(const Args& a, std::initializer_list<const char*> 
 
 std::string clashing_output(const Args& a,
                             std::initializer_list<const char*> outputs,
-                            std::initializer_list<const char*> inputs) {
-  std::vector<std::pair<std::string, std::string>> in;  // (what, path)
-  for (const std::string& p : a.positional) in.emplace_back("the input " + p, p);
+                            std::initializer_list<const char*> inputs,
+                            std::initializer_list<InPlace> in_place) {
+  struct Input {
+    std::string flag;  // "" for a positional argument
+    std::string what;
+    std::string path;
+  };
+  std::vector<Input> in;
+  for (const std::string& p : a.positional) in.push_back({"", "the input " + p, p});
   for (const char* flag : inputs) {
-    if (auto p = a.get(flag)) in.emplace_back(std::string("the input of ") + flag, *p);
+    if (auto p = a.get(flag)) in.push_back({flag, std::string("the input of ") + flag, *p});
   }
+  auto allowed = [&](const std::string& output, const std::string& input) {
+    return std::any_of(in_place.begin(), in_place.end(), [&](const InPlace& pair) {
+      return output == pair.output && input == pair.input;
+    });
+  };
   std::vector<std::pair<std::string, std::string>> out;
   for (const char* flag : outputs) {
     auto p = a.get(flag);
     if (!p) continue;
-    for (const auto& [what, q] : in) {
-      if (same_file(*p, q))
-        return *p + ": the output of " + flag + " is " + what + "; the run would overwrite it";
+    for (const Input& i : in) {
+      if (same_file(*p, i.path) && !allowed(flag, i.flag)) {
+        return *p + ": the output of " + flag + " is " + i.what + "; the run would overwrite it";
+      }
     }
     for (const auto& [other, q] : out) {
       if (same_file(*p, q)) return *p + ": " + flag + " and " + other + " name the same file";
