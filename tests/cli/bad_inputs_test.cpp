@@ -177,6 +177,25 @@ TEST_CASE("cli.bad_inputs.every_case_named_nonzero_no_output") {
   fs::remove_all(dir);
 }
 
+// A sliver (a face that is degenerate in double precision, which the mesh reader's area test
+// passes) is named with the mesh path by every command that reads the mesh, in the same words:
+// param and cones refuse the mesh (cones said it without the path), info warns (it was silent).
+TEST_CASE("cli.bad_inputs.sliver_named_with_the_mesh_path") {
+  const std::string mesh = kBad + "sliver.obj";
+  const std::string what = mesh + ": nearly degenerate triangle: face 1 (vertices 0 3 1)";
+  std::string param, cones, info;
+  CHECK(run(kExe + " param " + mesh + " --quiet -o " + scratch_file("sliver.obj"), &param) == 1);
+  CHECK(run(kExe + " cones " + mesh + " -o " + scratch_file("sliver_cones.txt"), &cones) == 1);
+  CHECK(run(kExe + " info " + mesh, &info) == 0);
+  CHECK(info.find("warning: " + what) != std::string::npos);
+  const size_t at_param = param.find("bdflat param: " + what);
+  const size_t at_cones = cones.find("bdflat cones: " + what);
+  REQUIRE(at_param != std::string::npos);
+  REQUIRE(at_cones != std::string::npos);
+  CHECK(cones.substr(at_cones + 14) == param.substr(at_param + 14));  // after "bdflat NAME: "
+  CHECK_FALSE(std::filesystem::exists(scratch_file("sliver_cones.txt")));
+}
+
 // Outputs that cannot be written are found before the run (io::check_output_path): the
 // message names the path and the reason, nothing is solved (no progress lines), and the
 // outputs that could be written are left as they were.

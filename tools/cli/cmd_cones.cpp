@@ -84,7 +84,7 @@ int run_cones(const std::vector<std::string>& argv) {
   }
   auto placed = pipeline::place_auto_cones(loaded->mesh, topo, given, opt.settings,
                                            /*optimize_angles=*/false);  // the file has angles
-  if (!placed) return fail(placed.error().message);
+  if (!placed) return fail(mesh_error_message(a.positional[0], placed.error()));
   const std::string out = *a.get("-o");
   if (auto w = io::write_text_file(
           out, cone_file_text(a.positional[0], topo, placed->theta_hat, placed->report), "cones");

@@ -61,6 +61,16 @@ double min_corner_angle_deg(const io::LoadedMesh& lm) {
   return curvature::smallest_corner(lm.topology, *e).angle * 180.0 / M_PI;
 }
 
+// The mesh's warnings, and a face no metric can start from (a sliver, which param and cones
+// refuse) as one more: the mesh is valid as a mesh, its statistics are still printed.
+std::vector<std::string> mesh_warnings(const io::LoadedMesh& lm) {
+  std::vector<std::string> w = lm.mesh.warnings;
+  if (auto e0 = curvature::input_metric(lm.topology, lm.mesh.positions); !e0) {
+    w.push_back(mesh_error_message(lm.mesh.source, e0.error()));
+  }
+  return w;
+}
+
 nlohmann::json mesh_json(const io::LoadedMesh& lm) {
   const mesh::Topology& t = lm.topology;
   mesh::Index unref = 0;
@@ -83,7 +93,7 @@ nlohmann::json mesh_json(const io::LoadedMesh& lm) {
           {"euler_characteristic", t.euler_characteristic()},
           {"min_corner_angle_deg", min_corner_angle_deg(lm)},
           {"component_stats", comps},
-          {"warnings", lm.mesh.warnings}};
+          {"warnings", mesh_warnings(lm)}};
 }
 
 nlohmann::json cones_json(const std::string& file,

@@ -485,8 +485,7 @@ class ParamRun {
 
   // A pipeline error in words of the command line; one about the mesh (a sliver) names it.
   std::string mesh_prefixed(const Error& e) const {
-    const std::string m = option_words(e.message);
-    return e.code == ErrorCode::kInvalidMesh ? inputs_.mesh_path + ": " + m : m;
+    return mesh_error_message(inputs_.mesh_path, {e.code, option_words(e.message)});
   }
 
   // A failure before any result: the one-line message, and the report says "error".

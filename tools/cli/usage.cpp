@@ -18,4 +18,8 @@ int failure(const std::string& command, const std::string& message) {
   return kExitFailure;
 }
 
+std::string mesh_error_message(const std::string& mesh_path, const Error& e) {
+  return e.code == ErrorCode::kInvalidMesh ? mesh_path + ": " + e.message : e.message;
+}
+
 }  // namespace bdflat::cli

@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "kernels/expected.h"
+
 namespace bdflat::cli {
 
 inline constexpr int kExitUsage = 2;    // bad command line
@@ -17,5 +19,10 @@ int usage_error(const std::string& command, const std::string& message);
 // Prints "bdflat COMMAND: MESSAGE" with newlines of MESSAGE folded into spaces; returns
 // kExitFailure.
 int failure(const std::string& command, const std::string& message);
+
+// The message of an error from a stage that worked on the mesh read from MESH_PATH (the
+// pipeline, cone placement): a kInvalidMesh one (a sliver face) is about the file, so it is
+// prefixed "MESH_PATH: " as the readers' messages are; any other is returned as it is.
+std::string mesh_error_message(const std::string& mesh_path, const Error& e);
 
 }  // namespace bdflat::cli
