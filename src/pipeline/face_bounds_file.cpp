@@ -1,7 +1,6 @@
 // Reader of the per-face bounds file (format in face_bounds_file.h).
 #include "pipeline/face_bounds_file.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -11,20 +10,30 @@
 namespace bdflat::pipeline {
 namespace {
 
-// "-" → none (returns true, *has = false); a finite number > 0 → *value.
+// "-" → none (returns true, *has = false); a finite number > 0 → *value (a subnormal too:
+// strtod's ERANGE then only says that digits were lost).
 bool parse_bound(const std::string& tok, double* value, bool* has) {
   if (tok == "-") {
     *has = false;
     return true;
   }
   char* end = nullptr;
-  errno = 0;
   *value = std::strtod(tok.c_str(), &end);
   *has = true;
-  return end != tok.c_str() && *end == '\0' && errno == 0 && std::isfinite(*value) && *value > 0;
+  return end != tok.c_str() && *end == '\0' && std::isfinite(*value) && *value > 0;
 }
 
 }  // namespace
+
+Expected<double> squared_bound(double x, bool is_max) {
+  const double sq = x * x;
+  if (is_max ? sq == 0.0 : std::isinf(sq)) {
+    return make_error(ErrorCode::kInvalidArgument, std::string("no face can meet it (its square ") +
+                                                       (is_max ? "underflows to 0" : "overflows") +
+                                                       " in double precision)");
+  }
+  return sq;
+}
 
 Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view text,
                                                               const std::string& source,
@@ -51,16 +60,20 @@ Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view t
     }
     double v[3] = {0, 0, 0};
     bool has[3] = {false, false, false};
-    for (int k = 0; k < 3; ++k) {
-      if (!parse_bound(tok[static_cast<size_t>(k + 1)], &v[k], &has[k])) {
-        return fail("bound '" + tok[static_cast<size_t>(k + 1)] + "' is not '-' or a number > 0");
+    for (size_t k = 0; k < 3; ++k) {
+      if (!parse_bound(tok[k + 1], &v[k], &has[k])) {
+        return fail("bound '" + tok[k + 1] + "' is not '-' or a number > 0");
       }
     }
     if (has[2] && v[2] <= 1.0) return fail("max K must be > 1");
     variants::FaceBounds& b = out[static_cast<size_t>(f)];
-    if (has[0]) b.max_sigma_a_sq = v[0] * v[0];
-    if (has[1]) b.min_sigma_b_sq = v[1] * v[1];
-    if (has[2]) b.max_k_sq = v[2] * v[2];
+    double* squares[3] = {&b.max_sigma_a_sq, &b.min_sigma_b_sq, &b.max_k_sq};
+    for (size_t k = 0; k < 3; ++k) {
+      if (!has[k]) continue;
+      auto sq = squared_bound(v[k], /*is_max=*/k != 1);
+      if (!sq) return fail("bound '" + tok[k + 1] + "': " + sq.error().message);
+      *squares[k] = *sq;
+    }
     if (auto st = b.validate(); !st) return fail(st.error().message);
   }
   return out;

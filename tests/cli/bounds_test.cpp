@@ -40,6 +40,37 @@ TEST_CASE("cli.param.start_outside_the_bounds_is_scaled_into_them") {
   CHECK(verify(mesh, out.string(), "--cones " + th_hat_to_cones(kData + "/cube_grid_Th_hat")));
 }
 
+// A positive subnormal option value is a finite number ('--min-sigma 1e-320' was "not a
+// finite number"): kept by every floating option. The bound options are squared: a square
+// past the doubles is refused where no face can meet it and kept where every face does.
+TEST_CASE("cli.param.subnormal_and_out_of_range_numbers") {
+  const std::string base =
+      kExe + " param " + kData + "/grid_disk.obj --quiet -o " + scratch("subnormal.obj").string();
+  for (const std::string opt :
+       {"--min-sigma 1e-320", "--max-sigma 1e200", "--max-k 1e200", "--proximal-weight 1e-320",
+        "--time-limit 1e300", "--stall-fraction 1e-320"}) {
+    std::string out;
+    INFO(opt);
+    CHECK(run(base + " " + opt, &out) == 0);
+    CHECK(out.find("not a finite number") == std::string::npos);
+  }
+  struct Refused {
+    std::string opt, says;
+  };
+  for (const Refused& r : std::initializer_list<Refused>{
+           {"--max-sigma 1e-320",
+            "--max-sigma 1e-320: no face can meet it (its square underflows to 0"},
+           {"--min-sigma 1e200", "--min-sigma 1e200: no face can meet it (its square overflows"},
+           {"--min-sigma 1e-400", "'1e-400' is out of range (not 0, but nearer to 0 than"},
+           {"--max-sigma 1e400", "'1e400' is out of range (beyond the largest double"},
+           {"--max-sigma inf", "'inf' is not a finite number"}}) {
+    std::string out;
+    INFO(r.opt);
+    CHECK(run(base + " " + r.opt, &out) == 2);
+    CHECK(out.find(r.says) != std::string::npos);
+  }
+}
+
 TEST_CASE("cli.param.bounds_that_cannot_be_met_name_the_tightest_one") {
   const std::string mesh = kData + "/torus.obj";  // genus 1, no cones: flat needs distortion
   const fs::path out = scratch("bounds_tight.obj"), rep = scratch("bounds_tight.json");

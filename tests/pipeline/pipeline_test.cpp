@@ -267,3 +267,23 @@ TEST_CASE("pipeline.face_bounds_file") {
   CHECK(!pipeline::parse_face_bounds("0 - - 0.5\n", "t", 3));  // K must be > 1
   CHECK(!pipeline::parse_face_bounds("0 1 2 -\n", "t", 3));    // σb ≥ 2 > σa ≤ 1: empty
 }
+
+// A bound whose square leaves the doubles (pipeline::squared_bound): kept where every face
+// meets it, refused where none can. A subnormal bound was "not '-' or a number > 0".
+TEST_CASE("pipeline.face_bounds_file.squares_past_the_doubles") {
+  auto b = pipeline::parse_face_bounds("0 1e200 1e-320 1e200\n", "t", 1);
+  REQUIRE(b);
+  CHECK((*b)[0].min_sigma_b_sq == 0.0);  // sigma_b >= 1e-320: every valid face, no bound
+  CHECK(!(*b)[0].has_sigma_a());         // sigma_a <= 1e200: sigma_a^2 <= inf
+  CHECK(!(*b)[0].has_k());
+  auto tiny_max = pipeline::parse_face_bounds("0 1e-320 - -\n", "t", 1);
+  REQUIRE(!tiny_max);
+  CHECK(tiny_max.error().message ==
+        "t:1: bound '1e-320': no face can meet it (its square underflows to 0 in double "
+        "precision)");
+  auto huge_min = pipeline::parse_face_bounds("0 - 1e200 -\n", "t", 1);
+  REQUIRE(!huge_min);
+  CHECK(huge_min.error().message.find("overflows") != std::string::npos);
+  CHECK(*pipeline::squared_bound(3.0, true) == 9.0);
+  CHECK(*pipeline::squared_bound(1e-160, true) > 0.0);  // a subnormal square is still a bound
+}

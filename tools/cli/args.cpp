@@ -20,8 +20,21 @@ std::optional<double> Args::get_double(const std::string& name, std::string* err
   char* end = nullptr;
   errno = 0;
   const double x = std::strtod(v->c_str(), &end);
-  if (v->empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) {
+  const bool range = errno == ERANGE;
+  if (v->empty() || *end != '\0' || (!range && !std::isfinite(x))) {
     *error = "option " + name + ": '" + *v + "' is not a finite number";
+    return std::nullopt;
+  }
+  // ERANGE with a nonzero finite x is a subnormal: the nearest double, kept (as "0x1p-1074",
+  // which strtod reads without ERANGE). Beyond the doubles there is no value to keep.
+  if (range && std::isinf(x)) {
+    *error = "option " + name + ": '" + *v + "' is out of range (beyond the largest double, " +
+             "1.8e308)";
+    return std::nullopt;
+  }
+  if (range && x == 0) {
+    *error = "option " + name + ": '" + *v + "' is out of range (not 0, but nearer to 0 than " +
+             "the smallest positive double, 4.9e-324)";
     return std::nullopt;
   }
   return x;
