@@ -677,6 +677,9 @@ Expected<Problem> parse_cbf(std::string_view text,
                             const std::string& source_name,
                             CbfInfo* info,
                             const CbfReadOptions& options) {
+  // A UTF-8 byte order mark (Windows editors) is not part of CBF; kept, it glued itself to
+  // the first token ("\xEF\xBB\xBFVER", or a comment read as data). src/io strips it alike.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   RawCbf raw;
   if (::bdflat::Status s = parse_raw(text, source_name, &raw); !s) return s.error();
   for (auto* list : {&raw.var_cones, &raw.con_cones}) {

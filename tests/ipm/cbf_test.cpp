@@ -169,6 +169,25 @@ TEST_CASE("ipm.cbf.minimal_example") {
   CHECK(p->A.rows() == 0);
 }
 
+// A UTF-8 byte order mark at the start is skipped: before "VER" it made "unknown keyword",
+// before a '#' comment the comment became data. Line numbers still count from the BOM's line.
+TEST_CASE("ipm.cbf.utf8_byte_order_mark_is_skipped") {
+  const std::string bom = "\xEF\xBB\xBF";
+  for (const std::string& text : {bom + kMinimal, bom + "# comment\n" + kMinimal}) {
+    CAPTURE(text);
+    auto p = ipm::parse_cbf(text, "bom.cbf");
+    REQUIRE_MESSAGE(p.has_value(), p.error().message);
+    auto plain = ipm::parse_cbf(kMinimal, "minimal.cbf");
+    REQUIRE(plain.has_value());
+    CHECK(p->q == plain->q);
+    CHECK(p->h == plain->h);
+    CHECK(same_dense(p->G, Eigen::MatrixXd(plain->G)));
+  }
+  auto bad = ipm::parse_cbf(bom + "VER\n3\nFOO\n", "bom.cbf");
+  REQUIRE_FALSE(bad.has_value());
+  CHECK(bad.error().message.find("bom.cbf:3: unknown keyword 'FOO'") != std::string::npos);
+}
+
 TEST_CASE("ipm.cbf.hand_written_mapping") {
   ipm::CbfInfo info;
   auto p = ipm::parse_cbf(kHandWritten, "hand.cbf", &info);
