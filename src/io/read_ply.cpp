@@ -60,7 +60,7 @@ class AsciiSource {
  private:
   void skip_space() {
     while (pos_ < body_.size() && std::isspace(static_cast<unsigned char>(body_[pos_]))) {
-      if (body_[pos_] == '\n') ++line_;
+      if (detail::is_line_break(body_, pos_)) ++line_;
       ++pos_;
     }
   }
@@ -86,7 +86,7 @@ class BinarySource {
     pos_ += n;
     switch (type) {
       case PlyType::kInt8:
-        v->i = load<int8_t>(b);
+        v->i = load<int8_t>(b);  // NOLINT(bugprone-signed-char-misuse): PLY int8 is signed
         break;
       case PlyType::kUint8:
         v->i = load<uint8_t>(b);

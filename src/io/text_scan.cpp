@@ -1,7 +1,6 @@
 // Implementation of the reader helpers in io/text_scan.h.
 #include "io/text_scan.h"
 
-#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -78,13 +77,16 @@ bool parse_int(std::string_view token, int64_t* out) {
 Status check_text(std::string_view text, const std::string& source, const char* format) {
   const size_t nul = text.find('\0');
   if (nul == std::string_view::npos) return ok();
-  const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + nul, '\n'));
+  size_t line = 1;
+  for (size_t i = 0; i < nul; ++i) line += is_line_break(text, i) ? 1 : 0;
   return error_at(ErrorCode::kParse, source, line,
                   std::string("binary data (NUL byte) in a text ") + format + " file");
 }
 
 Error note_truncation(Error error, std::string_view text, const LineCursor& cursor) {
-  if (cursor.offset() >= text.size() && !text.empty() && text.back() != '\n') {
+  // Any line break ends the last line: "\n", "\r\n" or a lone "\r" (LineCursor).
+  if (cursor.offset() >= text.size() && !text.empty() && text.back() != '\n' &&
+      text.back() != '\r') {
     error.message += " (file truncated? its last line has no line break)";
   }
   return error;

@@ -35,6 +35,12 @@ class LineCursor {
   size_t line_ = 0;
 };
 
+// True if text[i] ends a line as LineCursor splits them: a '\n', a lone '\r', or the '\r' of
+// "\r\n" (whose '\n' belongs to the same break and is false). For counting lines elsewhere.
+[[nodiscard]] inline bool is_line_break(std::string_view text, size_t i) {
+  return text[i] == '\r' || (text[i] == '\n' && (i == 0 || text[i - 1] != '\r'));
+}
+
 // Whitespace-separated tokens of `line`, up to a '#' comment; clears *out first.
 void split_tokens(std::string_view line, std::vector<std::string_view>* out);
 

@@ -3,7 +3,8 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
+#include <string>
+#include <string_view>
 
 #include "io/text_scan.h"
 
@@ -39,18 +40,16 @@ Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view t
                                                               const std::string& source,
                                                               int num_faces) {
   std::vector<variants::FaceBounds> out(static_cast<size_t>(num_faces));
-  std::istringstream in{std::string(text)};
-  std::string line;
-  int lineno = 0;
+  // Lines and tokens as the mesh and cone readers split them ("\n", "\r\n" or a lone "\r").
+  io::detail::LineCursor cursor(text);
+  std::string_view line;
+  std::vector<std::string_view> views;
   auto fail = [&](const std::string& what) {
-    return make_error(ErrorCode::kParse, source + ":" + std::to_string(lineno) + ": " + what);
+    return io::detail::error_at(ErrorCode::kParse, source, cursor.line_number(), what);
   };
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (auto c = line.find('#'); c != std::string::npos) line.resize(c);
-    std::istringstream ls(line);
-    std::vector<std::string> tok;
-    for (std::string t; ls >> t;) tok.push_back(t);
+  while (cursor.next(&line)) {
+    io::detail::split_tokens(line, &views);
+    const std::vector<std::string> tok(views.begin(), views.end());
     if (tok.empty()) continue;
     if (tok.size() != 4) return fail("expected 'face max_sigma min_sigma max_k' ('-' = none)");
     char* end = nullptr;

@@ -250,6 +250,39 @@ TEST_CASE("io.read_mesh.carriage_return_line_ends") {
   }
 }
 
+// Every line number agrees with that split, for an error on line 3 of each line end: the
+// last-line note ("file truncated?" was added after a lone "\r"), the NUL-byte check and the
+// ASCII PLY body (both counted "\n" only: a CR-only file was all line 1, or the header's end).
+TEST_CASE("io.read_mesh.carriage_return_line_numbers") {
+  for (const char* eol : {"\n", "\r\n", "\r"}) {
+    const std::string e = eol;
+    CAPTURE(e.size());
+    const std::string two = "v 0 0 0" + e + "v 1 0 0" + e;
+    auto last = parse_obj(two + "f 1 2" + e, "mem.obj");
+    REQUIRE_FALSE(last.has_value());
+    CHECK_MESSAGE(contains(last.error().message, "mem.obj:3: face with 2 vertices"),
+                  last.error().message);
+    CHECK_FALSE(contains(last.error().message, "truncated"));
+    auto cut = parse_obj(two + "f 1 2", "mem.obj");  // no line break at the end: truncated
+    REQUIRE_FALSE(cut.has_value());
+    CHECK(contains(cut.error().message, "mem.obj:3: face with 2 vertices (need 3) (file trunc"));
+    auto nul = parse_obj(two + "v 0 1 " + '\0' + e, "mem.obj");
+    REQUIRE_FALSE(nul.has_value());
+    CHECK_MESSAGE(contains(nul.error().message, "mem.obj:3: binary data (NUL byte)"),
+                  nul.error().message);
+    const std::string ply = "ply" + e + "format ascii 1.0" + e + "element vertex 3" + e +
+                            "property float x" + e + "property float y" + e + "property float z" +
+                            e + "end_header" + e;  // 7 lines
+    auto body = parse_ply(ply + "0 0 0" + e + "1 0 0" + e + "0 x 0" + e, "mem.ply");
+    REQUIRE_FALSE(body.has_value());
+    CHECK_MESSAGE(contains(body.error().message, "mem.ply:10: element 'vertex' 2: non-numeric"),
+                  body.error().message);
+    auto header = parse_ply("ply" + e + "format ascii 1.0" + e + "bogus" + e, "mem.ply");
+    REQUIRE_FALSE(header.has_value());
+    CHECK(contains(header.error().message, "mem.ply:3: unknown PLY header line 'bogus'"));
+  }
+}
+
 TEST_CASE("io.read_mesh.io_errors") {
   auto missing = read_mesh(kData + "/does_not_exist.obj");
   REQUIRE_FALSE(missing.has_value());

@@ -268,6 +268,23 @@ TEST_CASE("pipeline.face_bounds_file") {
   CHECK(!pipeline::parse_face_bounds("0 1 2 -\n", "t", 3));    // σb ≥ 2 > σa ≤ 1: empty
 }
 
+// Lines split as the mesh readers split them: a lone "\r" (classic Mac OS) ends a line too;
+// std::getline read such a file as one line ("expected 'face max_sigma min_sigma max_k'").
+TEST_CASE("pipeline.face_bounds_file.carriage_return_line_ends") {
+  for (const char* eol : {"\n", "\r\n", "\r"}) {
+    const std::string e = eol;
+    CAPTURE(e.size());
+    auto b =
+        pipeline::parse_face_bounds("# comment" + e + "1 2.0 - 3" + e + "0 - 0.5 -" + e, "t", 3);
+    REQUIRE_MESSAGE(b.has_value(), (b ? "" : b.error().message));
+    CHECK((*b)[1].max_sigma_a_sq == 4.0);
+    CHECK((*b)[0].min_sigma_b_sq == 0.25);
+    auto bad = pipeline::parse_face_bounds("0 - - -" + e + "1 - - -" + e + "7 1 1 2" + e, "t", 3);
+    REQUIRE_FALSE(bad.has_value());
+    CHECK_MESSAGE(bad.error().message.find("t:3: face index '7'") == 0, bad.error().message);
+  }
+}
+
 // A bound whose square leaves the doubles (pipeline::squared_bound): kept where every face
 // meets it, refused where none can. A subnormal bound was "not '-' or a number > 0".
 TEST_CASE("pipeline.face_bounds_file.squares_past_the_doubles") {
