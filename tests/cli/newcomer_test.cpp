@@ -98,7 +98,8 @@ TEST_CASE("cli.newcomer.help_of_every_command_fits_a_screen") {
 }
 
 TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
-  const std::string cube = kData + "/cube.obj";
+  const std::string cube = kData + "/cube.obj", cbf = kData + "/cbf/minimal.cbf";
+  const std::string batch = "batch " + cube + " --out " + scratch_file("newcomer_batch") + " ";
   struct Case {
     std::string args, expect;
   };
@@ -118,6 +119,23 @@ TEST_CASE("cli.newcomer.usage_errors_are_one_line_with_a_hint") {
       {"batch --bogus", "bdflat batch: unknown option --bogus (see 'bdflat batch --help')"},
       {"render x.obj", "bdflat render: -o FILE.png|FILE.svg is required (see"},
       {"cones " + cube, "bdflat cones: -o CONES is required (see 'bdflat cones --help')"},
+      // validate() messages name the settings fields; the CLI says the option typed
+      // (ipm::Settings.max_iter, scp.least_change_max_energy_growth, time_limit_s, size_px, ...)
+      {"socp " + cbf + " --max-iter 0", "bdflat socp: --max-iter must be >= 1"},
+      {"socp " + cbf + " --threads -1", "bdflat socp: --threads must be >= 0"},
+      {"param " + cube + " -o x.obj --least-change-max-energy-growth 0",
+       "bdflat param: --least-change-max-energy-growth must be > 0"},
+      {"param " + cube + " -o x.obj --auto-cones --cone-sigma 1",
+       "bdflat param: --cone-sigma must be finite and > 1 (see"},
+      {"cones " + cube + " -o x.txt --cone-quantum 1", "bdflat cones: --cone-quantum must be 0 or"},
+      {batch + "--jobs 0", "bdflat batch: --jobs must be in [1, 1024]"},
+      {batch + "--threads 0", "bdflat batch: --threads must be >= 1"},
+      {batch + "--time-limit 0", "bdflat batch: --time-limit must be > 0"},
+      {batch + "--kill-grace -1", "bdflat batch: --kill-grace must be >= 0"},
+      {batch + "--thumbnail-size 10", "bdflat batch: --thumbnail-size must be in [200, 8000]"},
+      {batch + "--retry fine", "bdflat batch: --retry takes flat, not_flat, error"},
+      {batch + "--variant v9", "bdflat batch: --variant must be v1..v5"},
+      {"render x.obj -o x.png --size 10", "bdflat render: --size must be in [200, 8000]"},
   };
   for (const Case& c : cases) {
     const Run r = run_bdflat(c.args);

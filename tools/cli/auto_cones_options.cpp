@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include "usage.h"
+
 namespace bdflat::cli {
 
 const char* const kAutoConeUsage =
@@ -90,7 +92,9 @@ std::string read_auto_cone_options(const Args& args, AutoConeOptions* out) {
            "or --cone-quantum)";
   }
   if (auto v = out->settings.validate(); !v) {
-    return "cone placement: " + v.error().message + " (--cone-sigma, --max-cones, --cone-quantum)";
+    return option_words(v.error().message, {{"cone_sigma", "--cone-sigma"},
+                                            {"max_cones", "--max-cones"},
+                                            {"quantum must", "--cone-quantum must"}});
   }
   return "";
 }

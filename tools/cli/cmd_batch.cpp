@@ -145,7 +145,16 @@ std::string settings_from(const Args& a, RunnerSettings* s) {
   } else {
     s->progress = isatty(STDERR_FILENO) ? ProgressMode::kTerminal : ProgressMode::kLines;
   }
-  if (auto st = s->validate(); !st) return st.error().message;
+  if (auto st = s->validate(); !st) {
+    return option_words(st.error().message, {{"jobs must", "--jobs must"},
+                                             {"threads must", "--threads must"},
+                                             {"time_limit_s", "--time-limit"},
+                                             {"kill_grace_s", "--kill-grace"},
+                                             {"thumbnail_px", "--thumbnail-size"},
+                                             {"retry takes", "--retry takes"},
+                                             {"variant must", "--variant must"},
+                                             {"shard must", "--shard must"}});
+  }
   return "";
 }
 

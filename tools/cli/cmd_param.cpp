@@ -124,8 +124,8 @@ std::string not_flat_name(const std::string& out) {
 }
 
 // Settings messages name the C++ fields (scp.endgame_stall_fraction); the user typed options.
-std::string option_words(std::string msg) {
-  static const std::pair<const char*, const char*> kNames[] = {
+std::string param_words(const std::string& msg) {
+  static const std::initializer_list<OptionName> kNames = {
       {"scp.max_iterations", "--max-iterations"},
       {"scp.time_limit_s", "--time-limit"},
       {"scp.cetm_threshold must", "--cetm-below must"},
@@ -134,6 +134,7 @@ std::string option_words(std::string msg) {
       {"scp.subproblem_max_iter", "--subproblem-max-iter"},
       {"scp.ipm_warm_start", "--ipm-warm-start"},
       {"scp.cetm_max_energy_growth", "--cetm-max-energy-growth"},
+      {"scp.least_change_max_energy_growth", "--least-change-max-energy-growth"},
       {"scp.endgame_threshold", "--min-change-below"},
       {"scp.endgame_stall_steps", "--stall-steps"},
       {"scp.endgame_stall_fraction", "--stall-fraction"},
@@ -143,12 +144,7 @@ std::string option_words(std::string msg) {
       {"bounds: min sigma_b^2", "--min-sigma"},
       {"bounds: empty bound set: min sigma_b^2", "empty bounds: --min-sigma squared"},
   };
-  for (const auto& [field, option] : kNames) {
-    if (auto at = msg.find(field); at != std::string::npos) {
-      msg.replace(at, std::string(field).size(), option);
-    }
-  }
-  return msg;
+  return option_words(msg, kNames);
 }
 
 // Fills the numeric and bound settings from the flags; returns "" or the usage error.
@@ -216,7 +212,7 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
   s->scp.polish = a.has("--polish");
   if (auto d = a.get("--dump-socp")) s->scp.dump_cbf_prefix = *d;
   s->scp.builder.hard_curvature = a.has("--curvature-equality");
-  if (auto st = s->validate(); !st) return option_words(st.error().message);
+  if (auto st = s->validate(); !st) return param_words(st.error().message);
   return "";
 }
 
@@ -490,7 +486,7 @@ class ParamRun {
 
   // A pipeline error in words of the command line; one about the mesh (a sliver) names it.
   std::string mesh_prefixed(const Error& e) const {
-    return mesh_error_message(inputs_.mesh_path, {e.code, option_words(e.message)});
+    return mesh_error_message(inputs_.mesh_path, {e.code, param_words(e.message)});
   }
 
   // A failure before any result: the one-line message, and the report says "error".

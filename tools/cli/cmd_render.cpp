@@ -76,7 +76,9 @@ int run_render(const std::vector<std::string>& argv) {
   if (auto n = a.get_int("--size", &err)) s.size_px = static_cast<int>(*n);
   if (!err.empty()) return usage_error(err);
   s.title = a.get("--title").value_or(std::filesystem::path(a.positional[0]).filename().string());
-  if (auto v = s.validate(); !v) return usage_error(v.error().message);
+  if (auto v = s.validate(); !v) {
+    return usage_error(option_words(v.error().message, {{"size_px", "--size"}}));
+  }
 
   for (const std::string& e :
        {unwritable_output(a, {"-o"}), clashing_output(a, {"-o"}, {"--mesh"})}) {

@@ -73,7 +73,17 @@ bool make_settings(const Args& args, ipm::Settings* s, std::string* error) {
     return false;
   }
   if (args.has("--verbose") && !args.has("--json")) s->verbosity = 1;
-  if (auto v = s->validate(); !v) return *error = v.error().message, false;
+  if (auto v = s->validate(); !v) {
+    *error = option_words(v.error().message, {{"ipm::Settings.max_iter", "--max-iter"},
+                                              {"ipm::Settings.num_threads", "--threads"},
+                                              {"ipm::Settings.equilibrate_passes", "--equilibrate"},
+                                              {"ipm::Settings.tol_gap_abs", "--tol"},
+                                              {"ipm::Settings.tol_gap_rel", "--tol"},
+                                              {"ipm::Settings.tol_feas", "--tol"},
+                                              {"ipm::Settings.tol_infeas_abs", "--tol"},
+                                              {"ipm::Settings.tol_infeas_rel", "--tol"}});
+    return false;
+  }
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "cone_options.h"
 
+#include "usage.h"
+
 namespace bdflat::cli {
 namespace {
 
@@ -53,7 +55,9 @@ std::string read_cone_options(const Args& args, io::ConeReadOptions* o) {
     o->gauss_bonnet_tolerance = *tol;
   }
   if (!error.empty()) return error;
-  if (auto v = o->validate(); !v) return v.error().message;
+  if (auto v = o->validate(); !v) {
+    return option_words(v.error().message, {{"gauss_bonnet_tolerance", "--cones-tolerance"}});
+  }
   return "";
 }
 

@@ -18,6 +18,16 @@ int failure(const std::string& command, const std::string& message) {
   return kExitFailure;
 }
 
+std::string option_words(std::string message, std::initializer_list<OptionName> names) {
+  for (const OptionName& n : names) {
+    const std::string field = n.field;
+    if (auto at = message.find(field); at != std::string::npos) {
+      message.replace(at, field.size(), n.option);
+    }
+  }
+  return message;
+}
+
 std::string mesh_error_message(const std::string& mesh_path, const Error& e) {
   return e.code == ErrorCode::kInvalidMesh ? mesh_path + ": " + e.message : e.message;
 }

@@ -4,6 +4,7 @@
 //   bdflat param: mesh.obj:12: face 3: vertex index 9 out of range      -> exit 1
 #pragma once
 
+#include <initializer_list>
 #include <string>
 
 #include "kernels/expected.h"
@@ -19,6 +20,17 @@ int usage_error(const std::string& command, const std::string& message);
 // Prints "bdflat COMMAND: MESSAGE" with newlines of MESSAGE folded into spaces; returns
 // kExitFailure.
 int failure(const std::string& command, const std::string& message);
+
+// A settings field as its validate() message names it, and the option that sets it.
+struct OptionName {
+  const char* field;   // e.g. "ipm::Settings.max_iter", or "jobs must" where a bare word
+  const char* option;  // e.g. "--max-iter"
+};
+
+// A validate() message in the words of the command line: the first occurrence of each field
+// of `names` becomes its option ("ipm::Settings.max_iter must be >= 1" -> "--max-iter must be
+// >= 1"). The settings structs keep naming their fields (library callers set those).
+std::string option_words(std::string message, std::initializer_list<OptionName> names);
 
 // The message of an error from a stage that worked on the mesh read from MESH_PATH (the
 // pipeline, cone placement): a kInvalidMesh one (a sliver face) is about the file, so it is
