@@ -42,10 +42,7 @@ bool Loop::try_cetm() {
     rec.ipm_iterations = res->iterations;
     rec.cetm_status = res->status;
     if (curvature::check_metric(topo, res->e)) {
-      // A uniform scale keeps the metric flat and K unchanged [§7.1]: use the one closest
-      // to 1 that brings σa, σb inside their bounds (e.g. V4's σb ≥ 1), if any.
-      const auto [lo, hi] = builder.feasible_scale_range(res->e);
-      if (lo <= hi) res->e *= std::clamp(1.0, lo, hi);
+      to_best_scale(res->e);
       const double err_c = error_of(res->e);
       const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
       rec.curvature_error = err_c;

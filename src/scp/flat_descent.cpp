@@ -31,6 +31,11 @@ constexpr double kResidualFloor = 1e-3;
 constexpr double kSettledGain = 1e-3;  // a step lowering E by less than 0.1% is slow ...
 constexpr int32_t kSlowSteps = 2;      // ... and two in a row end the descent
 constexpr int32_t kMaxHalvings = 10;   // trials s = 1 ... 2^-10 per step
+// A descent from the fallback that lowers E by less than this fraction made no headway: it
+// starts again from the conformal start, if that is another metric, and the lower end is kept.
+// bff-input/punctured-torus (V1): from its CETM fallback (E 2.846, at its best uniform scale)
+// two steps of 1/32 reached 2.843; from the conformal start (E 2.910) 23 steps reach 2.513.
+constexpr double kNoHeadway = 1e-2;
 
 }  // namespace
 
@@ -48,11 +53,12 @@ void Loop::keep_conformal_start() {
     rec.ipm_iterations = res->iterations;
     rec.cetm_status = res->status;
     if (curvature::check_metric(topo, res->e)) {
-      res->e *= builder.best_uniform_scale(res->e);
+      to_best_scale(res->e);
       rec.curvature_error = error_of(res->e);
       rec.energy = builder.energy(res->e);
       const bool inside = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
       if (rec.curvature_error <= s.flat_tol_abs && inside) {
+        conformal_start = res->e;
         const bool kept = keep_fallback(res->e, rec.energy, rec.iteration, Finisher::kCetm, true);
         outcome = kept ? "flat, kept" : "flat, but the fallback has a lower energy";
       } else {
@@ -131,10 +137,40 @@ void Loop::finish_not_flat() {
     if (s.polish) descend_along_flat();
     return;
   }
-  const bool budget = sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s;
-  if (s.flat_descent && budget) keep_conformal_start();
+  auto budget = [&] {
+    return sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s;
+  };
+  if (s.flat_descent && budget()) keep_conformal_start();
   use_fallback_if_not_flat();
-  if (s.flat_descent && sum.status == Status::kFlat) descend_along_flat();
+  if (!s.flat_descent || sum.status != Status::kFlat) return;
+  const double energy_start = builder.energy(e);
+  descend_along_flat();
+  if (fallback_conformal || conformal_start.size() == 0 || !budget() ||
+      !(builder.energy(e) > (1.0 - kNoHeadway) * energy_start)) {
+    return;
+  }
+  // No headway from the fallback (kNoHeadway): the conformal start's descent, kept if lower.
+  const Eigen::VectorXd e_first = e;
+  const double err_first = err, energy_first = builder.energy(e);
+  const Finisher finisher_first = sum.finisher;
+  const int32_t steps_first = sum.flat_descent_steps;
+  std::string message = sum.message;
+  e = conformal_start;
+  err = error_of(e);
+  sum.message.clear();
+  descend_along_flat();
+  const bool lower = builder.energy(e) < energy_first;
+  message += "; from the conformal start (E " + fmt(builder.energy(conformal_start)) + ")" +
+             sum.message + (lower ? ": kept" : ": not lower, the first descent's end kept");
+  sum.flat_descent_steps += steps_first;
+  sum.message = std::move(message);
+  if (lower) {
+    sum.finisher = Finisher::kFlatDescent;
+    return;
+  }
+  e = e_first;
+  err = err_first;
+  sum.finisher = finisher_first;
 }
 
 void Loop::descend_along_flat() {

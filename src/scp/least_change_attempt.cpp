@@ -34,6 +34,7 @@ bool Loop::try_least_change() {
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kLeastChange;
   bool accepted = false;
+  if (res && res->error <= s.flat_tol_abs) to_best_scale(res->e);
   if (res) {
     rec.ipm_iterations = res->iterations;
     rec.flatten_status = res->status;

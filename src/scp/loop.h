@@ -74,6 +74,7 @@ struct Loop {
   std::optional<ipm::Solver> end_solver;                // its solver (its own analysis)
   Finisher fallback_from = Finisher::kCetm;             // the finisher that made fallback_e
   bool fallback_conformal = false;  // fallback_e is the conformal start (keep_conformal_start)
+  Eigen::VectorXd conformal_start;  // keep_conformal_start's flat metric inside the bounds
   Eigen::VectorXd fallback_e;       // flat CETM metric rejected only for energy (empty: none);
                                     // its energy and iteration: sum.fallback_energy / _iteration
   int32_t slow_steps = 0;           // consecutive slow steps (Settings::endgame_stall_steps)
@@ -97,8 +98,11 @@ struct Loop {
   // [CLW16] subproblem; false (with sum.reason / message) if the run stops.
   bool on_stall();
 
-  // Keeps a flat CETM metric x inside the bounds rejected only by the energy gate as the
-  // fallback if it has the lowest energy so far (Settings::cetm_fallback).
+  // A finisher's flat x, scaled by the uniform factor of lowest energy that keeps it inside the
+  // σ bounds (ProblemBuilder::best_uniform_scale, clamped into feasible_scale_range): a uniform
+  // scale leaves the metric flat and K unchanged [§7.1], but CETM's gauge (u = 0 at a pinned
+  // vertex or on the boundary [SSP08]) fixes the scale arbitrarily. Unchanged if no scale fits.
+  void to_best_scale(Eigen::VectorXd& x) const;
   // A finisher's candidate x inside the bounds with error err_x and energy rec.energy (rec.kind:
   // kCetm or kLeastChange): accepted (e := x) if flat with E <= growth × energy_l (the
   // iterate's, floored for CETM); a flat one rejected only for its energy may become the

@@ -148,3 +148,52 @@ TEST_CASE("scp.polish_after_a_flat_finish") {
   // Off by default: the plain run is what the defaults give.
   CHECK_FALSE(scp::Settings{}.polish);
 }
+
+TEST_CASE("scp.flat_descent_without_headway_restarts_from_the_conformal_start") {
+  // With the fallback kept (a CETM metric of the nearly flat last iterate, E below the
+  // conformal start's), the descent from it gains < 1% and ends; the descent then starts again
+  // from the conformal start (E higher) and the lower end is returned. Every descent record is
+  // flat; the result is checked from scratch (flat, inside σb ≥ 1, its energy).
+  testing::ScpDisk d;
+  const auto in = d.input(Variant::kV4);
+  scp::Settings s = stalls_not_flat();
+  s.cetm_fallback = true;
+  auto r = scp::minimize(in, s);
+  REQUIRE(r);
+  INFO(r->message);
+  REQUIRE(r->status == scp::Status::kFlat);
+  CHECK(r->finisher == scp::Finisher::kFlatDescent);
+  CHECK(r->message.find("returned the CETM fallback") != std::string::npos);
+  CHECK(r->message.find("from the conformal start") != std::string::npos);
+  // The descent records in two runs: the second starts above where the first ended.
+  size_t first = r->history.size();
+  for (size_t j = 0; j < r->history.size(); ++j) {
+    if (r->history[j].kind == scp::Finisher::kFlatDescent) {
+      first = std::min(first, j);
+    }
+  }
+  REQUIRE(first < r->history.size());
+  int32_t accepted = 0, restarts = 0;
+  double energy = r->fallback_energy, first_end = 0.0;
+  for (size_t j = first; j < r->history.size(); ++j) {
+    const scp::IterationRecord& h = r->history[j];
+    CAPTURE(j);
+    CHECK(h.kind == scp::Finisher::kFlatDescent);
+    CHECK(h.curvature_error <= 1e-10);
+    if (h.step == 0.0) continue;
+    if (h.energy >= energy) {  // the conformal start's run
+      ++restarts;
+      first_end = energy;
+    }
+    energy = h.energy;
+    ++accepted;
+  }
+  CHECK(restarts == 1);
+  CHECK(accepted == r->flat_descent_steps);
+  CHECK(first_end > (1.0 - 1e-2) * r->fallback_energy);  // no headway
+  CHECK(r->final_energy <= first_end);
+  CHECK(scp::curvature_error(d.topo, r->e, in.target_curvature, in.constrained) <= 1e-10);
+  const testing::V4Check c = v4_check(d, r->e);
+  CHECK(c.violation <= 1e-6);
+  CHECK(c.energy == doctest::Approx(r->final_energy).epsilon(1e-9));
+}

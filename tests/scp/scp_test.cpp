@@ -508,3 +508,34 @@ TEST_CASE("scp.no_progress_without_bounds_blames_the_triangulation") {
   CHECK(r->message.find("no distortion bound applies") != std::string::npos);
   CHECK(r->message.find("bounds are likely too tight") == std::string::npos);
 }
+
+TEST_CASE("scp.cetm_result_at_its_best_uniform_scale") {
+  // A uniform scale keeps a flat metric flat [§7.1], but CETM's gauge (u = 0 on the disk's
+  // boundary [SSP08]) fixes its scale arbitrarily: the finisher's metric is scaled to the
+  // lowest energy. Checked from scratch: V1's E = max_f max(σa², 1/σb²) from
+  // metric::distortion is no lower at 0.99 or 1.01 times the returned metric.
+  Disk d;
+  scp::Settings open;  // CETM from e0 at once, accepted at any energy
+  open.cetm_threshold = open.cetm_threshold_rel = 10.0;
+  open.cetm_max_energy_growth = 1e6;
+  open.use_least_change = false;
+  auto r = scp::minimize(d.input(Variant::kV1), open);
+  REQUIRE(r);
+  REQUIRE(r->status == scp::Status::kFlat);
+  CHECK(r->iterations == 0);
+  CHECK(r->finisher == scp::Finisher::kCetm);
+  auto v1_energy = [&](const Eigen::VectorXd& e) {
+    double worst = 0.0;
+    for (mesh::Index f = 0; f < d.topo.num_faces; ++f) {
+      const auto dist = metric::distortion(curvature::face_squared_lengths(d.topo, d.e0, f),
+                                           curvature::face_squared_lengths(d.topo, e, f));
+      REQUIRE(dist.valid);
+      worst = std::max({worst, dist.sigma_a_sq, 1.0 / dist.sigma_b_sq});
+    }
+    return worst;
+  };
+  const double at = v1_energy(r->e);
+  CHECK(at == doctest::Approx(r->final_energy).epsilon(1e-9));
+  CHECK(v1_energy(0.99 * r->e) >= at);
+  CHECK(v1_energy(1.01 * r->e) >= at);
+}
