@@ -5,6 +5,7 @@
 
 #include "api/convert.h"
 #include "bdflat/bdflat.h"
+#include "pipeline/face_bounds_file.h"
 
 namespace bdflat {
 namespace {
@@ -48,13 +49,24 @@ namespace {
 
 Error bad(const std::string& what) { return make_error(ErrorCode::kInvalidArgument, what); }
 
-// The CLI's rule for --max-sigma / --min-sigma (> 0) and --max-k (> 1).
-bdflat::Status check_bound(const std::optional<double>& x, const char* name, bool k) {
-  if (!x) return ok();
-  if (!(*x > (k ? 1.0 : 0.0)) || std::isnan(*x)) {
-    return bad(std::string(name) + (k ? " must be > 1" : " must be > 0"));
+// The CLI's rule for --max-sigma / --min-sigma (> 0) and --max-k (> 1), and for the squares
+// the bounds are kept as (pipeline::squared_bound: a max whose square underflows to 0 or a min
+// whose square overflows is a bound no face can meet).
+bdflat::Status check_bound(double x, const std::string& name, bool k, bool is_max) {
+  if (!(x > (k ? 1.0 : 0.0)) || std::isnan(x)) {
+    return bad(name + (k ? " must be > 1" : " must be > 0"));
+  }
+  if (auto sq = pipeline::squared_bound(x, is_max); !sq) {
+    return bad(name + " = " + std::to_string(x) + ": " + sq.error().message);
   }
   return ok();
+}
+
+bdflat::Status check_optional_bound(const std::optional<double>& x,
+                                    const char* name,
+                                    bool k,
+                                    bool is_max) {
+  return x ? check_bound(*x, name, k, is_max) : ok();
 }
 
 template <class T>
@@ -107,10 +119,9 @@ bdflat::Status per_face_bounds(const FaceBoundArrays& pf,
       const double x = (*arrays[i])[f];
       if (is_max && x == HUGE_VAL) return ok();
       if (!is_max && x == 0.0) return ok();
-      if (!(x > (k ? 1.0 : 0.0)) || !std::isfinite(x)) {
-        return bad(std::string(names[i]) + "[" + std::to_string(f) + "] = " + std::to_string(x) +
-                   (k ? " must be > 1" : " must be > 0"));
-      }
+      const std::string name = std::string(names[i]) + "[" + std::to_string(f) + "]";
+      if (!std::isfinite(x)) return bad(name + " = " + std::to_string(x) + " must be finite");
+      if (auto st = check_bound(x, name, k, is_max); !st) return st;
       *target = x * x;
       return ok();
     };
@@ -124,9 +135,9 @@ bdflat::Status per_face_bounds(const FaceBoundArrays& pf,
 }  // namespace
 
 bdflat::Status Options::validate() const {
-  if (auto st = check_bound(max_sigma, "max_sigma", false); !st) return st;
-  if (auto st = check_bound(min_sigma, "min_sigma", false); !st) return st;
-  if (auto st = check_bound(max_k, "max_k", true); !st) return st;
+  if (auto st = check_optional_bound(max_sigma, "max_sigma", false, true); !st) return st;
+  if (auto st = check_optional_bound(min_sigma, "min_sigma", false, false); !st) return st;
+  if (auto st = check_optional_bound(max_k, "max_k", true, true); !st) return st;
   if (threads < 0) return bad("threads must be >= 0");
   if (std::isnan(time_limit_s)) return bad("time_limit_s must be a number");
   if (reference_uv.size() != 0 && reference_uv.cols() != 2) {
