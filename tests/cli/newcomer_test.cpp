@@ -55,6 +55,7 @@ TEST_CASE("cli.newcomer.top_level_help_and_version_go_to_stdout") {
   CHECK(h.code == 0);
   CHECK(has(h.out, "param"));
   CHECK(has(h.out, "info"));
+  CHECK(has(h.out, "  help     help COMMAND"));
   CHECK(h.err.empty());
   const Run v = run_bdflat("--version");
   CHECK(v.code == 0);

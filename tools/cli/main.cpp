@@ -33,6 +33,8 @@ void print_usage(std::FILE* to) {
   for (const auto& [name, cmd] : bdflat::cli::command_registry()) {
     std::fprintf(to, "  %-8s %s\n", name.c_str(), cmd.summary.c_str());
   }
+  std::fprintf(to, "  %-8s %s\n", "help",
+               "help COMMAND: the options of COMMAND (as COMMAND --help)");
   std::fprintf(to, "  --version  the bdflat version (bdflat info --version: also the BLAS)\n");
 }
 
