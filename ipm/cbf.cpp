@@ -48,10 +48,12 @@ class Lines {
 
   bool next(std::vector<std::string_view>* tokens) {
     while (pos_ < text_.size()) {
-      size_t end = text_.find('\n', pos_);
+      // Lines end in "\n", "\r\n" or a lone "\r" (classic Mac OS), as src/io's readers split.
+      size_t end = text_.find_first_of("\r\n", pos_);
       if (end == std::string_view::npos) end = text_.size();
       std::string_view line = text_.substr(pos_, end - pos_);
-      pos_ = end + 1;
+      const bool crlf = end + 1 < text_.size() && text_[end] == '\r' && text_[end + 1] == '\n';
+      pos_ = end + (crlf ? 2 : 1);
       ++line_no_;
       tokens->clear();
       size_t i = 0;

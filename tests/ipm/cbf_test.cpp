@@ -188,6 +188,29 @@ TEST_CASE("ipm.cbf.utf8_byte_order_mark_is_skipped") {
   CHECK(bad.error().message.find("bom.cbf:3: unknown keyword 'FOO'") != std::string::npos);
 }
 
+TEST_CASE("ipm.cbf.line_ends_crlf_and_lone_cr") {
+  // "\r\n" and a lone "\r" end lines as "\n" does: the same problem, and an error's line
+  // number counts them (a lone-CR file was one line: "expected a keyword alone on its line").
+  auto with = [](const std::string& eol) {
+    std::string t;
+    for (char c : std::string(kMinimal)) t += c == '\n' ? eol : std::string(1, c);
+    return t;
+  };
+  auto plain = ipm::parse_cbf(kMinimal, "minimal.cbf");
+  REQUIRE(plain.has_value());
+  for (const std::string eol : {"\r\n", "\r"}) {
+    CAPTURE(eol.size());
+    auto p = ipm::parse_cbf(with(eol), "eol.cbf");
+    REQUIRE_MESSAGE(p.has_value(), p.error().message);
+    CHECK(p->q == plain->q);
+    CHECK(p->h == plain->h);
+    CHECK(same_dense(p->G, Eigen::MatrixXd(plain->G)));
+    auto bad = ipm::parse_cbf("VER" + eol + "3" + eol + "FOO" + eol, "eol.cbf");
+    REQUIRE_FALSE(bad.has_value());
+    CHECK(bad.error().message.find("eol.cbf:3: unknown keyword 'FOO'") != std::string::npos);
+  }
+}
+
 TEST_CASE("ipm.cbf.hand_written_mapping") {
   ipm::CbfInfo info;
   auto p = ipm::parse_cbf(kHandWritten, "hand.cbf", &info);
