@@ -1,6 +1,7 @@
 // bdflat::Options → pipeline::Settings (the mapping `bdflat param` does from its flags, so
 // the library and the CLI run the same settings), Options::validate(), the public enum names.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "api/convert.h"
@@ -57,7 +58,9 @@ bdflat::Status check_bound(double x, const std::string& name, bool k, bool is_ma
     return bad(name + (k ? " must be > 1" : " must be > 0"));
   }
   if (auto sq = pipeline::squared_bound(x, is_max); !sq) {
-    return bad(name + " = " + std::to_string(x) + ": " + sq.error().message);
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", x);
+    return bad(name + " = " + value + ": " + sq.error().message);
   }
   return ok();
 }

@@ -42,7 +42,10 @@ bool Loop::try_cetm() {
     rec.ipm_iterations = res->iterations;
     rec.cetm_status = res->status;
     if (curvature::check_metric(topo, res->e)) {
-      to_best_scale(res->e);
+      // A uniform scale keeps the metric flat and K unchanged [§7.1], but CETM's gauge (u = 0
+      // at a pinned vertex or on the boundary [SSP08]) sets it arbitrarily: take the one of
+      // lowest energy that keeps σa, σb inside their bounds (e.g. V4's σb ≥ 1), if any.
+      res->e *= builder.best_uniform_scale(res->e);
       const double err_c = error_of(res->e);
       const bool in_bounds = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
       rec.curvature_error = err_c;

@@ -4,18 +4,12 @@
 // 1 [§6, §8.1]) any flat metric inside the bounds is a valid answer, just not a low-energy one.
 // Invariant: fallback_e (energy and iteration in sum.fallback_*) is flat (≤ flat_tol_abs) and
 // inside the bounds (bound_tol_rel).
-#include <algorithm>
 #include <cstdio>
 #include <string>
 
 #include "scp/loop.h"
 
 namespace bdflat::scp::detail {
-
-void Loop::to_best_scale(Eigen::VectorXd& x) const {
-  const auto [lo, hi] = builder.feasible_scale_range(x);
-  if (lo <= hi) x *= std::clamp(builder.best_uniform_scale(x), lo, hi);
-}
 
 bool Loop::judge_flat_candidate(
     const Eigen::VectorXd& x, double err_x, double energy_l, double growth, IterationRecord& rec) {

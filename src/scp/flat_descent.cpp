@@ -3,7 +3,8 @@
 // not-flat end's flat candidates are the fallback (a flat CETM or least-change metric
 // rejected for its energy, cetm_fallback.cpp) and the conformal flat metric of e0 (CETM from
 // the start [SSP08], at its best uniform scale); the lower-energy one is returned, after
-// descent steps along flat metrics that lower its energy:
+// descent steps along flat metrics that lower its energy (a descent from the fallback that
+// makes no headway is tried again from the conformal start; the lower end is returned):
 //   e* = the SCP subproblem's point at the flat e_l (the [CLW16] soft subproblem with its own
 //        proximal weight and a residual floor for λ_l, see kProximalWeight / kResidualFloor),
 //   e  = least-change flattening (flatten/) of e_l + s(e* − e_l), s = 1, ½, …, the first that
@@ -32,9 +33,8 @@ constexpr double kSettledGain = 1e-3;  // a step lowering E by less than 0.1% is
 constexpr int32_t kSlowSteps = 2;      // ... and two in a row end the descent
 constexpr int32_t kMaxHalvings = 10;   // trials s = 1 ... 2^-10 per step
 // A descent from the fallback that lowers E by less than this fraction made no headway: it
-// starts again from the conformal start, if that is another metric, and the lower end is kept.
-// bff-input/punctured-torus (V1): from its CETM fallback (E 2.846, at its best uniform scale)
-// two steps of 1/32 reached 2.843; from the conformal start (E 2.910) 23 steps reach 2.513.
+// starts again from the conformal start, if that is another metric, and the lower end is kept
+// (bff-input/punctured-torus, bench/RESULTS.md "Session 23").
 constexpr double kNoHeadway = 1e-2;
 
 }  // namespace
@@ -53,7 +53,7 @@ void Loop::keep_conformal_start() {
     rec.ipm_iterations = res->iterations;
     rec.cetm_status = res->status;
     if (curvature::check_metric(topo, res->e)) {
-      to_best_scale(res->e);
+      res->e *= builder.best_uniform_scale(res->e);
       rec.curvature_error = error_of(res->e);
       rec.energy = builder.energy(res->e);
       const bool inside = builder.max_bound_violation(res->e) <= s.bound_tol_rel;
@@ -131,21 +131,23 @@ std::optional<double> Loop::flat_descent_step() {
   return energy;
 }
 
+bool Loop::descent_budget() const {
+  return sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s &&
+         !(s.should_stop && s.should_stop());
+}
+
 void Loop::finish_not_flat() {
   if (sum.reason == StopReason::kStopped) return;
   if (sum.status == Status::kFlat) {
-    if (s.polish) descend_along_flat();
+    if (s.polish) sum.flat_descent_steps = descend_along_flat();
     return;
   }
-  auto budget = [&] {
-    return sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s;
-  };
-  if (s.flat_descent && budget()) keep_conformal_start();
+  if (s.flat_descent && descent_budget()) keep_conformal_start();
   use_fallback_if_not_flat();
   if (!s.flat_descent || sum.status != Status::kFlat) return;
   const double energy_start = builder.energy(e);
-  descend_along_flat();
-  if (fallback_conformal || conformal_start.size() == 0 || !budget() ||
+  sum.flat_descent_steps = descend_along_flat();
+  if (fallback_conformal || conformal_start.size() == 0 || !descent_budget() ||
       !(builder.energy(e) > (1.0 - kNoHeadway) * energy_start)) {
     return;
   }
@@ -153,19 +155,19 @@ void Loop::finish_not_flat() {
   const Eigen::VectorXd e_first = e;
   const double err_first = err, energy_first = builder.energy(e);
   const Finisher finisher_first = sum.finisher;
-  const int32_t steps_first = sum.flat_descent_steps;
-  std::string message = sum.message;
+  std::string message = sum.message + "; no headway, so the descent starts again from the " +
+                        "conformal start (E " + fmt(builder.energy(conformal_start)) + ")";
   e = conformal_start;
   err = error_of(e);
   sum.message.clear();
-  descend_along_flat();
-  const bool lower = builder.energy(e) < energy_first;
-  message += "; from the conformal start (E " + fmt(builder.energy(conformal_start)) + ")" +
-             sum.message + (lower ? ": kept" : ": not lower, the first descent's end kept");
-  sum.flat_descent_steps += steps_first;
-  sum.message = std::move(message);
+  const int32_t steps = descend_along_flat();
+  const bool lower = builder.energy(e) < energy_first;  // never without a step (E_conformal >=
+                                                        // E_fallback >= energy_first)
+  sum.message =
+      message + sum.message +
+      (lower ? ": its end is returned" : ": not lower, the first descent's end is returned");
   if (lower) {
-    sum.finisher = Finisher::kFlatDescent;
+    sum.flat_descent_steps = steps;  // the returned metric's descent
     return;
   }
   e = e_first;
@@ -173,18 +175,17 @@ void Loop::finish_not_flat() {
   sum.finisher = finisher_first;
 }
 
-void Loop::descend_along_flat() {
+int32_t Loop::descend_along_flat() {
   // The SCP subproblems are done: free the endgame's solver; the [CLW16] builder takes the
   // descent's weights (same pattern, so the run's solver and its analysis serve it).
   leave_endgame();
   phase = Phase::kFlatDescent;
   (void)builder.set_edge_proximal_scale({});  // the SCP's local damping ends here (all 1)
-  if (!builder.set_step_weights(kProximalWeight, kResidualFloor)) return;
+  if (!builder.set_step_weights(kProximalWeight, kResidualFloor)) return 0;
   const double energy_start = builder.energy(e);
   double energy = energy_start;
   int32_t steps = 0, slow = 0;
-  while (sum.iterations < s.max_iterations && timer.seconds() < s.time_limit_s &&
-         !(s.should_stop && s.should_stop())) {
+  while (descent_budget()) {
     const std::optional<double> after = flat_descent_step();
     if (!after) break;
     ++steps;
@@ -192,11 +193,11 @@ void Loop::descend_along_flat() {
     energy = *after;
     if (slow >= kSlowSteps) break;
   }
-  sum.flat_descent_steps = steps;
-  if (steps == 0) return;
+  if (steps == 0) return 0;
   sum.finisher = Finisher::kFlatDescent;
   sum.message += "; then " + std::to_string(steps) + " flat-descent steps: E " + fmt(energy_start) +
                  " -> " + fmt(energy);
+  return steps;
 }
 
 }  // namespace bdflat::scp::detail

@@ -34,8 +34,9 @@ bool Loop::try_least_change() {
   rec.iteration = sum.iterations + 1;
   rec.kind = Finisher::kLeastChange;
   bool accepted = false;
-  if (res && res->error <= s.flat_tol_abs) to_best_scale(res->e);
   if (res) {
+    // Its uniform scale of lowest energy inside the bounds, as for CETM (cetm_attempt.cpp).
+    if (res->error <= s.flat_tol_abs) res->e *= builder.best_uniform_scale(res->e);
     rec.ipm_iterations = res->iterations;
     rec.flatten_status = res->status;
     rec.curvature_error = res->error;

@@ -98,11 +98,6 @@ struct Loop {
   // [CLW16] subproblem; false (with sum.reason / message) if the run stops.
   bool on_stall();
 
-  // A finisher's flat x, scaled by the uniform factor of lowest energy that keeps it inside the
-  // σ bounds (ProblemBuilder::best_uniform_scale, clamped into feasible_scale_range): a uniform
-  // scale leaves the metric flat and K unchanged [§7.1], but CETM's gauge (u = 0 at a pinned
-  // vertex or on the boundary [SSP08]) fixes the scale arbitrarily. Unchanged if no scale fits.
-  void to_best_scale(Eigen::VectorXd& x) const;
   // A finisher's candidate x inside the bounds with error err_x and energy rec.energy (rec.kind:
   // kCetm or kLeastChange): accepted (e := x) if flat with E <= growth × energy_l (the
   // iterate's, floored for CETM); a flat one rejected only for its energy may become the
@@ -111,6 +106,8 @@ struct Loop {
       const Eigen::VectorXd& x, double err_x, double energy_l, double growth, IterationRecord& rec);
   // The last accepted SCP step lowered the energy by less than 0.1% (least_change_attempt.cpp).
   [[nodiscard]] bool energy_settled() const;
+  // Keeps a flat metric x inside the bounds rejected only by the energy gate as the fallback if
+  // it has the lowest energy so far (Settings::cetm_fallback).
   // `from`: the finisher that made x (kCetm or kLeastChange), named in the run's message.
   // `conformal`: x is the conformal start (keep_conformal_start). True if x became the fallback.
   bool keep_fallback(const Eigen::VectorXd& x,
@@ -187,8 +184,11 @@ struct Loop {
   // One descent step along flat metrics from the flat e (flat_descent.cpp): E(e) after an
   // accepted step, nothing if no trial lowered the energy.
   std::optional<double> flat_descent_step();
-  // Flat-descent steps from the flat e until they settle or the limits (flat_descent.cpp).
-  void descend_along_flat();
+  // Flat-descent steps from the flat e until they settle or the limits (flat_descent.cpp);
+  // the number of accepted steps.
+  int32_t descend_along_flat();
+  // Iterations, time and the cancel hook leave room for another descent step.
+  [[nodiscard]] bool descent_budget() const;
   // Least-change flattening (if on), then CETM; true if either was accepted.
   bool try_flat_finishers();
 

@@ -109,9 +109,10 @@ struct Settings {
   // in a row gain < 0.1%, a step gains nothing, or max_iterations / time_limit_s (its steps
   // count as SCP iterations); a descent from the fallback that gains < 1% starts again from
   // the conformal start and the lower end is returned (flat_descent.cpp, kNoHeadway). Measured
-  // (bench/RESULTS.md, "Flat descent"): bff-input/kitten (V1, no cones) ended on a CETM fallback at
-  // max √τ 19.4 after 12 SCP iterations; now the conformal start (√τ 11.5) and 23 descent steps
-  // give 2.86. bff-input/punctured-torus: 2.276 -> 1.590. Runs that end flat are unchanged.
+  // (bench/RESULTS.md, "Flat descent", "Session 23"): bff-input/kitten (V1, no cones) ended on
+  // a CETM fallback at max √τ 19.4 after 12 SCP iterations; now 23 descent steps from its
+  // best-scaled CETM fallback (√τ 7.6) give 2.88. bff-input/punctured-torus: 2.276 -> 1.585.
+  // Runs that end flat are unchanged.
   bool flat_descent = true;
   // Polish (ours): a run that ends flat also takes the flat-descent steps above from its flat
   // result (same rules and limits), so a finisher that stopped above the flat optimum is

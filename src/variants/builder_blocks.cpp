@@ -246,7 +246,7 @@ double ProblemBuilder::best_uniform_scale(const Eigen::VectorXd& e) const {
   const auto [lo, hi] = feasible_scale_range(e);
   if (!(lo <= hi)) return 1.0;
   double a = std::log(std::max(lo, 1e-6)), b = std::log(std::min(hi, 1e6));
-  if (!(a <= b)) return 1.0;
+  if (!(a <= b)) return std::clamp(1.0, lo, hi);
   auto f = [&](double z) { return energy(std::exp(z) * e); };
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);  // golden section: 50 steps shrink by 3.6e-11
   double c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
@@ -268,7 +268,7 @@ double ProblemBuilder::best_uniform_scale(const Eigen::VectorXd& e) const {
   const double z = 0.5 * (a + b);
   const bool inside_one = lo <= 1.0 && 1.0 <= hi;
   if (inside_one && !(f(z) < energy(e))) return 1.0;
-  return std::exp(z);
+  return std::clamp(std::exp(z), lo, hi);  // exp(log lo) may round below lo
 }
 
 Status ProblemBuilder::set_step_weights(double proximal_weight, double lambda_residual_floor) {

@@ -146,9 +146,10 @@ class ProblemBuilder {
   // Uniform scales c with c·e inside the σ bounds: [max_f Cb/σb², min_f Ca/σa²] (K and the
   // curvature are scale invariant [§7.1]); empty (first > second) if no such c exists.
   [[nodiscard]] std::pair<double, double> feasible_scale_range(const Eigen::VectorXd& e) const;
-  // The uniform scale c inside feasible_scale_range(e) (and [1e-6, 1e6]) that minimizes E(c·e),
-  // by golden section on log c (E(c·e) is convex in log c for V1, V2 and V4: a max or sum of
-  // max(c a, 1/(c b))-like terms); 1 if the range is empty or no c lowers E below E(e).
+  // The uniform scale c inside feasible_scale_range(e) (searched in [1e-6, 1e6]) that minimizes
+  // E(c·e), by golden section on log c (E(c·e) is convex in log c for V1, V2 and V4: a max or
+  // sum of max(c a, 1/(c b))-like terms); 1 if the range is empty or if 1 is inside it and no c
+  // lowers E below E(e); the range's end nearest to 1 if the range misses [1e-6, 1e6].
   [[nodiscard]] double best_uniform_scale(const Eigen::VectorXd& e) const;
   // The weights of later linearize() calls (the pattern is unchanged, so the solver's analysis
   // is kept): proximal_weight (used only if the builder was created with one > 0, which made

@@ -173,8 +173,8 @@ TEST_CASE("scp.flat_descent_without_headway_restarts_from_the_conformal_start") 
     }
   }
   REQUIRE(first < r->history.size());
-  int32_t accepted = 0, restarts = 0;
-  double energy = r->fallback_energy, first_end = 0.0;
+  int32_t accepted[2] = {0, 0}, run = 0;
+  double energy = r->fallback_energy, first_end = r->fallback_energy;
   for (size_t j = first; j < r->history.size(); ++j) {
     const scp::IterationRecord& h = r->history[j];
     CAPTURE(j);
@@ -182,16 +182,19 @@ TEST_CASE("scp.flat_descent_without_headway_restarts_from_the_conformal_start") 
     CHECK(h.curvature_error <= 1e-10);
     if (h.step == 0.0) continue;
     if (h.energy >= energy) {  // the conformal start's run
-      ++restarts;
+      ++run;
+      REQUIRE(run == 1);
       first_end = energy;
     }
     energy = h.energy;
-    ++accepted;
+    ++accepted[run];
   }
-  CHECK(restarts == 1);
-  CHECK(accepted == r->flat_descent_steps);
+  REQUIRE(run == 1);
+  CHECK(accepted[0] >= 1);
   CHECK(first_end > (1.0 - 1e-2) * r->fallback_energy);  // no headway
-  CHECK(r->final_energy <= first_end);
+  // The lower end is returned, with the step count of its own descent.
+  CHECK(r->final_energy == std::min(first_end, energy));
+  CHECK(r->flat_descent_steps == (energy < first_end ? accepted[1] : accepted[0]));
   CHECK(scp::curvature_error(d.topo, r->e, in.target_curvature, in.constrained) <= 1e-10);
   const testing::V4Check c = v4_check(d, r->e);
   CHECK(c.violation <= 1e-6);
