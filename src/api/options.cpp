@@ -50,26 +50,19 @@ namespace {
 
 Error bad(const std::string& what) { return make_error(ErrorCode::kInvalidArgument, what); }
 
-// The CLI's rule for --max-sigma / --min-sigma (> 0) and --max-k (> 1), and for the squares
-// the bounds are kept as (pipeline::squared_bound: a max whose square underflows to 0 or a min
-// whose square overflows is a bound no face can meet).
-bdflat::Status check_bound(double x, const std::string& name, bool k, bool is_max) {
-  if (!(x > (k ? 1.0 : 0.0)) || std::isnan(x)) {
-    return bad(name + (k ? " must be > 1" : " must be > 0"));
-  }
-  if (auto sq = pipeline::squared_bound(x, is_max); !sq) {
-    char value[32];
-    std::snprintf(value, sizeof value, "%g", x);
-    return bad(name + " = " + value + ": " + sq.error().message);
-  }
-  return ok();
+// The CLI's rule for a bound (pipeline::squared_bound), the value shown with %g.
+Expected<double> squared(double x, pipeline::BoundKind kind, const std::string& name) {
+  char shown[32];
+  std::snprintf(shown, sizeof shown, "%g", x);
+  return pipeline::squared_bound(x, kind, name, shown);
 }
 
-bdflat::Status check_optional_bound(const std::optional<double>& x,
-                                    const char* name,
-                                    bool k,
-                                    bool is_max) {
-  return x ? check_bound(*x, name, k, is_max) : ok();
+bdflat::Status check_bound(const std::optional<double>& x,
+                           pipeline::BoundKind kind,
+                           const char* name) {
+  if (!x) return ok();
+  if (auto sq = squared(*x, kind, name); !sq) return sq.error();
+  return ok();
 }
 
 template <class T>
@@ -117,20 +110,23 @@ bdflat::Status per_face_bounds(const FaceBoundArrays& pf,
   out->assign(static_cast<size_t>(num_faces), variants::FaceBounds{});
   for (int32_t f = 0; f < num_faces; ++f) {
     variants::FaceBounds& b = (*out)[static_cast<size_t>(f)];
-    auto value = [&](int i, double* target, bool k, bool is_max) -> bdflat::Status {
+    using pipeline::BoundKind;
+    auto value = [&](int i, double* target, BoundKind kind) -> bdflat::Status {
       if (arrays[i]->size() == 0) return ok();
       const double x = (*arrays[i])[f];
+      const bool is_max = kind != BoundKind::kMinSigma;
       if (is_max && x == HUGE_VAL) return ok();
       if (!is_max && x == 0.0) return ok();
       const std::string name = std::string(names[i]) + "[" + std::to_string(f) + "]";
       if (!std::isfinite(x)) return bad(name + " = " + std::to_string(x) + " must be finite");
-      if (auto st = check_bound(x, name, k, is_max); !st) return st;
-      *target = x * x;
+      auto sq = squared(x, kind, name);
+      if (!sq) return sq.error();
+      *target = *sq;
       return ok();
     };
-    if (auto st = value(0, &b.max_sigma_a_sq, false, true); !st) return st;
-    if (auto st = value(1, &b.min_sigma_b_sq, false, false); !st) return st;
-    if (auto st = value(2, &b.max_k_sq, true, true); !st) return st;
+    if (auto st = value(0, &b.max_sigma_a_sq, BoundKind::kMaxSigma); !st) return st;
+    if (auto st = value(1, &b.min_sigma_b_sq, BoundKind::kMinSigma); !st) return st;
+    if (auto st = value(2, &b.max_k_sq, BoundKind::kMaxK); !st) return st;
   }
   return ok();
 }
@@ -138,9 +134,10 @@ bdflat::Status per_face_bounds(const FaceBoundArrays& pf,
 }  // namespace
 
 bdflat::Status Options::validate() const {
-  if (auto st = check_optional_bound(max_sigma, "max_sigma", false, true); !st) return st;
-  if (auto st = check_optional_bound(min_sigma, "min_sigma", false, false); !st) return st;
-  if (auto st = check_optional_bound(max_k, "max_k", true, true); !st) return st;
+  using pipeline::BoundKind;
+  if (auto st = check_bound(max_sigma, BoundKind::kMaxSigma, "max_sigma"); !st) return st;
+  if (auto st = check_bound(min_sigma, BoundKind::kMinSigma, "min_sigma"); !st) return st;
+  if (auto st = check_bound(max_k, BoundKind::kMaxK, "max_k"); !st) return st;
   if (threads < 0) return bad("threads must be >= 0");
   if (std::isnan(time_limit_s)) return bad("time_limit_s must be a number");
   if (reference_uv.size() != 0 && reference_uv.cols() != 2) {

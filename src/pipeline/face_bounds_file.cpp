@@ -26,10 +26,19 @@ bool parse_bound(const std::string& tok, double* value, bool* has) {
 
 }  // namespace
 
-Expected<double> squared_bound(double x, bool is_max) {
+Expected<double> squared_bound(double x,
+                               BoundKind kind,
+                               std::string_view name,
+                               std::string_view shown) {
+  const bool k = kind == BoundKind::kMaxK, is_max = kind != BoundKind::kMinSigma;
+  if (!(x > (k ? 1.0 : 0.0))) {  // NaN too
+    return make_error(ErrorCode::kInvalidArgument,
+                      std::string(name) + (k ? " must be > 1" : " must be > 0"));
+  }
   const double sq = x * x;
   if (is_max ? sq == 0.0 : std::isinf(sq)) {
-    return make_error(ErrorCode::kInvalidArgument, std::string("no face can meet it (its square ") +
+    return make_error(ErrorCode::kInvalidArgument, std::string(name) + " " + std::string(shown) +
+                                                       ": no face can meet it (its square " +
                                                        (is_max ? "underflows to 0" : "overflows") +
                                                        " in double precision)");
   }
@@ -64,13 +73,13 @@ Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view t
         return fail("bound '" + tok[k + 1] + "' is not '-' or a number > 0");
       }
     }
-    if (has[2] && v[2] <= 1.0) return fail("max K must be > 1");
     variants::FaceBounds& b = out[static_cast<size_t>(f)];
     double* squares[3] = {&b.max_sigma_a_sq, &b.min_sigma_b_sq, &b.max_k_sq};
+    constexpr BoundKind kinds[3] = {BoundKind::kMaxSigma, BoundKind::kMinSigma, BoundKind::kMaxK};
     for (size_t k = 0; k < 3; ++k) {
       if (!has[k]) continue;
-      auto sq = squared_bound(v[k], /*is_max=*/k != 1);
-      if (!sq) return fail("bound '" + tok[k + 1] + "': " + sq.error().message);
+      auto sq = squared_bound(v[k], kinds[k], k == 2 ? "max K" : "bound", "'" + tok[k + 1] + "'");
+      if (!sq) return fail(sq.error().message);
       *squares[k] = *sq;
     }
     if (auto st = b.validate(); !st) return fail(st.error().message);

@@ -13,13 +13,20 @@
 
 namespace bdflat::pipeline {
 
-// X^2, the form variants::FaceBounds holds, for a bound X > 0 on sigma_a or K (is_max) or on
-// sigma_b. A square past the doubles keeps the bound's meaning where every face meets it:
-// sigma_a^2 <= inf; sigma_b >= X when X^2 is 0, since a positive sigma_b^2 is >= 4.9e-324,
-// so sigma_b >= 2.2e-162 > X. Where no face can meet it (max: X^2 = 0; min: X^2 = inf) it is
-// kInvalidArgument "no face can meet it (its square underflows to 0 / overflows in double
-// precision)", for the caller to prefix with the option or file line.
-[[nodiscard]] Expected<double> squared_bound(double x, bool is_max);
+// Which bound a value is: σa ≤ X, σb ≥ X or K ≤ X.
+enum class BoundKind { kMaxSigma, kMinSigma, kMaxK };
+
+// X^2, the form variants::FaceBounds holds, for a bound X: the rule of --max-sigma /
+// --min-sigma (X > 0) and --max-k (X > 1) for the CLI, the API and the bounds file alike.
+// A square past the doubles keeps the bound's meaning where every face meets it:
+// σa² <= inf; σb >= X when X² is 0, since a positive σb² is >= 4.9e-324, so σb >= 2.2e-162 > X.
+// kInvalidArgument "NAME must be > 0" (> 1 for K; also NaN), or where no face can meet it
+// (max: X² = 0; min: X² = inf) "NAME SHOWN: no face can meet it (its square underflows to 0 /
+// overflows in double precision)"; SHOWN is the value as the caller's user wrote it.
+[[nodiscard]] Expected<double> squared_bound(double x,
+                                             BoundKind kind,
+                                             std::string_view name,
+                                             std::string_view shown);
 
 // Errors: kIo (unreadable), kParse ("path:line: what").
 [[nodiscard]] Expected<std::vector<variants::FaceBounds>> read_face_bounds(const std::string& path,

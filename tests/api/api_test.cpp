@@ -278,17 +278,17 @@ TEST_CASE("api.bad_input_gives_the_cli_message") {
   o = {};
   o.max_sigma = 1e-200;
   CHECK(o.validate().error().message ==
-        "max_sigma = 1e-200: no face can meet it (its square underflows to 0 in double precision)");
+        "max_sigma 1e-200: no face can meet it (its square underflows to 0 in double precision)");
   o = {};
   o.min_sigma = 1e200;
   CHECK(o.validate().error().message ==
-        "min_sigma = 1e+200: no face can meet it (its square overflows in double precision)");
+        "min_sigma 1e+200: no face can meet it (its square overflows in double precision)");
   o = {};
   o.per_face.max_sigma = Eigen::VectorXd::Constant(cube.F.rows(), 2.0);
   o.per_face.max_sigma[4] = 1e-200;
   r = bdflat::parametrize(cube.V, cube.F, Eigen::VectorXd(), o);
   CHECK(r.bad_input);
-  CHECK(r.message.find("per_face.max_sigma[4] = 1e-200: no face can meet it") == 0);
+  CHECK(r.message.find("per_face.max_sigma[4] 1e-200: no face can meet it") == 0);
   auto missing = bdflat::read_mesh(kData + "/no_such_file.obj");
   REQUIRE_FALSE(missing);
   CHECK(missing.error().code == bdflat::ErrorCode::kIo);

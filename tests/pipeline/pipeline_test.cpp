@@ -301,6 +301,18 @@ TEST_CASE("pipeline.face_bounds_file.squares_past_the_doubles") {
   auto huge_min = pipeline::parse_face_bounds("0 - 1e200 -\n", "t", 1);
   REQUIRE(!huge_min);
   CHECK(huge_min.error().message.find("overflows") != std::string::npos);
-  CHECK(*pipeline::squared_bound(3.0, true) == 9.0);
-  CHECK(*pipeline::squared_bound(1e-160, true) > 0.0);  // a subnormal square is still a bound
+  using pipeline::BoundKind;
+  CHECK(*pipeline::squared_bound(3.0, BoundKind::kMaxSigma, "x", "3") == 9.0);
+  // a subnormal square is still a bound
+  CHECK(*pipeline::squared_bound(1e-160, BoundKind::kMaxSigma, "x", "1e-160") > 0.0);
+  // The range rule of --max-sigma / --min-sigma / --max-k, one for the CLI, API and file.
+  CHECK(pipeline::squared_bound(0.0, BoundKind::kMinSigma, "m", "0").error().message ==
+        "m must be > 0");
+  CHECK(pipeline::squared_bound(std::nan(""), BoundKind::kMaxSigma, "m", "nan").error().message ==
+        "m must be > 0");
+  CHECK(pipeline::squared_bound(1.0, BoundKind::kMaxK, "k", "1").error().message ==
+        "k must be > 1");
+  auto k_file = pipeline::parse_face_bounds("0 - - 0.5\n", "t", 1);
+  REQUIRE(!k_file);
+  CHECK(k_file.error().message == "t:1: max K must be > 1");
 }

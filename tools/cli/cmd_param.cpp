@@ -155,25 +155,22 @@ std::string read_settings(const Args& a, pipeline::Settings* s) {
     if (!var) return "--variant must be v1, v2, v3, v4 or v5 (got '" + *v + "')";
     s->scp.builder.variant = *var;
   }
-  auto bound = [&](const char* name, double* target, bool k, bool is_max) -> bool {
+  using pipeline::BoundKind;
+  auto bound = [&](const char* name, double* target, BoundKind kind) -> bool {
     auto x = a.get_double(name, &err);
     if (!err.empty()) return false;
     if (!x) return true;
-    if (!(*x > (k ? 1.0 : 0.0))) {
-      err = std::string(name) + (k ? " must be > 1" : " must be > 0");
-      return false;
-    }
-    auto sq = pipeline::squared_bound(*x, is_max);  // the settings hold squares
+    auto sq = pipeline::squared_bound(*x, kind, name, *a.get(name));  // the settings hold squares
     if (!sq) {
-      err = std::string(name) + " " + *a.get(name) + ": " + sq.error().message;
+      err = sq.error().message;
       return false;
     }
     *target = *sq;
     return true;
   };
-  if (!bound("--max-sigma", &s->bounds.global.max_sigma_a_sq, false, true) ||
-      !bound("--min-sigma", &s->bounds.global.min_sigma_b_sq, false, false) ||
-      !bound("--max-k", &s->bounds.global.max_k_sq, true, true)) {
+  if (!bound("--max-sigma", &s->bounds.global.max_sigma_a_sq, BoundKind::kMaxSigma) ||
+      !bound("--min-sigma", &s->bounds.global.min_sigma_b_sq, BoundKind::kMinSigma) ||
+      !bound("--max-k", &s->bounds.global.max_k_sq, BoundKind::kMaxK)) {
     return err;
   }
   if (auto n = a.get_int("--threads", &err)) s->num_threads = static_cast<int32_t>(*n);
