@@ -73,6 +73,7 @@ nlohmann::json settings_json(const Settings& s) {
       {"lambda_factor", c.builder.lambda_factor},
       {"energy_floor", c.builder.energy_floor},
       {"proximal_weight", c.builder.proximal_weight},
+      {"total_curvature_factor", c.builder.total_curvature_factor},
       {"max_iterations", c.max_iterations},
       {"time_limit_s", num(c.time_limit_s)},
       {"flat_tol_abs", c.flat_tol_abs},

@@ -176,9 +176,10 @@ struct Settings {
   Eigen::VectorXd initial_metric;
   bool record_iterates = false;  // keep every accepted iterate in Summary::iterates (tests)
   std::string dump_cbf_prefix;   // if set: subproblem l is written to <prefix><l>.cbf (replay)
-  // Variant, soft/hard curvature, λ rule, and the proximal term: 3e-4 measured on the shipped
-  // models (bench/RESULTS.md, "Proximal term") against 0, the [CLW16] subproblem.
-  variants::BuilderSettings builder{.proximal_weight = 3e-4};
+  // Variant, soft/hard curvature, λ rule, the proximal term (3e-4 measured on the shipped
+  // models, bench/RESULTS.md "Proximal term", against 0, the [CLW16] subproblem) and the
+  // total-curvature rows (½, "Session 24"; V1 with free vertices only).
+  variants::BuilderSettings builder{.proximal_weight = 3e-4, .total_curvature_factor = 0.5};
   ipm::Settings ipm;    // interior-point solver settings for every subproblem
   cetm::Settings cetm;  // finisher settings
 

@@ -53,6 +53,10 @@ Status BuilderSettings::validate() const {
     return make_error(ErrorCode::kInvalidArgument,
                       "BuilderSettings.proximal_weight must be >= 0 and finite");
   }
+  if (!(total_curvature_factor >= 0.0) || !std::isfinite(total_curvature_factor)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "BuilderSettings.total_curvature_factor must be >= 0 and finite");
+  }
   if (!(lambda_residual_floor > 0.0) || !std::isfinite(lambda_residual_floor)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "BuilderSettings.lambda_residual_floor must be > 0 and finite");
@@ -204,6 +208,7 @@ void ProblemBuilder::assemble() {
     row = 2 * num_constrained_;
     h.assign(static_cast<size_t>(row), 0.0);
   }
+  add_total_curvature_rows(&trip, &h, &row);
   if (v == Variant::kV2) {  // a_f ≤ Ca, y_f ≥ Cb as linear rows (σa² ≤ a_f, y_f ≤ σb²)
     for (mesh::Index f = 0; f < topo.num_faces; ++f) {
       const FaceBounds& fb = input_.bounds[static_cast<size_t>(f)];
@@ -350,6 +355,7 @@ void ProblemBuilder::map_jacobian() {
       }
     }
   }
+  map_total_curvature_rows();
 }
 
 Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
@@ -391,7 +397,7 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
     for (size_t i = 0; i < eq_rows_.size(); ++i)
       problem_.b[static_cast<Eigen::Index>(i)] = r[eq_rows_[i]];
   } else if (layout_.u >= 0) {
-    for (int32_t c = 0; c < num_constrained_; ++c) {
+    for (Eigen::Index c = 0; c < num_constrained_; ++c) {
       problem_.h[2 * c] = r[c];
       problem_.h[2 * c + 1] = -r[c];
     }
@@ -404,6 +410,7 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
       lin.lambda = settings_.min_change_lambda;
     }
     problem_.q[layout_.u] = lin.lambda;
+    write_total_curvature_rows(r, lin.residual_inf);
   }
   return lin;
 }
@@ -415,7 +422,7 @@ Expected<Linearization> ProblemBuilder::linearize(const Eigen::VectorXd& e_l) {
 void ProblemBuilder::write_change_rows(double energy_l) {
   double* gv = problem_.G.valuePtr();
   for (int32_t e = 0; e < layout_.num_edges; ++e) {
-    const auto k = static_cast<size_t>(4 * e);
+    const size_t k = 4 * static_cast<size_t>(e);
     gv[change_slots_[k]] = -x_l_[e];      // row "+": d
     gv[change_slots_[k + 1]] = -x_l_[e];  // row "+": s
     gv[change_slots_[k + 2]] = -x_l_[e];  // row "−": d
@@ -432,11 +439,11 @@ double ProblemBuilder::model_error(const Eigen::VectorXd& e) const {
   if (num_constrained_ == 0) return 0.0;
   if (x_l_.size() == 0 || e.size() != x_l_.size()) return std::numeric_limits<double>::quiet_NaN();
   // r_l − J_l (x − x_l), x = e / scale: J is stored in solver units (see linearize()).
-  const Eigen::VectorXd dK = jacobian_->matrix() * (e / scale_ - x_l_);
+  const Eigen::VectorXd dk = jacobian_->matrix() * (e / scale_ - x_l_);
   double worst = 0.0;
   for (int32_t c = 0; c < num_constrained_; ++c) {
     const mesh::Index v = constrained_vertices_[static_cast<size_t>(c)];
-    worst = std::max(worst, std::abs(r_l_[c] - dK[v]));
+    worst = std::max(worst, std::abs(r_l_[c] - dk[v]));
   }
   return worst;
 }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -54,6 +55,19 @@ struct BuilderSettings {
   // energy floor: with max(E_l, 1) the V5 energy (~1e-8 at its optimum) grew 100–10⁶×. 0: off
   // (the [CLW16] subproblem).
   double proximal_weight = 0;
+  // Total-curvature rows (ours, not [CLW16]; the soft V1 subproblem only, ignored otherwise):
+  // where some referenced vertex is free (a boundary, free cone angles), the ∞-norm term of
+  // §7.2 lets every constrained vertex keep a residual of the same sign, and their sum must
+  // later go to the free vertices at once (igl camelhead, SCP iteration 28: max |r| 0.017 rad
+  // but Σ r = 2.44 rad, of 6.60 at e0). Two rows make the linearized sum fall with the max:
+  //   |Σ_c (r_c − J_c e)| ≤ κ u,  κ = total_curvature_factor·max(1, |Σ_c r_c| / ‖r_l‖∞)
+  // (u the ∞-norm bound). The angles of all corners sum to πF, so Σ_c J_c = −Σ_free J_f: the
+  // row has entries only at the faces of free vertices. Always feasible (u is free); with a
+  // closed, fully constrained mesh there are no rows (Σ_c r_c = 0 by Gauss–Bonnet). Measured
+  // (bench/RESULTS.md, "Session 24"): ½ against off, V1: cowhead 46 -> 36 SCP iterations,
+  // camelhead 43 -> 37; V4 on the disks was 32–66% higher in energy with them, so V1 only.
+  // 0: off.
+  double total_curvature_factor = 0;
   // λ_l's residual floor (rad): λ_l = lambda_factor·max(E_l, energy_floor)/max(‖r_l‖∞, this).
   // At a flat e_l (scp's flat descent, ‖r_l‖∞ ~ 1e-12) the paper's rule would give λ ~ 1e14·E.
   double lambda_residual_floor = 1e-14;
@@ -127,6 +141,9 @@ class ProblemBuilder {
   [[nodiscard]] const std::vector<double>& face_weights() const { return weights_; }
 
   [[nodiscard]] bool has_min_change() const { return layout_.s >= 0; }
+  // First of the two total-curvature rows in G (BuilderSettings::total_curvature_factor: "+"
+  // then "−"), -1 if the subproblem has none.
+  [[nodiscard]] int32_t total_curvature_row() const { return total_row_; }
 
   // The linear model of the last linearize() at e (original units):
   //   ‖K0 − K(e_l) − J_l (e − e_l)‖∞ over V_c   [CLW16 §7.1, Eq. 13]
@@ -172,6 +189,13 @@ class ProblemBuilder {
                       int32_t* row);
   void add_objective();
   void map_jacobian();
+  // Total-curvature rows (builder_total_curvature.cpp): pattern (assemble), value slots
+  // (map_jacobian), values at x_l from the Jacobian and r_l (linearize).
+  void add_total_curvature_rows(std::vector<Eigen::Triplet<double, int32_t>>* trip,
+                                std::vector<double>* h,
+                                int32_t* row);
+  void map_total_curvature_rows();
+  void write_total_curvature_rows(const Eigen::VectorXd& r, double residual_inf);
 
   const mesh::Topology* topo_ = nullptr;
   BuilderSettings settings_;
@@ -204,6 +228,12 @@ class ProblemBuilder {
   Eigen::VectorXd r_l_;              // r_l = K0 − K(e_l) per constrained vertex
   std::vector<int32_t> jac_plus_;    // per nonzero of J: value slot in G (or A), -1 if unused
   std::vector<int32_t> jac_minus_;   // per nonzero of J: value slot of the "−" row in G
+  int32_t total_row_ = -1;           // total-curvature rows: the "+" row in G (-1: none)
+  // Per nonzero of J in a free vertex's row: its value slot in the "+" row (-1: none); the "−"
+  // row's slot follows in total_minus_. total_u_: the slots of u in both rows.
+  std::vector<int32_t> total_plus_, total_minus_;
+  std::vector<int32_t> total_slots_;  // every edge slot of both rows (zeroed before the sums)
+  std::array<int32_t, 2> total_u_ = {-1, -1};
   ipm::Problem problem_;
 };
 

@@ -1,0 +1,103 @@
+// The total-curvature rows of the soft V1 subproblem (BuilderSettings::total_curvature_factor;
+// ours, not [CLW16]): with free vertices V_f (a boundary, free cone angles),
+//   "+": Σ_c (J_c x) − κ u ≤ Σ_c r_c,   "−": −Σ_c (J_c x) − κ u ≤ −Σ_c r_c,
+//   κ = factor·max(1, |Σ_c r_c| / ‖r_l‖∞),
+// i.e. |Σ_c (r_c − J_c x)| ≤ κ u beside the per-vertex |r_c − J_c x| ≤ u of [§7.2]. The corner
+// angles of all faces sum to πF for every metric, so Σ_{v referenced} J_v = 0 and
+// Σ_c J_c = −Σ_f J_f: the rows need only the Jacobian rows of the free vertices, nonzero at
+// the edges of their faces. x is in solver units, as J (problem_builder.cpp, linearize()).
+#include <algorithm>
+#include <cmath>
+
+#include "variants/builder_detail.h"
+#include "variants/problem_builder.h"
+
+namespace bdflat::variants {
+
+using detail::Triplet;
+
+namespace {
+
+// A referenced vertex without a curvature row.
+bool is_free(const mesh::Topology& topo, const std::vector<uint8_t>& constrained, int32_t v) {
+  const auto i = static_cast<size_t>(v);
+  return topo.vertex_referenced[i] && constrained[i] == 0;
+}
+
+}  // namespace
+
+void ProblemBuilder::add_total_curvature_rows(std::vector<Triplet>* trip,
+                                              std::vector<double>* h,
+                                              int32_t* row) {
+  total_row_ = -1;
+  const bool soft_v1 = settings_.variant == Variant::kV1 && layout_.u >= 0 &&
+                       !settings_.hard_curvature && !settings_.min_change;
+  if (!soft_v1 || !(settings_.total_curvature_factor > 0.0)) return;
+  const mesh::Topology& topo = *topo_;
+  const curvature::SparseMatrix& J = jacobian_->matrix();  // |V| x |E|, column-major
+  std::vector<int32_t> cols;
+  for (int32_t col = 0; col < J.outerSize(); ++col) {
+    for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
+      if (is_free(topo, input_.constrained, J.innerIndexPtr()[k])) {
+        cols.push_back(col);
+        break;
+      }
+    }
+  }
+  if (cols.empty()) return;  // every referenced vertex has a row: Σ_c r_c = 0 (Gauss–Bonnet)
+  total_row_ = *row;
+  for (const int32_t col : cols) {
+    trip->emplace_back(total_row_, col, 1.0);  // placeholders, explicit in the pattern
+    trip->emplace_back(total_row_ + 1, col, -1.0);
+  }
+  trip->emplace_back(total_row_, layout_.u, -1.0);
+  trip->emplace_back(total_row_ + 1, layout_.u, -1.0);
+  h->insert(h->end(), {0.0, 0.0});
+  *row += 2;
+}
+
+void ProblemBuilder::map_total_curvature_rows() {
+  total_plus_.clear();
+  total_minus_.clear();
+  total_slots_.clear();
+  total_u_ = {-1, -1};
+  if (total_row_ < 0) return;
+  const curvature::SparseMatrix& J = jacobian_->matrix();
+  total_plus_.assign(static_cast<size_t>(J.nonZeros()), -1);
+  total_minus_.assign(static_cast<size_t>(J.nonZeros()), -1);
+  for (int32_t col = 0; col < J.outerSize(); ++col) {
+    for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
+      if (!is_free(*topo_, input_.constrained, J.innerIndexPtr()[k])) continue;
+      const auto kk = static_cast<size_t>(k);
+      total_plus_[kk] = detail::find_entry(problem_.G, total_row_, col);
+      total_minus_[kk] = detail::find_entry(problem_.G, total_row_ + 1, col);
+      total_slots_.push_back(total_plus_[kk]);
+      total_slots_.push_back(total_minus_[kk]);
+    }
+  }
+  total_u_ = {detail::find_entry(problem_.G, total_row_, layout_.u),
+              detail::find_entry(problem_.G, total_row_ + 1, layout_.u)};
+}
+
+void ProblemBuilder::write_total_curvature_rows(const Eigen::VectorXd& r, double residual_inf) {
+  if (total_row_ < 0) return;
+  double* gv = problem_.G.valuePtr();
+  for (const int32_t q : total_slots_) gv[q] = 0.0;
+  const double* jv = jacobian_->matrix().valuePtr();
+  for (size_t k = 0; k < total_plus_.size(); ++k) {
+    if (total_plus_[k] < 0) continue;
+    gv[total_plus_[k]] -= jv[k];  // Σ_c J_c = −Σ_f J_f
+    gv[total_minus_[k]] += jv[k];
+  }
+  const double sum = r.sum();
+  // κ ≥ factor (the sum may be as large as one vertex's bound): with κ = 0 (Σ_c r_c = 0, or a
+  // flat e_l) the two rows would force an equality and leave the cone no interior point.
+  const double ratio = residual_inf > 0.0 ? std::abs(sum) / residual_inf : 0.0;
+  const double kappa = settings_.total_curvature_factor * std::max(1.0, ratio);
+  gv[total_u_[0]] = -kappa;
+  gv[total_u_[1]] = -kappa;
+  problem_.h[total_row_] = sum;
+  problem_.h[total_row_ + 1] = -sum;
+}
+
+}  // namespace bdflat::variants
