@@ -75,10 +75,10 @@ Expected<std::vector<variants::FaceBounds>> parse_face_bounds(std::string_view t
     }
     variants::FaceBounds& b = out[static_cast<size_t>(f)];
     double* squares[3] = {&b.max_sigma_a_sq, &b.min_sigma_b_sq, &b.max_k_sq};
-    constexpr BoundKind kinds[3] = {BoundKind::kMaxSigma, BoundKind::kMinSigma, BoundKind::kMaxK};
+    constexpr BoundKind kKinds[3] = {BoundKind::kMaxSigma, BoundKind::kMinSigma, BoundKind::kMaxK};
     for (size_t k = 0; k < 3; ++k) {
       if (!has[k]) continue;
-      auto sq = squared_bound(v[k], kinds[k], k == 2 ? "max K" : "bound", "'" + tok[k + 1] + "'");
+      auto sq = squared_bound(v[k], kKinds[k], k == 2 ? "max K" : "bound", "'" + tok[k + 1] + "'");
       if (!sq) return fail(sq.error().message);
       *squares[k] = *sq;
     }

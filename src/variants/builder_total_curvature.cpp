@@ -30,8 +30,8 @@ void ProblemBuilder::add_total_curvature_rows(std::vector<Triplet>* trip,
                                               std::vector<double>* h,
                                               int32_t* row) {
   total_row_ = -1;
-  const bool soft_v1 = settings_.variant == Variant::kV1 && layout_.u >= 0 &&
-                       !settings_.hard_curvature && !settings_.min_change;
+  // layout_.u exists only in the soft mode (not hard_curvature).
+  const bool soft_v1 = settings_.variant == Variant::kV1 && layout_.u >= 0 && !settings_.min_change;
   if (!soft_v1 || !(settings_.total_curvature_factor > 0.0)) return;
   const mesh::Topology& topo = *topo_;
   const curvature::SparseMatrix& J = jacobian_->matrix();  // |V| x |E|, column-major
@@ -57,22 +57,15 @@ void ProblemBuilder::add_total_curvature_rows(std::vector<Triplet>* trip,
 }
 
 void ProblemBuilder::map_total_curvature_rows() {
-  total_plus_.clear();
-  total_minus_.clear();
-  total_slots_.clear();
+  total_entries_.clear();
   total_u_ = {-1, -1};
   if (total_row_ < 0) return;
   const curvature::SparseMatrix& J = jacobian_->matrix();
-  total_plus_.assign(static_cast<size_t>(J.nonZeros()), -1);
-  total_minus_.assign(static_cast<size_t>(J.nonZeros()), -1);
   for (int32_t col = 0; col < J.outerSize(); ++col) {
     for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
       if (!is_free(*topo_, input_.constrained, J.innerIndexPtr()[k])) continue;
-      const auto kk = static_cast<size_t>(k);
-      total_plus_[kk] = detail::find_entry(problem_.G, total_row_, col);
-      total_minus_[kk] = detail::find_entry(problem_.G, total_row_ + 1, col);
-      total_slots_.push_back(total_plus_[kk]);
-      total_slots_.push_back(total_minus_[kk]);
+      total_entries_.push_back({k, detail::find_entry(problem_.G, total_row_, col),
+                                detail::find_entry(problem_.G, total_row_ + 1, col)});
     }
   }
   total_u_ = {detail::find_entry(problem_.G, total_row_, layout_.u),
@@ -82,12 +75,11 @@ void ProblemBuilder::map_total_curvature_rows() {
 void ProblemBuilder::write_total_curvature_rows(const Eigen::VectorXd& r, double residual_inf) {
   if (total_row_ < 0) return;
   double* gv = problem_.G.valuePtr();
-  for (const int32_t q : total_slots_) gv[q] = 0.0;
+  for (const TotalEntry& t : total_entries_) gv[t.plus] = gv[t.minus] = 0.0;
   const double* jv = jacobian_->matrix().valuePtr();
-  for (size_t k = 0; k < total_plus_.size(); ++k) {
-    if (total_plus_[k] < 0) continue;
-    gv[total_plus_[k]] -= jv[k];  // Σ_c J_c = −Σ_f J_f
-    gv[total_minus_[k]] += jv[k];
+  for (const TotalEntry& t : total_entries_) {  // Σ_c J_c = −Σ_f J_f
+    gv[t.plus] -= jv[t.k];
+    gv[t.minus] += jv[t.k];
   }
   const double sum = r.sum();
   // κ ≥ factor (the sum may be as large as one vertex's bound): with κ = 0 (Σ_c r_c = 0, or a

@@ -229,10 +229,12 @@ class ProblemBuilder {
   std::vector<int32_t> jac_plus_;    // per nonzero of J: value slot in G (or A), -1 if unused
   std::vector<int32_t> jac_minus_;   // per nonzero of J: value slot of the "−" row in G
   int32_t total_row_ = -1;           // total-curvature rows: the "+" row in G (-1: none)
-  // Per nonzero of J in a free vertex's row: its value slot in the "+" row (-1: none); the "−"
-  // row's slot follows in total_minus_. total_u_: the slots of u in both rows.
-  std::vector<int32_t> total_plus_, total_minus_;
-  std::vector<int32_t> total_slots_;  // every edge slot of both rows (zeroed before the sums)
+  // Per nonzero k of J in a free vertex's row: k and its value slots in the "+" / "−" rows;
+  // total_u_: the slots of u in both rows.
+  struct TotalEntry {
+    int32_t k, plus, minus;
+  };
+  std::vector<TotalEntry> total_entries_;
   std::array<int32_t, 2> total_u_ = {-1, -1};
   ipm::Problem problem_;
 };
