@@ -355,7 +355,7 @@ struct Epigraph {
 };
 
 std::vector<Epigraph> find_epigraphs(const RawCbf& raw,
-                                     const SparseMatrix& Aext,
+                                     const SparseMatrix& a_ext,
                                      const Vector& bext,
                                      const Vector& q) {
   std::vector<Epigraph> found;
@@ -363,7 +363,7 @@ std::vector<Epigraph> find_epigraphs(const RawCbf& raw,
                    [](const ConeSpec& c) { return c.kind == ConeKind::kRotQuad && c.dim >= 3; })) {
     return found;  // no candidate: no row-major copy of A
   }
-  const RowMajor rows = Aext;  // only the constraint rows (< m) are read
+  const RowMajor rows = a_ext;  // only the constraint rows (< m) are read
   auto free_variable = [&](int64_t j) {
     for (const ConeSpec& c : raw.var_cones) {
       if (j >= c.first_row && j < c.first_row + c.dim) return c.kind == ConeKind::kFree;
@@ -383,7 +383,7 @@ std::vector<Epigraph> find_epigraphs(const RawCbf& raw,
     const int32_t w = rows.innerIndexPtr()[rows.outerIndexPtr()[r0]];
     const double alpha = rows.valuePtr()[rows.outerIndexPtr()[r0]];
     if (!(alpha > 0) || !(q[w] > 0) || taken[static_cast<size_t>(w)] != 0 || !free_variable(w) ||
-        Aext.outerIndexPtr()[w + 1] - Aext.outerIndexPtr()[w] != 1) {
+        a_ext.outerIndexPtr()[w + 1] - a_ext.outerIndexPtr()[w] != 1) {
       continue;  // w is also in another row (its column has one entry: row r0's)
     }
     taken[static_cast<size_t>(w)] = 1;
@@ -395,7 +395,7 @@ std::vector<Epigraph> find_epigraphs(const RawCbf& raw,
 // Replaces the epigraphs by P, q and the offset and deletes their variables (cbf.h).
 void recover_quadratic(const std::vector<Epigraph>& epi,
                        const RawCbf& raw,
-                       const SparseMatrix& Aext,
+                       const SparseMatrix& a_ext,
                        const Vector& bext,
                        Problem* p) {
   using Trip = Eigen::Triplet<double, int32_t>;
@@ -409,9 +409,9 @@ void recover_quadratic(const std::vector<Epigraph>& epi,
     }
     drop[static_cast<size_t>(e.w)] = 1;
   }
-  SparseMatrix Z(zr, Aext.rows());
+  SparseMatrix Z(zr, a_ext.rows());
   Z.setFromTriplets(zt.begin(), zt.end());
-  const SparseMatrix Az = Z * Aext;  // √κ (A_z), the constant √κ b_z
+  const SparseMatrix Az = Z * a_ext;  // √κ (A_z), the constant √κ b_z
   const Vector bz = Z * bext;
   std::vector<Trip> kt;  // keep: n x n' selection of the remaining variables
   int32_t kept = 0;
@@ -420,10 +420,10 @@ void recover_quadratic(const std::vector<Epigraph>& epi,
   }
   SparseMatrix keep(static_cast<int32_t>(raw.n), kept);
   keep.setFromTriplets(kt.begin(), kt.end());
-  const SparseMatrix Azk = Az * keep;
-  const SparseMatrix Pfull = SparseMatrix(Azk.transpose()) * Azk;
-  p->P = Pfull.triangularView<Eigen::Upper>();
-  p->q = keep.transpose() * p->q + Azk.transpose() * bz;
+  const SparseMatrix az_kept = Az * keep;
+  const SparseMatrix p_full = SparseMatrix(az_kept.transpose()) * az_kept;
+  p->P = p_full.triangularView<Eigen::Upper>();
+  p->q = keep.transpose() * p->q + az_kept.transpose() * bz;
   p->objective_offset += 0.5 * bz.squaredNorm();
   p->G = p->G * keep;
   p->A = p->A * keep;
@@ -448,13 +448,13 @@ Problem build_problem(const RawCbf& raw, const CbfReadOptions& options, CbfInfo*
                        static_cast<int32_t>(c.first_row + r - m), 1.0);
     }
   }
-  SparseMatrix Aext(m + n, n);
-  Aext.setFromTriplets(ext.begin(), ext.end());
+  SparseMatrix a_ext(m + n, n);
+  a_ext.setFromTriplets(ext.begin(), ext.end());
   Vector q = Vector::Zero(n);
   for (const auto& [j, v] : raw.obja) q[j] += v;
   if (raw.maximize) q = -q;
   const std::vector<Epigraph> epi = options.recover_quadratic_objective
-                                        ? find_epigraphs(raw, Aext, bext, q)
+                                        ? find_epigraphs(raw, a_ext, bext, q)
                                         : std::vector<Epigraph>{};
   for (size_t k = 0, e = 0; k < raw.con_cones.size(); ++k) {
     if (e < epi.size() && epi[e].cone == k) {
@@ -470,15 +470,15 @@ Problem build_problem(const RawCbf& raw, const CbfReadOptions& options, CbfInfo*
   p.P.resize(n, n);
   p.q = q;
   p.objective_offset = raw.maximize ? -raw.objb : raw.objb;
-  p.G = sel.S * Aext;
+  p.G = sel.S * a_ext;
   p.h = -(sel.S * bext);
-  p.A = sel.E * Aext;
+  p.A = sel.E * a_ext;
   p.b = -(sel.E * bext);
   p.G.makeCompressed();
   p.A.makeCompressed();
   p.cones.nonneg = sel.nonneg;
   p.cones.soc = sel.soc;
-  if (!epi.empty()) recover_quadratic(epi, raw, Aext, bext, &p);
+  if (!epi.empty()) recover_quadratic(epi, raw, a_ext, bext, &p);
   if (info != nullptr) {
     info->version = raw.version;
     info->maximize = raw.maximize;
@@ -503,9 +503,9 @@ void put(std::string* out, const char* fmt, ...) {
 }
 
 // F (n x r) with P = F F' for the PSD matrix P (upper triangle stored); see cbf.h.
-Expected<SparseMatrix> psd_factor(const SparseMatrix& P_upper) {
-  const auto n = static_cast<int32_t>(P_upper.cols());
-  SparseMatrix full = P_upper.selfadjointView<Eigen::Upper>();
+Expected<SparseMatrix> psd_factor(const SparseMatrix& p_upper) {
+  const auto n = static_cast<int32_t>(p_upper.cols());
+  SparseMatrix full = p_upper.selfadjointView<Eigen::Upper>();
   std::vector<int32_t> index(static_cast<size_t>(n), -1), active;
   double scale = 0;
   for (int32_t j = 0; j < n; ++j) {
@@ -530,12 +530,12 @@ Expected<SparseMatrix> psd_factor(const SparseMatrix& P_upper) {
     }
   }
   const auto k = static_cast<int32_t>(active.size());
-  SparseMatrix sub(k, k), F_sub;
+  SparseMatrix sub(k, k), f_sub;
   sub.setFromTriplets(sub_t.begin(), sub_t.end());
   Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int32_t>> llt(sub);
   if (llt.info() == Eigen::Success) {
     SparseMatrix L = llt.matrixL();
-    F_sub = llt.permutationPinv() * L;
+    f_sub = llt.permutationPinv() * L;
   } else if (k <= 4000) {  // singular PSD: pivoted dense LDL', zero pivots dropped
     const Eigen::MatrixXd sub_dense(sub);
     Eigen::LDLT<Eigen::MatrixXd> ldlt(sub_dense);
@@ -554,14 +554,14 @@ Expected<SparseMatrix> psd_factor(const SparseMatrix& P_upper) {
       }
       ++col;
     }
-    F_sub.resize(k, col);
-    F_sub.setFromTriplets(ft.begin(), ft.end());
+    f_sub.resize(k, col);
+    f_sub.setFromTriplets(ft.begin(), ft.end());
   } else {
     return make_error(
         ErrorCode::kInvalidArgument,
         "P is singular or not PSD (sparse Cholesky failed, too large for the dense fallback)");
   }
-  const SparseMatrix residual = SparseMatrix(F_sub * SparseMatrix(F_sub.transpose())) - sub;
+  const SparseMatrix residual = SparseMatrix(f_sub * SparseMatrix(f_sub.transpose())) - sub;
   double err = 0;
   for (int32_t k2 = 0; k2 < residual.nonZeros(); ++k2)
     err = std::max(err, std::abs(residual.valuePtr()[k2]));
@@ -570,11 +570,11 @@ Expected<SparseMatrix> psd_factor(const SparseMatrix& P_upper) {
                       "P is not PSD (factor residual " + std::to_string(err) + ")");
   }
   std::vector<Eigen::Triplet<double, int32_t>> ft;
-  for (int32_t c = 0; c < F_sub.outerSize(); ++c) {
-    for (SparseMatrix::InnerIterator it(F_sub, c); it; ++it)
+  for (int32_t c = 0; c < f_sub.outerSize(); ++c) {
+    for (SparseMatrix::InnerIterator it(f_sub, c); it; ++it)
       ft.emplace_back(active[static_cast<size_t>(it.row())], c, it.value());
   }
-  SparseMatrix F(n, F_sub.cols());
+  SparseMatrix F(n, f_sub.cols());
   F.setFromTriplets(ft.begin(), ft.end());
   return F;
 }
@@ -615,7 +615,7 @@ Expected<std::string> format_cbf(const Problem& problem) {
   if (epi) {
     auto f = psd_factor(p.P);
     if (!f) return f.error();
-    F = std::move(*f);
+    F.swap(*f);  // SparseMatrix has no move assignment
   }
   const int64_t nv = n + (epi ? 1 : 0), r = epi ? F.cols() + 2 : 0;
   const int64_t ncones =
@@ -625,7 +625,7 @@ Expected<std::string> format_cbf(const Problem& problem) {
   put(&out, "# written by bdflat ipm::write_cbf\nVER\n3\n\nOBJSENSE\nMIN\n\n");
   put(&out, "VAR\n%lld 1\nF %lld\n\n", static_cast<long long>(nv), static_cast<long long>(nv));
   if (ncones > 0) {
-    put(&out, "CON\n%lld %lld\n", static_cast<long long>(m + ne + r),
+    put(&out, "CON\n%lld %lld\n", static_cast<long long>(m) + ne + r,
         static_cast<long long>(ncones));
     if (p.cones.nonneg > 0) put(&out, "L+ %d\n", p.cones.nonneg);
     for (int32_t d : p.cones.soc) put(&out, "Q %d\n", d);
@@ -633,7 +633,7 @@ Expected<std::string> format_cbf(const Problem& problem) {
     if (epi) put(&out, "QR %lld\n", static_cast<long long>(r));
     out += '\n';
   }
-  put(&out, "OBJACOORD\n%lld\n", static_cast<long long>(count_nonzero(p.q) + (epi ? 1 : 0)));
+  put(&out, "OBJACOORD\n%lld\n", static_cast<long long>(count_nonzero(p.q)) + (epi ? 1 : 0));
   for (int64_t j = 0; j < n; ++j) {
     if (p.q[j] != 0) put_entry(&out, j, -1, p.q[j]);
   }
@@ -645,7 +645,7 @@ Expected<std::string> format_cbf(const Problem& problem) {
     put_matrix(&out, p.G, 0, -1.0);  // CBF: A_cbf x + b_cbf ∈ K  with A_cbf = -G, b_cbf = h
     put_matrix(&out, p.A, m, 1.0);   // A x - b = 0  (L=)
     if (epi) {
-      put(&out, "%lld %lld 1\n", static_cast<long long>(m + ne), static_cast<long long>(n));
+      put(&out, "%lld %lld 1\n", static_cast<long long>(m) + ne, static_cast<long long>(n));
       put_matrix(&out, SparseMatrix(F.transpose()), m + ne + 2, 1.0);  // z = F'x
     }
   }
@@ -658,7 +658,7 @@ Expected<std::string> format_cbf(const Problem& problem) {
     for (int64_t i = 0; i < ne; ++i) {
       if (p.b[i] != 0) put_entry(&out, m + i, -1, -p.b[i]);
     }
-    if (epi) put(&out, "%lld 1\n", static_cast<long long>(m + ne + 1));  // QR second entry = 1
+    if (epi) put(&out, "%lld 1\n", static_cast<long long>(m) + ne + 1);  // QR second entry = 1
   }
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -140,6 +141,7 @@ void build_pattern(Problem& p) {
   const mesh::Topology& topo = *p.topo;
   using Triplet = Eigen::Triplet<double, int32_t>;
   std::vector<Triplet> trip;
+  trip.reserve(static_cast<size_t>(p.num_var) + static_cast<size_t>(topo.num_edges));
   for (Index i = 0; i < p.num_var; ++i) trip.emplace_back(i, i, 0.0);
   for (Index ed = 0; ed < topo.num_edges; ++ed) {
     const auto& ev = topo.edge_vertices[static_cast<size_t>(ed)];
@@ -163,7 +165,7 @@ void build_pattern(Problem& p) {
     for (int m = 0; m < 3; ++m) {
       const Index a = p.var[static_cast<size_t>(t[(m + 1) % 3])];
       const Index b = p.var[static_cast<size_t>(t[(m + 2) % 3])];
-      int32_t* s = p.scatter.data() + 9 * static_cast<size_t>(f) + 3 * m;
+      int32_t* s = p.scatter.data() + 9 * static_cast<size_t>(f) + static_cast<size_t>(3 * m);
       s[0] = slot(a, a);
       s[1] = slot(b, b);
       s[2] = slot(a, b);
@@ -181,9 +183,10 @@ void assemble_hessian(Problem& p, const Eigen::VectorXd& e) {
     const int32_t* s = p.scatter.data() + 9 * static_cast<size_t>(f);
     for (int m = 0; m < 3; ++m) {
       const double w = 0.5 * cot[m];
-      if (s[3 * m] >= 0) val[s[3 * m]] += w;
-      if (s[3 * m + 1] >= 0) val[s[3 * m + 1]] += w;
-      if (s[3 * m + 2] >= 0) val[s[3 * m + 2]] -= w;
+      const int32_t* sm = s + 3 * static_cast<ptrdiff_t>(m);  // slots aa, bb, ab of edge m
+      if (sm[0] >= 0) val[sm[0]] += w;
+      if (sm[1] >= 0) val[sm[1]] += w;
+      if (sm[2] >= 0) val[sm[2]] -= w;
     }
   }
 }
@@ -239,7 +242,7 @@ LineSearchResult line_search(const Problem& p,
                              double F,
                              double slope,
                              double err,
-                             double& F_new) {
+                             double& f_new) {
   LineSearchResult r;
   double s = 1.0;
   Eigen::VectorXd g;
@@ -250,13 +253,13 @@ LineSearchResult line_search(const Problem& p,
     if (b == 0) r.broken_at_full_step = broken;
     if (broken > 0) continue;
     r.only_invalid = false;
-    const double F_trial = energy(*p.topo, p.e0, u_trial, p.theta);
+    const double f_trial = energy(*p.topo, p.e0, u_trial, p.theta);
     const double noise = 1e-12 * (1.0 + std::abs(F));
-    const bool armijo = F_trial <= F + st.armijo * s * slope;
-    const bool flat = F_trial <= F + noise && gradient(p, e, g) < err;
+    const bool armijo = f_trial <= F + st.armijo * s * slope;
+    const bool flat = f_trial <= F + noise && gradient(p, e, g) < err;
     if (armijo || flat) {
       u = u_trial;
-      F_new = F_trial;
+      f_new = f_trial;
       r.accepted = true;
       r.step = s;
       r.backtracks = b;
