@@ -71,9 +71,9 @@ void reserve_once() {
 
 int32_t blas_safe_threads(int32_t requested) {
   // Read once: max_threads() asks at every parallel region.
-  static const bool one_thread =
+  static const bool kOneThread =
       address_space_limit_bytes() >= 0 && loaded_blas().vendor == "OpenBLAS";
-  return one_thread ? std::min(requested, 1) : requested;
+  return kOneThread ? std::min(requested, 1) : requested;
 }
 
 void reserve_blas_buffers() {

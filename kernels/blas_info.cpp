@@ -41,8 +41,8 @@ struct OpenBlasThreads {
 };
 
 const OpenBlasThreads& openblas_threads() {
-  static const OpenBlasThreads f;
-  return f;
+  static const OpenBlasThreads kSymbols;
+  return kSymbols;
 }
 
 }  // namespace

@@ -105,11 +105,11 @@ std::mutex g_pool_mutex;
 Pool& pool() {
   std::lock_guard<std::mutex> lock(g_pool_mutex);
   if (g_pool == nullptr) {
-    static const bool registered = [] {
+    static const bool kAtforkRegistered = [] {
       pthread_atfork(nullptr, nullptr, [] { g_pool = nullptr; });
       return true;
     }();
-    (void)registered;
+    (void)kAtforkRegistered;
     g_pool = new Pool();
   }
   return *g_pool;
@@ -118,13 +118,13 @@ Pool& pool() {
 }  // namespace
 
 int32_t default_threads() {
-  static const int32_t threads = [] {
+  static const int32_t kThreads = [] {
     cpu_set_t set;
     CPU_ZERO(&set);
     if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
     return std::max(1, static_cast<int32_t>(std::thread::hardware_concurrency()));
   }();
-  return threads;
+  return kThreads;
 }
 
 int32_t max_threads() {

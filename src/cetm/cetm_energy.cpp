@@ -44,12 +44,12 @@ std::array<double, kClausenTerms + 1> clausen_coefficients() {
 
 // Clausen function Cl₂(θ) = −∫_0^θ log|2 sin(t/2)| dt for θ ∈ [0, π].
 double clausen_0_pi(double theta) {
-  static const std::array<double, kClausenTerms + 1> c = clausen_coefficients();
+  static const std::array<double, kClausenTerms + 1> kCoefficients = clausen_coefficients();
   if (theta == 0.0) return 0.0;
   const double t2 = theta * theta;
   double sum = 0.0, p = theta * t2;  // θ^{2k+1}
   for (int k = 1; k <= kClausenTerms; ++k) {
-    const double term = c[k] * p;
+    const double term = kCoefficients[k] * p;
     sum += term;
     if (std::abs(term) < 1e-18 * std::abs(sum)) break;
     p *= t2;
