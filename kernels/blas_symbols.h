@@ -1,6 +1,7 @@
 // The Fortran BLAS routines we call directly (the libblas.so.3 that CHOLMOD uses too).
 #pragma once
 
+// NOLINTNEXTLINE(readability-identifier-naming): the Fortran BLAS symbol
 extern "C" void dgemm_(const char* transa,
                        const char* transb,
                        const int* m,

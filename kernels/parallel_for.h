@@ -27,7 +27,8 @@ void parallel_for(int64_t n, F&& f, int64_t serial_threshold = kSerialThreshold)
     for (int64_t i = 0; i < n; ++i) f(i);
     return;
   }
-  parallel_team(n, (n + 4 * threads - 1) / (4 * threads), [&](detail::WorkCounter& work) {
+  const int64_t chunks = 4 * static_cast<int64_t>(threads);
+  parallel_team(n, (n + chunks - 1) / chunks, [&](detail::WorkCounter& work) {
     int64_t lo = 0, hi = 0;
     while (work.take(lo, hi)) {
       for (int64_t i = lo; i < hi; ++i) f(i);

@@ -340,8 +340,12 @@ void forward_supernode(
     const double* u = U + r * nb;
     for (int32_t i = nc; i < mid; ++i) y[rt[i]] -= u[i - nc];
     if (mid == nr) continue;
+    // Rows at or past `split` exist only in the subtree passes, which always pass a buffer.
     double* b = buf + r * ntop;
-    for (int32_t i = mid; i < nr; ++i) b[s.top_pos[static_cast<size_t>(rt[i])]] -= u[i - nc];
+    for (int32_t i = mid; i < nr; ++i) {
+      // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
+      b[s.top_pos[static_cast<size_t>(rt[i])]] -= u[i - nc];
+    }
   }
 }
 
