@@ -18,10 +18,19 @@ using detail::Triplet;
 
 namespace {
 
-// A referenced vertex without a curvature row.
-bool is_free(const mesh::Topology& topo, const std::vector<uint8_t>& constrained, int32_t v) {
-  const auto i = static_cast<size_t>(v);
-  return topo.vertex_referenced[i] && constrained[i] == 0;
+// f(col, k) for each nonzero k of J (|V| x |E|, column-major) in the row of a free vertex
+// (referenced, without a curvature row), in column order.
+template <class F>
+void for_each_free_entry(const mesh::Topology& topo,
+                         const std::vector<uint8_t>& constrained,
+                         const curvature::SparseMatrix& J,
+                         F&& f) {
+  for (int32_t col = 0; col < J.outerSize(); ++col) {
+    for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
+      const auto v = static_cast<size_t>(J.innerIndexPtr()[k]);
+      if (topo.vertex_referenced[v] && constrained[v] == 0) f(col, k);
+    }
+  }
 }
 
 }  // namespace
@@ -33,17 +42,10 @@ void ProblemBuilder::add_total_curvature_rows(std::vector<Triplet>* trip,
   // layout_.u exists only in the soft mode (not hard_curvature).
   const bool soft_v1 = settings_.variant == Variant::kV1 && layout_.u >= 0 && !settings_.min_change;
   if (!soft_v1 || !(settings_.total_curvature_factor > 0.0)) return;
-  const mesh::Topology& topo = *topo_;
-  const curvature::SparseMatrix& J = jacobian_->matrix();  // |V| x |E|, column-major
-  std::vector<int32_t> cols;
-  for (int32_t col = 0; col < J.outerSize(); ++col) {
-    for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
-      if (is_free(topo, input_.constrained, J.innerIndexPtr()[k])) {
-        cols.push_back(col);
-        break;
-      }
-    }
-  }
+  std::vector<int32_t> cols;  // the edges with a free vertex's entry, each once
+  for_each_free_entry(*topo_, input_.constrained, jacobian_->matrix(), [&](int32_t col, int32_t) {
+    if (cols.empty() || cols.back() != col) cols.push_back(col);
+  });
   if (cols.empty()) return;  // every referenced vertex has a row: Σ_c r_c = 0 (Gauss–Bonnet)
   total_row_ = *row;
   for (const int32_t col : cols) {
@@ -60,14 +62,10 @@ void ProblemBuilder::map_total_curvature_rows() {
   total_entries_.clear();
   total_u_ = {-1, -1};
   if (total_row_ < 0) return;
-  const curvature::SparseMatrix& J = jacobian_->matrix();
-  for (int32_t col = 0; col < J.outerSize(); ++col) {
-    for (int32_t k = J.outerIndexPtr()[col]; k < J.outerIndexPtr()[col + 1]; ++k) {
-      if (!is_free(*topo_, input_.constrained, J.innerIndexPtr()[k])) continue;
-      total_entries_.push_back({k, detail::find_entry(problem_.G, total_row_, col),
-                                detail::find_entry(problem_.G, total_row_ + 1, col)});
-    }
-  }
+  for_each_free_entry(*topo_, input_.constrained, jacobian_->matrix(), [&](int32_t col, int32_t k) {
+    total_entries_.push_back({k, detail::find_entry(problem_.G, total_row_, col),
+                              detail::find_entry(problem_.G, total_row_ + 1, col)});
+  });
   total_u_ = {detail::find_entry(problem_.G, total_row_, layout_.u),
               detail::find_entry(problem_.G, total_row_ + 1, layout_.u)};
 }
